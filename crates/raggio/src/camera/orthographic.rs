@@ -1,0 +1,77 @@
+//! The orthographic camera: parallel rays from the view plane (seed §4; RTFGU ch. 3).
+
+use super::Camera;
+use crate::math::{Point3, Vec3};
+use crate::ray::Ray;
+
+/// Parallel projection. The view plane lies through `eye`, perpendicular to the viewing
+/// direction `look_at − eye`; every ray leaves it along that direction.
+///
+/// The defaults `eye = (0, 0, 100)`, `look_at = 0`, `up = +y` give the seed's set-up:
+/// rays from `(x, y, 100)` with direction `(0, 0, −1)`, exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orthographic {
+    eye: Point3,
+    u: Vec3,
+    v: Vec3,
+    direction: Vec3,
+}
+
+impl Orthographic {
+    /// The camera at `eye` looking at `look_at` with `up` pointing up in the image.
+    /// Returns `None` when the frame is degenerate: `eye == look_at`, or `up` parallel
+    /// to the viewing direction, or anything non-finite.
+    pub fn new(eye: Point3, look_at: Point3, up: Vec3) -> Option<Orthographic> {
+        // The orthonormal basis of RTFGU §9.3: w points back towards the viewer.
+        let w = (eye - look_at).try_normalize()?;
+        let u = up.cross(w).try_normalize()?;
+        let v = w.cross(u);
+        Some(Orthographic {
+            eye,
+            u,
+            v,
+            direction: -w,
+        })
+    }
+
+    /// The direction every ray travels in.
+    pub fn direction(&self) -> Vec3 {
+        self.direction
+    }
+}
+
+impl Camera for Orthographic {
+    #[inline]
+    fn generate_ray(&self, x: f64, y: f64) -> Ray {
+        Ray::new(self.eye + self.u * x + self.v * y, self.direction)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_reproduce_the_seed_exactly() {
+        let cam = Orthographic::new(Vec3::new(0.0, 0.0, 100.0), Vec3::ZERO, Vec3::Y).unwrap();
+        let r = cam.generate_ray(-99.5, 37.5);
+        assert_eq!(r.origin, Vec3::new(-99.5, 37.5, 100.0));
+        assert_eq!(r.direction, Vec3::new(0.0, 0.0, -1.0));
+    }
+
+    #[test]
+    fn degenerate_frames_are_rejected() {
+        assert_eq!(Orthographic::new(Vec3::Z, Vec3::Z, Vec3::Y), None);
+        assert_eq!(Orthographic::new(Vec3::Z, Vec3::ZERO, Vec3::Z), None);
+        assert_eq!(Orthographic::new(Vec3::Z, Vec3::ZERO, Vec3::ZERO), None);
+    }
+
+    #[test]
+    fn looking_down_the_x_axis() {
+        let cam = Orthographic::new(Vec3::new(10.0, 0.0, 0.0), Vec3::ZERO, Vec3::Y).unwrap();
+        let r = cam.generate_ray(1.0, 2.0);
+        assert_eq!(r.direction, Vec3::new(-1.0, 0.0, 0.0));
+        // +x of the image is to the viewer's right: here world −z.
+        assert_eq!(r.origin, Vec3::new(10.0, 2.0, -1.0));
+    }
+}

@@ -1,0 +1,43 @@
+//! The PFM writer: `PF`, the size, a negative scale for little-endian data, then float
+//! RGB rows from the bottom of the image to the top (the format's definition, as in
+//! Paul Debevec's HDRShop and netpbm's `pfm`).
+
+use super::Film;
+
+/// Encodes the film as a colour PFM.
+pub(super) fn encode(film: &Film) -> Vec<u8> {
+    let header = format!("PF\n{} {}\n-1.0\n", film.width(), film.height());
+    let w = film.width() as usize;
+    let mut out = Vec::with_capacity(header.len() + film.pixels().len() * 12);
+    out.extend_from_slice(header.as_bytes());
+    for row in film.pixels().chunks_exact(w.max(1)).rev() {
+        for p in row {
+            for c in p {
+                out.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_is_bottom_up_little_endian() {
+        let mut film = Film::new(2, 2).unwrap();
+        film.pixels_mut()[0] = [1.0, 2.0, 3.0]; // top-left
+        film.pixels_mut()[2] = [4.0, 5.0, 6.0]; // bottom-left
+        let bytes = encode(&film);
+        let header = b"PF\n2 2\n-1.0\n";
+        assert_eq!(&bytes[..header.len()], header);
+        let floats: Vec<f32> = bytes[header.len()..]
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        assert_eq!(floats.len(), 12);
+        assert_eq!(&floats[0..3], &[4.0, 5.0, 6.0]);
+        assert_eq!(&floats[6..9], &[1.0, 2.0, 3.0]);
+    }
+}

@@ -1,0 +1,228 @@
+//! The sphere `(p − c)·(p − c) − r² = 0` (seed §3).
+
+use super::Shape;
+use crate::hit::SurfacePoint;
+use crate::math::{gamma, Point3};
+use crate::ray::Ray;
+
+/// A sphere with centre `center` and radius `radius > 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// The centre `c`.
+    pub center: Point3,
+    /// The radius `r`.
+    pub radius: f64,
+}
+
+impl Sphere {
+    /// Builds a sphere; the radius must be positive and finite (the scene loader checks).
+    pub fn new(center: Point3, radius: f64) -> Sphere {
+        Sphere { center, radius }
+    }
+
+    /// Both roots of `a t² + b t + c' = 0` in ascending order, or `None` when the ray
+    /// misses (negative discriminant).
+    ///
+    /// This is the numerically stable form of Haines et al., "Precision Improvements for
+    /// Ray/Sphere Intersection", *Ray Tracing Gems* ch. 7 (2019): the discriminant is
+    /// computed from the component of `o − c` perpendicular to the ray, which does not
+    /// cancel catastrophically when the sphere is small and far away, and the two roots
+    /// come from `q = −½(b + sign(b)√Δ)` as `c'/q` and `q/a`, which avoids subtracting
+    /// nearly equal numbers (Press et al., *Numerical Recipes* §5.6).
+    #[inline]
+    pub fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        let f = ray.origin - self.center;
+        let d = ray.direction;
+        let a = d.dot(d);
+        // Half of b: b = 2 f·d.
+        let b_half = f.dot(d);
+        let c = f.dot(f) - self.radius * self.radius;
+        // f − (f·d / d·d) d is the offset of the centre from the ray's line.
+        let perp = f - d * (b_half / a);
+        // A quarter of Δ = b² − 4ac', rewritten as 4a (r² − |perp|²).
+        let r = self.radius;
+        let l = perp.length();
+        let disc = a * ((r - l) * (r + l));
+        if !(disc >= 0.0) {
+            return None;
+        }
+        let sqrt_disc = disc.sqrt();
+        let q = if b_half >= 0.0 {
+            -(b_half + sqrt_disc)
+        } else {
+            -(b_half - sqrt_disc)
+        };
+        if q == 0.0 {
+            // b = 0 and Δ = 0: a double root at t = 0, the ray grazes the sphere at its origin.
+            return Some((0.0, 0.0));
+        }
+        let t0 = c / q;
+        let t1 = q / a;
+        Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+    }
+}
+
+impl Shape for Sphere {
+    #[inline]
+    fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        let (t0, t1) = self.roots(ray)?;
+        // The smaller root first, then the larger (the origin may be inside the sphere).
+        if t0 >= t_min && t0 <= t_max {
+            Some(t0)
+        } else if t1 >= t_min && t1 <= t_max {
+            Some(t1)
+        } else {
+            None
+        }
+    }
+
+    #[inline]
+    fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
+        // The seed's normal (o − c + t d) / r.
+        let offset = (ray.origin - self.center) + ray.direction * t;
+        let normal = offset / self.radius;
+        // Re-project the hit point onto the sphere (pbrt-v4 §6.8.5): this leaves an error
+        // of a few ulps of |offset| instead of one proportional to t |d|.
+        let len = offset.length();
+        let projected = if len > 0.0 {
+            offset * (self.radius / len)
+        } else {
+            offset
+        };
+        let point = self.center + projected;
+        // Error of the projected offset (γ5 |offset|) plus that of adding the centre.
+        let error = (projected.abs() * gamma(5)) + (self.center.abs() + projected.abs()) * gamma(1);
+        SurfacePoint {
+            point,
+            normal,
+            error,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+    use crate::ray::EPSILON;
+
+    fn unit() -> Sphere {
+        Sphere::new(Vec3::ZERO, 1.0)
+    }
+
+    fn ray(o: [f64; 3], d: [f64; 3]) -> Ray {
+        Ray::new(o.into(), d.into())
+    }
+
+    #[test]
+    fn miss() {
+        let r = ray([0.0, 2.0, 5.0], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().roots(&r), None);
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), None);
+    }
+
+    #[test]
+    fn two_roots_nearest_first() {
+        let r = ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().roots(&r), Some((4.0, 6.0)));
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), Some(4.0));
+        let s = unit().surface_at(&r, 4.0);
+        assert_eq!(s.point, Vec3::new(0.0, 0.0, 1.0));
+        assert_eq!(s.normal, Vec3::new(0.0, 0.0, 1.0));
+    }
+
+    #[test]
+    fn tangent_is_a_double_root() {
+        let r = ray([1.0, 0.0, 5.0], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().roots(&r), Some((5.0, 5.0)));
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), Some(5.0));
+    }
+
+    #[test]
+    fn origin_inside_takes_the_larger_root() {
+        let r = ray([0.0, 0.0, 0.5], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().roots(&r), Some((-0.5, 1.5)));
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), Some(1.5));
+        // The normal is the outward one, as the seed's formula gives.
+        assert_eq!(unit().surface_at(&r, 1.5).normal, Vec3::new(0.0, 0.0, -1.0));
+    }
+
+    #[test]
+    fn sphere_behind_the_ray() {
+        let r = ray([0.0, 0.0, 5.0], [0.0, 0.0, 1.0]);
+        assert_eq!(unit().roots(&r), Some((-6.0, -4.0)));
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), None);
+    }
+
+    #[test]
+    fn roots_below_epsilon_are_rejected() {
+        // Starting on the surface, heading out: the root at 0 must not count.
+        let r = ray([0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), None);
+        // Starting on the surface, heading in: only the far side counts.
+        let r = ray([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().hit_t(&r, EPSILON, f64::INFINITY), Some(2.0));
+        // A root at half of ε is rejected, one at twice ε accepted.
+        let r = ray([0.0, 0.0, 1.0 + 0.5e-6], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().hit_t(&r, EPSILON, 1e-3), None);
+        let r = ray([0.0, 0.0, 1.0 + 2e-6], [0.0, 0.0, -1.0]);
+        assert!(unit().hit_t(&r, EPSILON, 1e-3).is_some());
+    }
+
+    #[test]
+    fn t_max_prunes() {
+        let r = ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]);
+        assert_eq!(unit().hit_t(&r, EPSILON, 3.0), None);
+        assert_eq!(unit().hit_t(&r, EPSILON, 5.0), Some(4.0));
+    }
+
+    #[test]
+    fn unnormalised_direction() {
+        let r = ray([0.0, 0.0, 5.0], [0.0, 0.0, -2.0]);
+        assert_eq!(unit().roots(&r), Some((2.0, 3.0)));
+    }
+
+    /// The textbook formula, for comparison: `(−b ± √(b² − 4ac)) / 2a`.
+    fn naive_roots(s: &Sphere, r: &Ray) -> Option<(f64, f64)> {
+        let f = r.origin - s.center;
+        let a = r.direction.dot(r.direction);
+        let b = 2.0 * f.dot(r.direction);
+        let c = f.dot(f) - s.radius * s.radius;
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 {
+            return None;
+        }
+        let e = disc.sqrt();
+        Some(((-b - e) / (2.0 * a), (-b + e) / (2.0 * a)))
+    }
+
+    #[test]
+    fn small_far_sphere_is_hit_exactly_where_the_naive_formula_fails() {
+        // A sphere of radius 1 at distance 1e9, ray aimed at 0.99 from its centre: the
+        // naive discriminant b² − 4ac loses every significant digit (b² ≈ 4e18, and
+        // 4ac differs from it by only ≈ 0.08) and reports a miss or a wrong root.
+        let s = Sphere::new(Vec3::new(0.0, 0.0, -1e9), 1.0);
+        let r = ray([0.99, 0.0, 0.0], [0.0, 0.0, -1.0]);
+        let exact_half_chord = (1.0f64 - 0.99 * 0.99).sqrt();
+        let exact_t0 = 1e9 - exact_half_chord;
+        let (t0, t1) = s.roots(&r).expect("stable formula hits");
+        assert!(
+            (t0 - exact_t0).abs() <= 2.0 * f64::EPSILON * 1e9,
+            "t0 = {t0}"
+        );
+        assert!((t1 - (1e9 + exact_half_chord)).abs() <= 2.0 * f64::EPSILON * 1e9);
+        let p = s.surface_at(&r, t0);
+        assert!(
+            (p.normal.length() - 1.0).abs() < 1e-6,
+            "normal {:?}",
+            p.normal
+        );
+        match naive_roots(&s, &r) {
+            None => {}
+            Some((n0, _)) => assert!(
+                (n0 - exact_t0).abs() > 1e-3,
+                "naive formula unexpectedly exact: {n0}"
+            ),
+        }
+    }
+}

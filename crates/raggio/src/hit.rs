@@ -1,0 +1,54 @@
+//! The hit record (the seed's `ShadeRec`).
+
+use crate::math::{Point3, Vec3};
+
+/// Where a ray meets a surface, as a [`crate::geometry::Shape`] reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The hit point.
+    pub point: Point3,
+    /// The outward unit normal of the surface at the point (not flipped towards the ray).
+    pub normal: Vec3,
+    /// A per-axis bound on the absolute floating-point error of `point`, used to start
+    /// secondary and shadow rays safely off the surface (pbrt-v4 §6.8.6).
+    pub error: Vec3,
+}
+
+/// Everything shading needs about the nearest hit: the seed's `ShadeRec`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// The ray parameter of the hit.
+    pub t: f64,
+    /// The hit point and the surface's outward normal there.
+    pub surface: SurfacePoint,
+    /// Index of the object hit in the world's object list.
+    pub object: usize,
+    /// Index of the hit object's material in the world's material list.
+    pub material: usize,
+}
+
+impl Hit {
+    /// The hit point.
+    #[inline]
+    pub fn point(&self) -> Point3 {
+        self.surface.point
+    }
+
+    /// The outward geometric normal.
+    #[inline]
+    pub fn normal(&self) -> Vec3 {
+        self.surface.normal
+    }
+
+    /// The normal flipped, if needed, to face against `direction` (the incoming ray), so
+    /// that both sides of a plane, and the inside of a sphere, shade alike.
+    #[inline]
+    pub fn facing_normal(&self, direction: Vec3) -> Vec3 {
+        let n = self.surface.normal;
+        if n.dot(direction) > 0.0 {
+            -n
+        } else {
+            n
+        }
+    }
+}

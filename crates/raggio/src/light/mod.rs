@@ -1,0 +1,61 @@
+//! Light sources (seed §1; RTFGU ch. 14).
+//!
+//! Ambient light is not a [`Light`] here: it has no direction, and the world keeps the
+//! sum of all ambient lights as one radiance, `La`.
+
+mod directional;
+mod point;
+
+pub use directional::Directional;
+pub use point::{Falloff, PointLight};
+
+use crate::color::Color;
+use crate::math::{Point3, Vec3};
+
+/// What a light delivers to one point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit direction from the point towards the light.
+    pub wi: Vec3,
+    /// Distance to the light along `wi` (infinite for a directional light).
+    pub distance: f64,
+    /// Irradiance at normal incidence: `E` in `E cos θ`.
+    pub irradiance: Color,
+}
+
+/// A light that illuminates points from a direction.
+pub trait Illuminate {
+    /// The light's contribution at `p`, or `None` when it cannot reach it (a point light
+    /// placed exactly at `p`).
+    fn illuminate(&self, p: Point3) -> Option<LightSample>;
+
+    /// Whether the light's visibility is tested with shadow rays.
+    fn casts_shadows(&self) -> bool;
+}
+
+/// The direct lights raggio knows, dispatched statically.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Light {
+    /// A point light.
+    Point(PointLight),
+    /// A directional light.
+    Directional(Directional),
+}
+
+impl Illuminate for Light {
+    #[inline]
+    fn illuminate(&self, p: Point3) -> Option<LightSample> {
+        match self {
+            Light::Point(l) => l.illuminate(p),
+            Light::Directional(l) => l.illuminate(p),
+        }
+    }
+
+    #[inline]
+    fn casts_shadows(&self) -> bool {
+        match self {
+            Light::Point(l) => l.casts_shadows(),
+            Light::Directional(l) => l.casts_shadows(),
+        }
+    }
+}

@@ -1,0 +1,53 @@
+//! The matte material: ambient plus Lambertian diffuse (RTFGU ch. 14).
+
+use super::Shade;
+use crate::color::Color;
+use crate::hit::Hit;
+use crate::light::Illuminate;
+use crate::ray::{Ray, RayStats};
+use crate::world::World;
+use std::f64::consts::PI;
+
+/// A Lambertian surface: `L = ka·cd·La + Σ kd·cd/π · E · cos θ` over the lights that
+/// see the point.
+///
+/// `E` is the light's irradiance at normal incidence (`intensity·color`, divided by
+/// the squared distance for a point light with inverse-square falloff) and θ the angle
+/// between the normal and the direction to the light. With `kd = 1` this is Mitsuba 3's
+/// `diffuse` BSDF with `reflectance = cd` (ρ/π · E cos θ); `ka` scales the world's
+/// ambient radiance `La`, which is black unless the scene has an `ambient` light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Matte {
+    /// The diffuse colour `cd`.
+    pub color: Color,
+    /// The ambient reflection coefficient `ka`.
+    pub ka: f64,
+    /// The diffuse reflection coefficient `kd`.
+    pub kd: f64,
+}
+
+impl Shade for Matte {
+    fn shade(&self, hit: &Hit, ray: &Ray, world: &World, stats: &mut RayStats) -> Color {
+        // Both sides of a surface are matte: shade with the normal facing the viewer.
+        let n = hit.facing_normal(ray.direction);
+        let p = hit.point();
+        let mut radiance = self.color * world.ambient * self.ka;
+        for light in &world.lights {
+            let Some(sample) = light.illuminate(p) else {
+                continue;
+            };
+            let cos = n.dot(sample.wi);
+            if cos <= 0.0 {
+                continue;
+            }
+            if light.casts_shadows()
+                && !world.visible(&hit.surface, sample.wi, sample.distance, stats)
+            {
+                continue;
+            }
+            // Divide by π last, so that E = π, kd = cd = cos θ = 1 gives exactly 1.
+            radiance += self.color * sample.irradiance * (self.kd * cos) / PI;
+        }
+        radiance
+    }
+}

@@ -1,0 +1,38 @@
+//! Materials: how a hit point turns the lights into a colour (seed §1, step 4).
+
+mod flat;
+mod matte;
+
+pub use flat::Flat;
+pub use matte::Matte;
+
+use crate::color::Color;
+use crate::hit::Hit;
+use crate::ray::{Ray, RayStats};
+use crate::world::World;
+
+/// A material shades a hit: the outgoing radiance towards the ray's origin.
+pub trait Shade {
+    /// The radiance leaving `hit` back along `ray`, given the `world`'s lights.
+    /// Shadow rays cast on the way are counted in `stats`.
+    fn shade(&self, hit: &Hit, ray: &Ray, world: &World, stats: &mut RayStats) -> Color;
+}
+
+/// The materials raggio knows, dispatched statically.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    /// The seed's per-object colour, unlit.
+    Flat(Flat),
+    /// Lambertian diffuse with an ambient term (RTFGU ch. 14).
+    Matte(Matte),
+}
+
+impl Shade for Material {
+    #[inline]
+    fn shade(&self, hit: &Hit, ray: &Ray, world: &World, stats: &mut RayStats) -> Color {
+        match self {
+            Material::Flat(m) => m.shade(hit, ray, world, stats),
+            Material::Matte(m) => m.shade(hit, ray, world, stats),
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! The ray: an infinite half-line `p(t) = o + t d` (seed §2).
+
+use crate::math::{Point3, Vec3};
+
+/// The smallest valid ray parameter by default: the seed's `kEpsilon` (RTFGU ch. 3).
+///
+/// The book's own code uses 0.001; the seed fixes 1e-6, and a scene may change it with
+/// its top-level `epsilon` key. Shadow rays do not rely on it alone: their origins are
+/// also pushed off the surface by a floating-point error bound (see `world.rs`).
+pub const EPSILON: f64 = 1e-6;
+
+/// A ray with origin `origin` and direction `direction` (not necessarily unit length).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts, `o`.
+    pub origin: Point3,
+    /// Which way it goes, `d`.
+    pub direction: Vec3,
+}
+
+impl Ray {
+    /// Builds a ray from its origin and direction.
+    #[inline]
+    pub const fn new(origin: Point3, direction: Vec3) -> Ray {
+        Ray { origin, direction }
+    }
+
+    /// The point at parameter `t`: `o + t d`.
+    #[inline]
+    pub fn at(&self, t: f64) -> Point3 {
+        self.origin + self.direction * t
+    }
+}
+
+/// The kinds of ray the seed names (§2); raggio counts rays cast by kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RayKind {
+    /// From the camera through a pixel.
+    Primary,
+    /// Reflected or refracted at a surface.
+    Secondary,
+    /// From a surface point towards a light, to test visibility.
+    Shadow,
+    /// From a light source, for effects simulated from the light's side.
+    Light,
+}
+
+/// Counts of rays cast, by kind, for the end-of-render report.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayStats {
+    /// Camera rays.
+    pub primary: u64,
+    /// Reflected and refracted rays.
+    pub secondary: u64,
+    /// Visibility rays towards lights.
+    pub shadow: u64,
+    /// Rays shot from lights.
+    pub light: u64,
+}
+
+impl RayStats {
+    /// Counts one ray of `kind`.
+    #[inline]
+    pub fn count(&mut self, kind: RayKind) {
+        match kind {
+            RayKind::Primary => self.primary += 1,
+            RayKind::Secondary => self.secondary += 1,
+            RayKind::Shadow => self.shadow += 1,
+            RayKind::Light => self.light += 1,
+        }
+    }
+
+    /// All rays of every kind.
+    pub fn total(&self) -> u64 {
+        self.primary + self.secondary + self.shadow + self.light
+    }
+
+    /// Adds another tally to this one.
+    pub fn merge(&mut self, o: &RayStats) {
+        self.primary += o.primary;
+        self.secondary += o.secondary;
+        self.shadow += o.shadow;
+        self.light += o.light;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn at_follows_the_parametric_form() {
+        let r = Ray::new(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 0.0, -2.0));
+        assert_eq!(r.at(0.0), r.origin);
+        assert_eq!(r.at(1.5), Vec3::new(1.0, 2.0, 0.0));
+    }
+}

@@ -1,0 +1,161 @@
+//! The scene description: what is rendered, read from TOML or JSON files.
+//!
+//! The schema is documented key by key in `docs/scene-format.md`. Every error names the
+//! file, the line and the key (see [`SceneError`]); unknown keys are errors.
+
+mod error;
+mod json;
+mod load;
+mod node;
+mod reader;
+mod toml;
+
+pub use error::{Pos, SceneError};
+
+use crate::camera::{AnyCamera, ViewPlane};
+use crate::film::{Encoding, MAX_PIXELS};
+use crate::sampling::SamplerKind;
+use crate::world::World;
+use std::path::Path;
+
+/// The most samples per pixel a scene may ask for.
+pub const MAX_SAMPLES: u32 = 1 << 16;
+
+/// The `[image]` settings: resolution, pixel size and sampling.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImageSettings {
+    /// Pixels per row (`hres`).
+    pub width: u32,
+    /// Rows (`vres`).
+    pub height: u32,
+    /// The side of a pixel in world units (`s`).
+    pub pixel_size: f64,
+    /// Samples per pixel; 1 is the pixel centre.
+    pub samples: u32,
+    /// The pattern of samples inside a pixel.
+    pub sampler: SamplerKind,
+}
+
+/// A complete scene: image settings, camera, world and the 8-bit encoding.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Resolution and sampling.
+    pub image: ImageSettings,
+    /// The camera.
+    pub camera: AnyCamera,
+    /// Objects, materials, lights, background.
+    pub world: World,
+    /// How 8-bit images are encoded (transfer curve, out-of-gamut colours).
+    pub encoding: Encoding,
+}
+
+/// The syntax of a scene file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Syntax {
+    /// TOML (the default, `.toml` and any other extension).
+    Toml,
+    /// JSON with the same schema (`.json`).
+    Json,
+}
+
+impl Syntax {
+    /// The syntax a file's extension implies: `.json` is JSON, anything else TOML.
+    pub fn from_path(path: &Path) -> Syntax {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("json") => Syntax::Json,
+            _ => Syntax::Toml,
+        }
+    }
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            let msg = match e.kind() {
+                std::io::ErrorKind::NotFound => "no such file".to_owned(),
+                std::io::ErrorKind::InvalidData => "not a UTF-8 text file".to_owned(),
+                _ => format!("cannot read: {e}"),
+            };
+            SceneError::new(&name, None, None, msg)
+        })?;
+        Scene::parse(&text, Syntax::from_path(path), &name)
+    }
+
+    /// Parses and validates scene text; `name` is used in error messages.
+    pub fn parse(text: &str, syntax: Syntax, name: &str) -> Result<Scene, SceneError> {
+        let root = match syntax {
+            Syntax::Toml => toml::parse(text, name)?,
+            Syntax::Json => json::parse(text, name)?,
+        };
+        load::scene(&root, name)
+    }
+
+    /// The view plane the image settings describe.
+    pub fn view_plane(&self) -> ViewPlane {
+        ViewPlane {
+            width: self.image.width,
+            height: self.image.height,
+            pixel_size: self.image.pixel_size,
+        }
+    }
+
+    /// Changes the resolution while keeping the view window: with a new width the window's
+    /// width is kept and the pixel size rescaled (and, without a new height, the height
+    /// follows the window's aspect ratio); with only a new height the window's height is
+    /// kept. This is how one scene renders at 6×4 … 150×100 over the same window.
+    pub fn set_resolution(
+        &mut self,
+        width: Option<u32>,
+        height: Option<u32>,
+    ) -> Result<(), String> {
+        let vp = self.view_plane();
+        let (w, h, s) = match (width, height) {
+            (None, None) => return Ok(()),
+            (Some(w), h) => {
+                let s = vp.window_width() / f64::from(w.max(1));
+                let h = h.unwrap_or_else(|| (vp.window_height() / s).round().max(1.0) as u32);
+                (w, h, s)
+            }
+            (None, Some(h)) => {
+                let s = vp.window_height() / f64::from(h.max(1));
+                let w = (vp.window_width() / s)
+                    .round()
+                    .max(1.0)
+                    .min(f64::from(u32::MAX)) as u32;
+                (w, h, s)
+            }
+        };
+        check_resolution(w, h).map_err(|e| e.to_string())?;
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(format!("the pixel size for {w}×{h} would be {s}"));
+        }
+        self.image.width = w;
+        self.image.height = h;
+        self.image.pixel_size = s;
+        Ok(())
+    }
+
+    /// Changes the samples per pixel.
+    pub fn set_samples(&mut self, samples: u32) -> Result<(), String> {
+        if samples == 0 || samples > MAX_SAMPLES {
+            return Err(format!(
+                "must be between 1 and {MAX_SAMPLES}, found {samples}"
+            ));
+        }
+        self.image.samples = samples;
+        Ok(())
+    }
+}
+
+/// Checks that a `width × height` image is non-empty and small enough to allocate.
+pub fn check_resolution(width: u32, height: u32) -> Result<(), &'static str> {
+    if width == 0 || height == 0 {
+        return Err("width and height must be at least 1");
+    }
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        return Err("image too large for memory: at most 268435456 pixels (16384×16384)");
+    }
+    Ok(())
+}

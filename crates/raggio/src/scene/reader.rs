@@ -1,0 +1,306 @@
+//! Typed access to a table of the document, with errors that name the file, line and
+//! key, and a check that every key present is one the table knows.
+
+use super::error::{Pos, SceneError};
+use super::node::{Node, Value};
+use crate::color::Color;
+use crate::math::Vec3;
+
+/// A table being read: which keys exist, where, and which the schema allows.
+pub(crate) struct Fields<'a> {
+    pub(crate) file: &'a str,
+    pub(crate) path: String,
+    pub(crate) pos: Pos,
+    entries: &'a [(String, Pos, Node)],
+}
+
+/// The path of `key` inside the table at `path`.
+pub(crate) fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_owned()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+impl<'a> Fields<'a> {
+    /// Reads `node` as a table, failing if it is something else or has a key outside
+    /// `allowed` (with a suggestion for a near miss).
+    pub(crate) fn new(
+        file: &'a str,
+        path: &str,
+        node: &'a Node,
+        allowed: &[&str],
+    ) -> Result<Fields<'a>, SceneError> {
+        let Value::Table(entries) = &node.value else {
+            return Err(SceneError::new(
+                file,
+                Some(node.pos),
+                Some(path),
+                format!("expected a table, found {}", node.value.type_name()),
+            ));
+        };
+        for (k, pos, _) in entries {
+            if !allowed.contains(&k.as_str()) {
+                let hint = match suggest(k, allowed) {
+                    Some(s) => format!(" (did you mean `{s}`?)"),
+                    None => String::new(),
+                };
+                return Err(SceneError::new(
+                    file,
+                    Some(*pos),
+                    Some(&join(path, k)),
+                    format!("unknown key{hint}; expected one of: {}", allowed.join(", ")),
+                ));
+            }
+        }
+        Ok(Fields {
+            file,
+            path: path.to_owned(),
+            pos: node.pos,
+            entries,
+        })
+    }
+
+    pub(crate) fn get(&self, key: &str) -> Option<&'a Node> {
+        self.entries
+            .iter()
+            .find(|(k, _, _)| k == key)
+            .map(|(_, _, n)| n)
+    }
+
+    /// An error about the value `node` of `key`.
+    pub(crate) fn error(&self, key: &str, node: &Node, msg: impl Into<String>) -> SceneError {
+        SceneError::new(self.file, Some(node.pos), Some(&join(&self.path, key)), msg)
+    }
+
+    /// An error about a key that is missing from this table.
+    pub(crate) fn missing(&self, key: &str) -> SceneError {
+        let what = if self.path.is_empty() {
+            "the scene"
+        } else {
+            "this table"
+        };
+        SceneError::new(
+            self.file,
+            Some(self.pos),
+            Some(&join(&self.path, key)),
+            format!("missing key: {what} needs `{key}`"),
+        )
+    }
+
+    pub(crate) fn required<T>(&self, key: &str, v: Option<T>) -> Result<T, SceneError> {
+        v.ok_or_else(|| self.missing(key))
+    }
+
+    /// A finite number (an integer is accepted where a float is expected).
+    pub(crate) fn f64(&self, key: &str) -> Result<Option<f64>, SceneError> {
+        let Some(node) = self.get(key) else {
+            return Ok(None);
+        };
+        number(node).map_err(|m| self.error(key, node, m)).map(Some)
+    }
+
+    /// A finite number `> 0`.
+    pub(crate) fn positive(&self, key: &str) -> Result<Option<f64>, SceneError> {
+        let v = self.f64(key)?;
+        if let (Some(x), Some(node)) = (v, self.get(key)) {
+            if !(x > 0.0) {
+                return Err(self.error(key, node, format!("must be positive, found {x}")));
+            }
+        }
+        Ok(v)
+    }
+
+    /// A finite number `≥ 0`.
+    pub(crate) fn non_negative(&self, key: &str) -> Result<Option<f64>, SceneError> {
+        let v = self.f64(key)?;
+        if let (Some(x), Some(node)) = (v, self.get(key)) {
+            if !(x >= 0.0) {
+                return Err(self.error(key, node, format!("must not be negative, found {x}")));
+            }
+        }
+        Ok(v)
+    }
+
+    /// An integer in `[lo, hi]`.
+    pub(crate) fn int_in(&self, key: &str, lo: i64, hi: i64) -> Result<Option<i64>, SceneError> {
+        let Some(node) = self.get(key) else {
+            return Ok(None);
+        };
+        match node.value {
+            Value::Integer(i) if (lo..=hi).contains(&i) => Ok(Some(i)),
+            Value::Integer(i) => Err(self.error(
+                key,
+                node,
+                format!("must be between {lo} and {hi}, found {i}"),
+            )),
+            _ => Err(self.error(
+                key,
+                node,
+                format!("expected an integer, found {}", node.value.type_name()),
+            )),
+        }
+    }
+
+    /// A string.
+    pub(crate) fn str(&self, key: &str) -> Result<Option<&'a str>, SceneError> {
+        let Some(node) = self.get(key) else {
+            return Ok(None);
+        };
+        match &node.value {
+            Value::Str(s) => Ok(Some(s)),
+            v => Err(self.error(
+                key,
+                node,
+                format!("expected a string, found {}", v.type_name()),
+            )),
+        }
+    }
+
+    /// One of the strings in `choices`.
+    pub(crate) fn choice(
+        &self,
+        key: &str,
+        choices: &[&str],
+    ) -> Result<Option<&'a str>, SceneError> {
+        let Some(s) = self.str(key)? else {
+            return Ok(None);
+        };
+        if choices.contains(&s) {
+            return Ok(Some(s));
+        }
+        let hint = match suggest(s, choices) {
+            Some(c) => format!(" (did you mean \"{c}\"?)"),
+            None => String::new(),
+        };
+        Err(self.error(
+            key,
+            self.get(key).unwrap_or(&NULL),
+            format!(
+                "unknown value \"{s}\"{hint}; expected one of: {}",
+                choices.join(", ")
+            ),
+        ))
+    }
+
+    /// A boolean.
+    pub(crate) fn bool(&self, key: &str) -> Result<Option<bool>, SceneError> {
+        let Some(node) = self.get(key) else {
+            return Ok(None);
+        };
+        match node.value {
+            Value::Bool(b) => Ok(Some(b)),
+            ref v => Err(self.error(
+                key,
+                node,
+                format!("expected true or false, found {}", v.type_name()),
+            )),
+        }
+    }
+
+    /// An array of three finite numbers.
+    pub(crate) fn vec3(&self, key: &str) -> Result<Option<Vec3>, SceneError> {
+        let Some(node) = self.get(key) else {
+            return Ok(None);
+        };
+        let Value::Array(items) = &node.value else {
+            return Err(self.error(
+                key,
+                node,
+                format!(
+                    "expected an array of 3 numbers, found {}",
+                    node.value.type_name()
+                ),
+            ));
+        };
+        if items.len() != 3 {
+            return Err(self.error(
+                key,
+                node,
+                format!(
+                    "expected an array of 3 numbers, found {} element(s)",
+                    items.len()
+                ),
+            ));
+        }
+        let mut v = [0.0; 3];
+        for (slot, item) in v.iter_mut().zip(items) {
+            *slot = number(item).map_err(|m| self.error(key, item, m))?;
+        }
+        Ok(Some(v.into()))
+    }
+
+    /// A non-zero vector of three finite numbers.
+    pub(crate) fn direction(&self, key: &str) -> Result<Option<Vec3>, SceneError> {
+        let v = self.vec3(key)?;
+        if let (Some(d), Some(node)) = (v, self.get(key)) {
+            if d.try_normalize().is_none() {
+                return Err(self.error(key, node, "must be a non-zero vector"));
+            }
+        }
+        Ok(v)
+    }
+
+    /// A colour: three finite, non-negative numbers.
+    pub(crate) fn color(&self, key: &str) -> Result<Option<Color>, SceneError> {
+        let v = self.vec3(key)?;
+        if let (Some(c), Some(node)) = (v, self.get(key)) {
+            if c.x < 0.0 || c.y < 0.0 || c.z < 0.0 {
+                return Err(self.error(key, node, "colour channels must not be negative"));
+            }
+        }
+        Ok(v.map(|c| Color::new(c.x, c.y, c.z)))
+    }
+}
+
+static NULL: Node = Node {
+    value: Value::Null,
+    pos: Pos { line: 0, column: 0 },
+};
+
+fn number(node: &Node) -> Result<f64, String> {
+    match node.value {
+        Value::Float(f) if f.is_finite() => Ok(f),
+        Value::Float(f) => Err(format!("must be a finite number, found {f}")),
+        Value::Integer(i) => Ok(i as f64),
+        ref v => Err(format!("expected a number, found {}", v.type_name())),
+    }
+}
+
+/// The allowed word closest to `word`, if it is a plausible typo (edit distance ≤ 2).
+pub(crate) fn suggest<'c>(word: &str, choices: &[&'c str]) -> Option<&'c str> {
+    choices
+        .iter()
+        .map(|c| (edit_distance(word, c), *c))
+        .filter(|&(d, _)| d <= 2)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c)
+}
+
+/// Levenshtein distance.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(suggest("raduis", &["center", "radius"]), Some("radius"));
+        assert_eq!(suggest("zzz", &["center", "radius"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}

@@ -1,0 +1,201 @@
+//! The world: objects with their materials, lights and the background (seed §1, §6).
+
+use crate::color::Color;
+use crate::geometry::{Geometry, Shape};
+use crate::hit::{Hit, SurfacePoint};
+use crate::light::Light;
+use crate::material::{Material, Shade};
+use crate::math::{Point3, Vec3};
+use crate::ray::{Ray, RayKind, RayStats, EPSILON};
+
+/// One object of the scene: a shape and the index of its material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// The shape.
+    pub geometry: Geometry,
+    /// Index into [`World::materials`].
+    pub material: usize,
+}
+
+/// Everything that is rendered: objects, materials, lights and the background colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct World {
+    /// The objects, tested in this order (the first wins an exact tie).
+    pub objects: Vec<Object>,
+    /// The materials the objects refer to.
+    pub materials: Vec<Material>,
+    /// The lights other than ambient ones.
+    pub lights: Vec<Light>,
+    /// The ambient radiance `La` (sum of all ambient lights; black when there is none).
+    pub ambient: Color,
+    /// The colour of rays that hit nothing (seed §1: black by default).
+    pub background: Color,
+    /// The smallest valid ray parameter (seed §2: ε = 1e-6).
+    pub epsilon: f64,
+}
+
+impl Default for World {
+    fn default() -> World {
+        World {
+            objects: Vec::new(),
+            materials: Vec::new(),
+            lights: Vec::new(),
+            ambient: Color::BLACK,
+            background: Color::BLACK,
+            epsilon: EPSILON,
+        }
+    }
+}
+
+impl World {
+    /// The nearest hit of `ray` among **all** objects with `t` in `[epsilon, t_max]`
+    /// (seed §1, step 3): every object is tested and the smallest `t` wins; the hit
+    /// point and normal are computed for the winner only.
+    #[inline]
+    pub fn nearest_hit(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
+        let mut best_t = t_max;
+        let mut best = usize::MAX;
+        for (i, object) in self.objects.iter().enumerate() {
+            // Passing the best t so far prunes farther roots; `<` keeps the earlier
+            // object on an exact tie.
+            if let Some(t) = object.geometry.hit_t(ray, self.epsilon, best_t) {
+                if t < best_t || best == usize::MAX {
+                    best_t = t;
+                    best = i;
+                }
+            }
+        }
+        let object = self.objects.get(best)?;
+        Some(Hit {
+            t: best_t,
+            surface: object.geometry.surface_at(ray, best_t),
+            object: best,
+            material: object.material,
+        })
+    }
+
+    /// Whether anything blocks `ray` within `[epsilon, t_max]`: the shadow-ray query,
+    /// which stops at the first blocker instead of looking for the nearest.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+        self.objects
+            .iter()
+            .any(|o| o.geometry.occludes(ray, self.epsilon, t_max))
+    }
+
+    /// Whether the light at `target` (at distance `t_max` along the unit direction `wi`,
+    /// infinite for a directional light) is visible from the surface point `surface`.
+    /// Counts one shadow ray.
+    pub fn visible(
+        &self,
+        surface: &SurfacePoint,
+        wi: Vec3,
+        t_max: f64,
+        stats: &mut RayStats,
+    ) -> bool {
+        stats.count(RayKind::Shadow);
+        let origin = offset_ray_origin(surface, wi);
+        // The offset moved the origin by at most |error|; shorten the segment to match.
+        let t_max = if t_max.is_finite() {
+            t_max * (1.0 - 1e-9)
+        } else {
+            t_max
+        };
+        !self.occluded(&Ray::new(origin, wi), t_max)
+    }
+
+    /// The radiance arriving along a camera ray, shaded by the hit material, or the
+    /// background colour (seed §1, step 4).
+    pub fn trace(&self, ray: &Ray, stats: &mut RayStats) -> Color {
+        stats.count(RayKind::Primary);
+        match self.nearest_hit(ray, f64::INFINITY) {
+            Some(hit) => self.materials[hit.material].shade(&hit, ray, self, stats),
+            None => self.background,
+        }
+    }
+}
+
+/// Moves a ray origin off the surface along the normal, to the side `w` points to, far
+/// enough that the floating-point error of the hit point cannot put it back behind the
+/// surface (pbrt-v4 §6.8.6, `OffsetRayOrigin`). Together with `t_min = ε` this keeps
+/// shadow rays from hitting the surface they start on ("shadow acne").
+#[inline]
+pub fn offset_ray_origin(surface: &SurfacePoint, w: Vec3) -> Point3 {
+    let n = surface.normal;
+    let d = n.abs().dot(surface.error);
+    let mut offset = n * d;
+    if w.dot(n) < 0.0 {
+        offset = -offset;
+    }
+    let mut p = surface.point + offset;
+    // Round away from the surface, so the offset is not lost to rounding.
+    for (c, o) in [
+        (&mut p.x, offset.x),
+        (&mut p.y, offset.y),
+        (&mut p.z, offset.z),
+    ] {
+        if o > 0.0 {
+            *c = c.next_up();
+        } else if o < 0.0 {
+            *c = c.next_down();
+        }
+    }
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Plane, Sphere};
+    use crate::material::{Flat, Material};
+
+    fn world_of(geoms: Vec<Geometry>) -> World {
+        World {
+            materials: vec![Material::Flat(Flat {
+                color: Color::WHITE,
+            })],
+            objects: geoms
+                .into_iter()
+                .map(|geometry| Object {
+                    geometry,
+                    material: 0,
+                })
+                .collect(),
+            ..World::default()
+        }
+    }
+
+    #[test]
+    fn nearest_of_all_objects_wins_regardless_of_order() {
+        let near = Geometry::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 0.0), 1.0));
+        let far = Geometry::Sphere(Sphere::new(Vec3::new(0.0, 0.0, -10.0), 1.0));
+        let ray = Ray::new(Vec3::new(0.0, 0.0, 10.0), Vec3::new(0.0, 0.0, -1.0));
+        let w = world_of(vec![far.clone(), near.clone()]);
+        let h = w.nearest_hit(&ray, f64::INFINITY).unwrap();
+        assert_eq!((h.t, h.object), (9.0, 1));
+        let w = world_of(vec![near, far]);
+        let h = w.nearest_hit(&ray, f64::INFINITY).unwrap();
+        assert_eq!((h.t, h.object), (9.0, 0));
+    }
+
+    #[test]
+    fn exact_tie_keeps_the_first_object() {
+        let a = Geometry::Plane(Plane::new(Vec3::ZERO, Vec3::Z).unwrap());
+        let b = Geometry::Plane(Plane::new(Vec3::ZERO, -Vec3::Z).unwrap());
+        let ray = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -1.0));
+        assert_eq!(
+            world_of(vec![a, b])
+                .nearest_hit(&ray, f64::INFINITY)
+                .unwrap()
+                .object,
+            0
+        );
+    }
+
+    #[test]
+    fn empty_world_misses() {
+        let ray = Ray::new(Vec3::ZERO, Vec3::Z);
+        assert!(world_of(vec![]).nearest_hit(&ray, f64::INFINITY).is_none());
+        assert!(!world_of(vec![]).occluded(&ray, f64::INFINITY));
+    }
+}
