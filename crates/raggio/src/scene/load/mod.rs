@@ -1,0 +1,130 @@
+//! The schema: from the positioned document to a validated [`Scene`], one file per
+//! family of keys (`image.rs` for `[image]`, `object.rs` for `[[objects]]`, …).
+
+mod camera;
+mod image;
+mod light;
+mod material;
+mod object;
+
+use super::error::SceneError;
+use super::node::{Node, Value};
+use super::reader::{join, suggest, Fields};
+use super::Scene;
+use crate::color::Color;
+use crate::ray::EPSILON;
+use crate::world::World;
+
+pub(super) type Result<T> = std::result::Result<T, SceneError>;
+
+pub(super) fn scene(root: &Node, file: &str) -> Result<Scene> {
+    let top = Fields::new(
+        file,
+        "",
+        root,
+        &[
+            "background",
+            "epsilon",
+            "image",
+            "camera",
+            "lights",
+            "objects",
+            "materials",
+        ],
+    )?;
+    let image_node = top.get("image").ok_or_else(|| top.missing("image"))?;
+    let (image, encoding) = image::image(file, image_node)?;
+    let camera = match top.get("camera") {
+        Some(n) => camera::camera(file, n)?,
+        None => camera::default_camera(),
+    };
+
+    let mut world = World {
+        background: top.color("background")?.unwrap_or(Color::BLACK),
+        epsilon: top.positive("epsilon")?.unwrap_or(EPSILON),
+        ..World::default()
+    };
+
+    // Named materials first, so objects can refer to them in any order.
+    let mut names: Vec<&str> = Vec::new();
+    if let Some(n) = top.get("materials") {
+        let Value::Table(entries) = &n.value else {
+            return Err(top.error(
+                "materials",
+                n,
+                format!(
+                    "expected a table of named materials, found {}",
+                    n.value.type_name()
+                ),
+            ));
+        };
+        for (name, _, m) in entries {
+            world
+                .materials
+                .push(material::material(file, &join("materials", name), m)?);
+            names.push(name);
+        }
+    }
+
+    if let Some(n) = top.get("lights") {
+        for (i, l) in array_of_tables(&top, "lights", n)?.iter().enumerate() {
+            light::light(file, &format!("lights[{i}]"), l, &mut world)?;
+        }
+    }
+
+    let objects = top.get("objects").ok_or_else(|| top.missing("objects"))?;
+    for (i, o) in array_of_tables(&top, "objects", objects)?
+        .iter()
+        .enumerate()
+    {
+        let path = format!("objects[{i}]");
+        let object = object::object(file, &path, o, &names, &mut world.materials)?;
+        world.objects.push(object);
+    }
+
+    Ok(Scene {
+        image,
+        camera,
+        world,
+        encoding,
+    })
+}
+
+fn array_of_tables<'a>(top: &Fields<'a>, key: &str, n: &'a Node) -> Result<&'a [Node]> {
+    match &n.value {
+        Value::Array(items) => Ok(items),
+        v => Err(top.error(
+            key,
+            n,
+            format!(
+                "expected an array of tables (`[[{key}]]`), found {}",
+                v.type_name()
+            ),
+        )),
+    }
+}
+
+pub(super) fn type_of(file: &str, path: &str, node: &Node, kinds: &[&str]) -> Result<String> {
+    let any = Fields::new(file, path, node, &allow_all(node))?;
+    let t = any.required("type", any.str("type")?)?;
+    if kinds.contains(&t) {
+        return Ok(t.to_owned());
+    }
+    let hint = suggest(t, kinds).map_or(String::new(), |s| format!(" (did you mean \"{s}\"?)"));
+    Err(any.error(
+        "type",
+        any.get("type").unwrap_or(node),
+        format!(
+            "unknown type \"{t}\"{hint}; expected one of: {}",
+            kinds.join(", ")
+        ),
+    ))
+}
+
+/// Every key of a table, so its `type` can be read before the type's keys are known.
+pub(super) fn allow_all(node: &Node) -> Vec<&str> {
+    match &node.value {
+        Value::Table(entries) => entries.iter().map(|(k, _, _)| k.as_str()).collect(),
+        _ => Vec::new(),
+    }
+}

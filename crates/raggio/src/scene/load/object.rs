@@ -1,0 +1,79 @@
+//! `[[objects]]`: shapes and the material each one uses.
+
+use super::{material::material, type_of, Result};
+use crate::geometry::{Geometry, Plane, Sphere};
+use crate::material::Material;
+use crate::scene::node::{Node, Value};
+use crate::scene::reader::{join, suggest, Fields};
+use crate::world::Object;
+
+pub(super) fn object(
+    file: &str,
+    path: &str,
+    node: &Node,
+    names: &[&str],
+    materials: &mut Vec<Material>,
+) -> Result<Object> {
+    let kind = type_of(file, path, node, &["sphere", "plane"])?;
+    let allowed: &[&str] = match kind.as_str() {
+        "sphere" => &["type", "name", "material", "center", "radius"],
+        _ => &["type", "name", "material", "point", "normal"],
+    };
+    let f = Fields::new(file, path, node, allowed)?;
+    f.str("name")?;
+    let geometry = match kind.as_str() {
+        "sphere" => Geometry::Sphere(Sphere::new(
+            f.required("center", f.vec3("center")?)?,
+            f.required("radius", f.positive("radius")?)?,
+        )),
+        _ => {
+            let point = f.required("point", f.vec3("point")?)?;
+            let normal = f.required("normal", f.direction("normal")?)?;
+            match Plane::new(point, normal) {
+                Some(p) => Geometry::Plane(p),
+                None => {
+                    return Err(f.error(
+                        "normal",
+                        f.get("normal").unwrap_or(node),
+                        "must be a non-zero vector",
+                    ))
+                }
+            }
+        }
+    };
+    let m = f.get("material").ok_or_else(|| f.missing("material"))?;
+    let material = match &m.value {
+        Value::Str(name) => match names.iter().position(|n| n == name) {
+            Some(i) => i,
+            None => {
+                let hint = suggest(name, names)
+                    .map_or(String::new(), |s| format!(" (did you mean \"{s}\"?)"));
+                let known = if names.is_empty() {
+                    "no named materials are defined (`[materials.NAME]`)".to_owned()
+                } else {
+                    format!("defined: {}", names.join(", "))
+                };
+                return Err(f.error(
+                    "material",
+                    m,
+                    format!("unknown material \"{name}\"{hint}; {known}"),
+                ));
+            }
+        },
+        Value::Table(_) => {
+            materials.push(material(file, &join(path, "material"), m)?);
+            materials.len() - 1
+        }
+        v => {
+            return Err(f.error(
+                "material",
+                m,
+                format!(
+                    "expected a material table or the name of one, found {}",
+                    v.type_name()
+                ),
+            ))
+        }
+    };
+    Ok(Object { geometry, material })
+}
