@@ -1,0 +1,122 @@
+//! Invariants under random inputs (proptest): hit points lie on the surface, the nearest
+//! hit is the minimum over objects, and the shadow query agrees with the nearest hit.
+
+use proptest::prelude::*;
+use raggio::color::Color;
+use raggio::geometry::{Geometry, Plane, Shape, Sphere};
+use raggio::material::{Flat, Material};
+use raggio::math::Vec3;
+use raggio::ray::{Ray, EPSILON};
+use raggio::world::{Object, World};
+
+fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
+    (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn direction() -> impl Strategy<Value = Vec3> {
+    vec3(1.0).prop_filter("non-zero", |d| d.length() > 1e-3)
+}
+
+fn sphere() -> impl Strategy<Value = Sphere> {
+    (vec3(1e3), 1e-2..1e3f64).prop_map(|(c, r)| Sphere::new(c, r))
+}
+
+fn plane() -> impl Strategy<Value = Plane> {
+    (vec3(1e3), direction()).prop_map(|(p, n)| Plane::new(p, n).unwrap())
+}
+
+fn geometry() -> impl Strategy<Value = Geometry> {
+    prop_oneof![
+        sphere().prop_map(Geometry::Sphere),
+        plane().prop_map(Geometry::Plane)
+    ]
+}
+
+/// A ray aimed at a random point near `target`, so that a good share of rays hit.
+fn ray_towards(target: Vec3, spread: f64) -> impl Strategy<Value = Ray> {
+    (vec3(2e3), vec3(spread)).prop_filter_map("distinct", move |(o, jitter)| {
+        let d = target + jitter - o;
+        (d.length() > 1e-6).then(|| Ray::new(o, d))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn sphere_hits_lie_on_the_sphere(
+        (s, ray) in sphere().prop_flat_map(|s| (Just(s), ray_towards(s.center, s.radius * 1.5)))
+    ) {
+        if let Some((t, hit)) = s.intersect(&ray, EPSILON, f64::INFINITY) {
+            prop_assert!(t >= EPSILON);
+            // |p − c| = r up to rounding of the coordinates involved.
+            let scale = s.center.abs().max_component() + s.radius;
+            let err = ((hit.point - s.center).length() - s.radius).abs();
+            prop_assert!(err <= 1e-12 * scale, "off the sphere by {err:e}");
+            prop_assert!(hit.error.x >= 0.0 && hit.error.is_finite());
+            prop_assert!((hit.normal.length() - 1.0).abs() < 1e-9);
+            // The seed's normal (o − c + t d) / r points outward from the centre.
+            prop_assert!(hit.normal.dot(hit.point - s.center) > 0.0);
+        }
+    }
+
+    #[test]
+    fn sphere_roots_solve_the_quadratic(s in sphere(), o in vec3(2e3), d in direction()) {
+        let ray = Ray::new(o, d);
+        if let Some((t0, t1)) = s.roots(&ray) {
+            prop_assert!(t0 <= t1);
+            for t in [t0, t1] {
+                let p = ray.at(t) - s.center;
+                // f(p) = |p − c|² − r² ≈ 0, relative to the magnitudes summed.
+                let f = p.dot(p) - s.radius * s.radius;
+                let mag = (o - s.center).length_squared() + (t * d).length_squared() + s.radius * s.radius;
+                prop_assert!(f.abs() <= 1e-9 * mag, "f = {f:e} at t = {t}");
+            }
+        } else {
+            // A miss: the line's distance to the centre exceeds the radius.
+            let f = o - s.center;
+            let perp = f - d * (f.dot(d) / d.dot(d));
+            prop_assert!(perp.length() >= s.radius * (1.0 - 1e-12));
+        }
+    }
+
+    #[test]
+    fn plane_hits_lie_on_the_plane(p in plane(), ray in ray_towards(Vec3::ZERO, 1e3)) {
+        if let Some((t, hit)) = p.intersect(&ray, EPSILON, f64::INFINITY) {
+            prop_assert!(t >= EPSILON && t.is_finite());
+            let dist = (hit.point - p.point).dot(p.normal);
+            let scale = p.point.abs().max_component() + hit.point.abs().max_component();
+            prop_assert!(dist.abs() <= 1e-12 * scale.max(1.0), "off the plane by {dist:e}");
+        } else {
+            // A miss means parallel, or the plane is behind (or within ε of) the origin.
+            let denom = ray.direction.dot(p.normal);
+            let t = (p.point - ray.origin).dot(p.normal) / denom;
+            prop_assert!(denom == 0.0 || !(t >= EPSILON) || !t.is_finite());
+        }
+    }
+
+    #[test]
+    fn nearest_hit_is_the_minimum_over_objects(
+        geoms in prop::collection::vec(geometry(), 1..8),
+        ray in ray_towards(Vec3::ZERO, 500.0),
+        t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
+    ) {
+        let world = World {
+            materials: vec![Material::Flat(Flat { color: Color::WHITE })],
+            objects: geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
+            ..World::default()
+        };
+        // Independently: each object's own nearest root, then the first smallest.
+        let mut best: Option<(f64, usize)> = None;
+        for (i, g) in geoms.iter().enumerate() {
+            if let Some(t) = g.hit_t(&ray, EPSILON, t_max) {
+                if best.is_none_or(|(bt, _)| t < bt) {
+                    best = Some((t, i));
+                }
+            }
+        }
+        let got = world.nearest_hit(&ray, t_max).map(|h| (h.t, h.object));
+        prop_assert_eq!(got, best);
+        prop_assert_eq!(world.occluded(&ray, t_max), best.is_some());
+    }
+}
