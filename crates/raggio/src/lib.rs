@@ -32,6 +32,9 @@
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `!(x > 0.0)` is how raggio rejects NaN together with the out-of-range values: the
+// comparison is false for NaN, so the negation is true. That is the point, not a slip.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod camera;
 pub mod color;

@@ -53,25 +53,38 @@ impl World {
     /// point and normal are computed for the winner only.
     #[inline]
     pub fn nearest_hit(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
+        let (t, object) = self.nearest_t(ray, t_max)?;
+        Some(self.hit_at(ray, t, object))
+    }
+
+    /// The `t` and object index of the nearest hit, without its surface data.
+    #[inline]
+    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize)> {
         let mut best_t = t_max;
-        let mut best = usize::MAX;
+        let mut best = None;
         for (i, object) in self.objects.iter().enumerate() {
             // Passing the best t so far prunes farther roots; `<` keeps the earlier
             // object on an exact tie.
             if let Some(t) = object.geometry.hit_t(ray, self.epsilon, best_t) {
-                if t < best_t || best == usize::MAX {
+                if t < best_t || best.is_none() {
                     best_t = t;
-                    best = i;
+                    best = Some(i);
                 }
             }
         }
-        let object = self.objects.get(best)?;
-        Some(Hit {
-            t: best_t,
-            surface: object.geometry.surface_at(ray, best_t),
-            object: best,
-            material: object.material,
-        })
+        best.map(|i| (best_t, i))
+    }
+
+    /// The full hit record of object `object` at parameter `t` of `ray`.
+    #[inline]
+    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize) -> Hit {
+        let o = &self.objects[object];
+        Hit {
+            t,
+            surface: o.geometry.surface_at(ray, t),
+            object,
+            material: o.material,
+        }
     }
 
     /// Whether anything blocks `ray` within `[epsilon, t_max]`: the shadow-ray query,
@@ -108,10 +121,15 @@ impl World {
     /// background colour (seed §1, step 4).
     pub fn trace(&self, ray: &Ray, stats: &mut RayStats) -> Color {
         stats.count(RayKind::Primary);
-        match self.nearest_hit(ray, f64::INFINITY) {
-            Some(hit) => self.materials[hit.material].shade(&hit, ray, self, stats),
-            None => self.background,
+        let Some((t, object)) = self.nearest_t(ray, f64::INFINITY) else {
+            return self.background;
+        };
+        let material = &self.materials[self.objects[object].material];
+        // An unlit material needs no hit point: the seed computes it only for shading.
+        if let Some(color) = material.unlit() {
+            return color;
         }
+        material.shade(&self.hit_at(ray, t, object), ray, self, stats)
     }
 }
 

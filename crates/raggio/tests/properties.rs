@@ -91,7 +91,7 @@ proptest! {
             // A miss means parallel, or the plane is behind (or within ε of) the origin.
             let denom = ray.direction.dot(p.normal);
             let t = (p.point - ray.origin).dot(p.normal) / denom;
-            prop_assert!(denom == 0.0 || !(t >= EPSILON) || !t.is_finite());
+            prop_assert!(denom == 0.0 || t.is_nan() || t < EPSILON || !t.is_finite());
         }
     }
 

@@ -51,7 +51,7 @@ pub enum Geometry {
 }
 
 impl Shape for Geometry {
-    #[inline]
+    #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         match self {
             Geometry::Sphere(s) => s.hit_t(ray, t_min, t_max),

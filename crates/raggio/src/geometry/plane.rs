@@ -26,7 +26,7 @@ impl Plane {
 }
 
 impl Shape for Plane {
-    #[inline]
+    #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let denom = ray.direction.dot(self.normal);
         // Parallel ray: no hit. The check also covers the sign-less zero of a subnormal

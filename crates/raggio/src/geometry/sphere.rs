@@ -29,29 +29,23 @@ impl Sphere {
     /// cancel catastrophically when the sphere is small and far away, and the two roots
     /// come from `q = −½(b + sign(b)√Δ)` as `c'/q` and `q/a`, which avoids subtracting
     /// nearly equal numbers (Press et al., *Numerical Recipes* §5.6).
-    #[inline]
+    #[inline(always)]
     pub fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         let f = ray.origin - self.center;
         let d = ray.direction;
         let a = d.dot(d);
         // Half of b: b = 2 f·d.
         let b_half = f.dot(d);
-        let c = f.dot(f) - self.radius * self.radius;
         // f − (f·d / d·d) d is the offset of the centre from the ray's line.
         let perp = f - d * (b_half / a);
-        // A quarter of Δ = b² − 4ac', rewritten as 4a (r² − |perp|²).
-        let r = self.radius;
-        let l = perp.length();
-        let disc = a * ((r - l) * (r + l));
+        // A quarter of Δ = b² − 4ac', rewritten as a (r² − |perp|²).
+        let r2 = self.radius * self.radius;
+        let disc = a * (r2 - perp.dot(perp));
         if !(disc >= 0.0) {
             return None;
         }
-        let sqrt_disc = disc.sqrt();
-        let q = if b_half >= 0.0 {
-            -(b_half + sqrt_disc)
-        } else {
-            -(b_half - sqrt_disc)
-        };
+        let c = f.dot(f) - r2;
+        let q = -(b_half + disc.sqrt().copysign(b_half));
         if q == 0.0 {
             // b = 0 and Δ = 0: a double root at t = 0, the ray grazes the sphere at its origin.
             return Some((0.0, 0.0));
@@ -63,7 +57,7 @@ impl Sphere {
 }
 
 impl Shape for Sphere {
-    #[inline]
+    #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let (t0, t1) = self.roots(ray)?;
         // The smaller root first, then the larger (the origin may be inside the sphere).

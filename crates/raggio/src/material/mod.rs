@@ -36,3 +36,15 @@ impl Shade for Material {
         }
     }
 }
+
+impl Material {
+    /// The colour of a material that ignores the lights and the hit point (`flat`), so the
+    /// tracer can skip computing the surface.
+    #[inline]
+    pub fn unlit(&self) -> Option<Color> {
+        match self {
+            Material::Flat(m) => Some(m.color),
+            Material::Matte(_) => None,
+        }
+    }
+}
