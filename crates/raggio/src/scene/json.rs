@@ -3,6 +3,7 @@
 
 use super::error::{Pos, SceneError};
 use super::node::{Node, Value};
+use super::reader::join;
 
 /// Deeper nesting than this is refused, so hostile input cannot exhaust the stack.
 const MAX_DEPTH: usize = 128;
@@ -15,6 +16,7 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Node, SceneError> {
         line: 1,
         col: 1,
         file,
+        path: String::new(),
     };
     p.ws();
     let node = p.value(0)?;
@@ -31,6 +33,8 @@ struct Parser<'a> {
     line: usize,
     col: usize,
     file: &'a str,
+    /// The key path of the value being parsed (`objects[0].center`), for messages.
+    path: String,
 }
 
 impl Parser<'_> {
@@ -45,7 +49,7 @@ impl Parser<'_> {
         SceneError::new(
             self.file,
             Some(self.pos()),
-            None,
+            Some(&self.path),
             format!("invalid JSON: {msg}"),
         )
     }
@@ -95,7 +99,10 @@ impl Parser<'_> {
 
     fn value(&mut self, depth: usize) -> Result<Node, SceneError> {
         if depth > MAX_DEPTH {
-            return Err(self.err(&format!("nested deeper than {MAX_DEPTH} levels")));
+            // Without the key path, which would be as long as the nesting is deep.
+            let mut e = self.err(&format!("nested deeper than {MAX_DEPTH} levels"));
+            e.key = None;
+            return Err(e);
         }
         let pos = self.pos();
         match self.peek() {
@@ -136,14 +143,17 @@ impl Parser<'_> {
                 return Err(SceneError::new(
                     self.file,
                     Some(key_pos),
-                    Some(&key),
+                    Some(&join(&self.path, &key)),
                     "duplicate key",
                 ));
             }
             self.ws();
             self.expect(b':')?;
             self.ws();
+            let outer = self.path.len();
+            self.path = join(&self.path, &key);
             let v = self.value(depth + 1)?;
+            self.path.truncate(outer);
             entries.push((key, key_pos, v));
             self.ws();
             match self.bump() {
@@ -171,7 +181,10 @@ impl Parser<'_> {
         }
         loop {
             self.ws();
+            let outer = self.path.len();
+            self.path += &format!("[{}]", items.len());
             items.push(self.value(depth + 1)?);
+            self.path.truncate(outer);
             self.ws();
             match self.bump() {
                 Some(b',') => continue,
@@ -355,5 +368,14 @@ mod tests {
         }
         let deep = "[".repeat(10_000);
         assert!(p(&deep).unwrap_err().message.contains("nested deeper"));
+    }
+
+    #[test]
+    fn errors_name_the_key_path() {
+        let key = |s: &str| p(s).unwrap_err().key;
+        assert_eq!(key("{\"a\": [1, {\"b\": tru}]}").as_deref(), Some("a[1].b"));
+        assert_eq!(key("{\"a\": {\"b\": 1, \"b\": 2}}").as_deref(), Some("a.b"));
+        assert_eq!(key("{\"a\": [1, 2,]}").as_deref(), Some("a[2]"));
+        assert_eq!(key("{\"a\": 1} x"), None);
     }
 }

@@ -72,15 +72,23 @@ impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let bytes = std::fs::read(path).map_err(|e| {
             let msg = match e.kind() {
                 std::io::ErrorKind::NotFound => "no such file".to_owned(),
-                std::io::ErrorKind::InvalidData => "not a UTF-8 text file".to_owned(),
                 _ => format!("cannot read: {e}"),
             };
             SceneError::new(&name, None, None, msg)
         })?;
-        Scene::parse(&text, Syntax::from_path(path), &name)
+        // Decoded here rather than by `read_to_string` so the message can say where the
+        // first byte that is not UTF-8 is.
+        let text = std::str::from_utf8(&bytes).map_err(|e| {
+            let valid = &bytes[..e.valid_up_to()];
+            let pos = std::str::from_utf8(valid)
+                .ok()
+                .map(|v| node::LineIndex::new(v).pos(v.len()));
+            SceneError::new(&name, pos, None, "not a UTF-8 text file")
+        })?;
+        Scene::parse(text, Syntax::from_path(path), &name)
     }
 
     /// Parses and validates scene text; `name` is used in error messages.
@@ -127,7 +135,7 @@ impl Scene {
                 (w, h, s)
             }
         };
-        check_resolution(w, h).map_err(|e| e.to_string())?;
+        check_resolution(w, h).map_err(|e| format!("{e}; found {w}×{h}"))?;
         if !(s > 0.0 && s.is_finite()) {
             return Err(format!("the pixel size for {w}×{h} would be {s}"));
         }

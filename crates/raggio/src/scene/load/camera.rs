@@ -3,7 +3,6 @@
 use super::Result;
 use crate::camera::{AnyCamera, Orthographic};
 use crate::math::Vec3;
-use crate::scene::error::SceneError;
 use crate::scene::node::Node;
 use crate::scene::reader::Fields;
 
@@ -22,12 +21,26 @@ pub(super) fn camera(file: &str, node: &Node) -> Result<AnyCamera> {
     let look_at = f.vec3("look_at")?.unwrap_or(Vec3::ZERO);
     let up = f.vec3("up")?.unwrap_or(Vec3::Y);
     let cam = Orthographic::new(eye, look_at, up).ok_or_else(|| {
-        SceneError::new(
-            file,
-            Some(node.pos),
-            Some("camera"),
-            "degenerate camera: `eye` must differ from `look_at`, and `up` must not be parallel to the viewing direction",
-        )
+        // Blame the key that makes the frame degenerate, at its line: no viewing
+        // direction is `look_at`'s fault (or `eye`'s, when `look_at` is the default);
+        // otherwise `up` is parallel to it.
+        let (key, msg) = if (look_at - eye).try_normalize().is_none() {
+            let key = if f.get("look_at").is_some() || f.get("eye").is_none() {
+                "look_at"
+            } else {
+                "eye"
+            };
+            (
+                key,
+                "degenerate camera: `look_at` − `eye`, the viewing direction, must be non-zero and of finite length",
+            )
+        } else {
+            (
+                "up",
+                "degenerate camera: `up` must not be parallel to the viewing direction (`look_at` − `eye`)",
+            )
+        };
+        f.error(key, f.get(key).unwrap_or(node), msg)
     })?;
     Ok(AnyCamera::Orthographic(cam))
 }
