@@ -32,6 +32,9 @@
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `!(x > 0.0)` is written on purpose throughout: unlike `x <= 0.0`, it is true for NaN,
+// so NaN takes the rejecting branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod camera;
 pub mod color;

@@ -164,6 +164,9 @@ pub fn render_tile(
     stats
 }
 
+/// A rendered tile: where it is, its pixels and the rays it took.
+type TileOutput = (Tile, Vec<[f32; 3]>, RayStats);
+
 /// Renders the whole image on a pool of `options.threads` threads made for this call,
 /// calling `progress` after each tile (from whichever thread finished it). The
 /// callback returns [`Flow::Cancel`] to stop the render.
@@ -182,7 +185,7 @@ pub fn render(
         .num_threads(options.threads)
         .build()
         .map_err(|e| RenderError::Threads(e.to_string()))?;
-    let results: Vec<Option<(Tile, Vec<[f32; 3]>, RayStats)>> = pool.install(|| {
+    let results: Vec<Option<TileOutput>> = pool.install(|| {
         all.par_iter()
             .map_init(Vec::new, |samples, &tile| {
                 if cancelled.load(Ordering::Relaxed) {

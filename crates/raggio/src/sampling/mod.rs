@@ -58,7 +58,7 @@ impl Sampler for SamplerKind {
 /// to a square, with at most as many columns as rows (16 → 4×4, 8 → 2×4, 7 → 1×7).
 pub fn grid(n: usize) -> (usize, usize) {
     let mut cols = (n as f64).sqrt() as usize;
-    while cols > 1 && n % cols != 0 {
+    while cols > 1 && !n.is_multiple_of(cols) {
         cols -= 1;
     }
     let cols = cols.max(1);
