@@ -10,6 +10,10 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// The most threads `--threads` accepts: more cores than machines have, and few enough
+/// to start quickly (a hundred thousand threads took over a minute to start).
+const MAX_THREADS: u32 = 1024;
+
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     /// The scene file (.toml, or .json).
@@ -29,8 +33,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=i64::from(raggio::scene::MAX_SAMPLES)))]
     samples: Option<u32>,
     /// Worker threads; 0 uses every core. The image is identical for any count.
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    threads: usize,
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u32).range(..=i64::from(MAX_THREADS)))]
+    threads: u32,
     /// Seed of the random sample patterns; the same seed gives the same image.
     #[arg(long, value_name = "S", default_value_t = 0)]
     seed: u64,
@@ -58,7 +62,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
             .map_err(|m| Failure(format!("--samples: {m}")))?;
     }
     let options = RenderOptions {
-        threads: args.threads,
+        threads: args.threads as usize,
         seed: args.seed,
         ..RenderOptions::default()
     };

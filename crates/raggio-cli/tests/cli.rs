@@ -353,6 +353,10 @@ fn bad_arguments_fail_cleanly_naming_the_argument() {
             &["--threads"],
         ),
         (
+            &[scene, "-o", "{dir}/out.png", "--threads", "100000"],
+            &["--threads", "0..=1024"],
+        ),
+        (
             &[scene, "-o", "{dir}/out.png", "--seed", "abc"],
             &["--seed"],
         ),
