@@ -12,6 +12,13 @@ pub struct SurfacePoint {
     /// A per-axis bound on the absolute floating-point error of `point`, used to start
     /// secondary and shadow rays safely off the surface (pbrt-v4 §6.8.6).
     pub error: Vec3,
+    /// Surface parameters `(u, v)` in `[0, 1]²` where the shape defines them (texture
+    /// mapping, RTFGU ch. 29); `(0, 0)` otherwise.
+    pub uv: [f64; 2],
+    /// The hit point in the shape's own (object) space: equal to `point` for shapes
+    /// that are not instanced, the untransformed point for instances, so that solid
+    /// textures move with the object (RTFGU §30.2).
+    pub local: Point3,
 }
 
 /// Everything shading needs about the nearest hit: the seed's `ShadeRec`.

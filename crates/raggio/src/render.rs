@@ -6,9 +6,10 @@
 //! samples in a fixed order, so the bytes of the image do not depend on the number of
 //! threads or the order in which tiles finish.
 
-use crate::camera::Camera;
+use crate::camera::{Camera, CameraSample};
 use crate::color::Color;
 use crate::film::{Film, FilmError};
+use crate::integrator::Tracer;
 use crate::ray::RayStats;
 use crate::sampling::{Pcg32, Sampler};
 use crate::scene::Scene;
@@ -138,22 +139,43 @@ pub fn render_tile(
     samples: &mut Vec<[f64; 2]>,
 ) -> RayStats {
     let vp = scene.view_plane();
+    let (film_width, _) = scene.film_size();
     let spp = scene.image.samples as usize;
     samples.resize(spp, [0.0; 2]);
     let sampler = scene.image.sampler;
     let camera = &scene.camera;
-    let world = &scene.world;
+    let uses_lens = camera.uses_lens();
     let mut stats = RayStats::default();
     let mut i = 0;
     for row in tile.y0..tile.y1 {
         for col in tile.x0..tile.x1 {
-            let index = u64::from(row) * u64::from(vp.width) + u64::from(col);
+            let index = u64::from(row) * u64::from(film_width) + u64::from(col);
             let mut rng = Pcg32::new(seed, index);
             sampler.pixel_samples(&mut rng, samples);
+            let mut tracer = Tracer {
+                world: &scene.world,
+                integrator: scene.integrator,
+                depth: 0,
+                rng: &mut rng,
+                stats: &mut stats,
+            };
             let mut sum = Color::BLACK;
-            for &[sx, sy] in samples.iter() {
-                let (x, y) = vp.point(col, row, sx, sy);
-                sum += world.trace(&camera.generate_ray(x, y), &mut stats);
+            for &offset in samples.iter() {
+                let lens = if uses_lens {
+                    tracer.next_2d()
+                } else {
+                    [0.5; 2]
+                };
+                let sample = CameraSample {
+                    col,
+                    row,
+                    offset,
+                    lens,
+                };
+                sum += match camera.generate_ray(&vp, &sample) {
+                    Some(ray) => tracer.trace_primary(&ray),
+                    None => scene.world.background,
+                };
             }
             // The box filter: the mean of the pixel's samples (RTFGU §4.1).
             let c = if spp == 1 { sum } else { sum / spp as f64 };
@@ -175,9 +197,9 @@ pub fn render(
     options: &RenderOptions,
     progress: &(dyn Fn(Progress) -> Flow + Sync),
 ) -> Result<Rendered, RenderError> {
-    let vp = scene.view_plane();
-    let mut film = Film::new(vp.width, vp.height).map_err(RenderError::Film)?;
-    let all = tiles(vp.width, vp.height, options.tile_size);
+    let (width, height) = scene.film_size();
+    let mut film = Film::new(width, height).map_err(RenderError::Film)?;
+    let all = tiles(width, height, options.tile_size);
     let total = all.len();
     let done = AtomicUsize::new(0);
     let cancelled = AtomicBool::new(false);
@@ -209,7 +231,7 @@ pub fn render(
         return Err(RenderError::Cancelled);
     }
     let mut stats = RayStats::default();
-    let width = vp.width as usize;
+    let width = width as usize;
     let pixels = film.pixels_mut();
     for (tile, out, s) in results.into_iter().flatten() {
         stats.merge(&s);

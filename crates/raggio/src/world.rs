@@ -4,7 +4,7 @@ use crate::color::Color;
 use crate::geometry::{Geometry, Shape};
 use crate::hit::{Hit, SurfacePoint};
 use crate::light::Light;
-use crate::material::{Material, Shade};
+use crate::material::Material;
 use crate::math::{Point3, Vec3};
 use crate::ray::{Ray, RayKind, RayStats, EPSILON};
 
@@ -117,19 +117,11 @@ impl World {
         !self.occluded(&Ray::new(origin, wi), t_max)
     }
 
-    /// The radiance arriving along a camera ray, shaded by the hit material, or the
-    /// background colour (seed §1, step 4).
-    pub fn trace(&self, ray: &Ray, stats: &mut RayStats) -> Color {
-        stats.count(RayKind::Primary);
-        let Some((t, object)) = self.nearest_t(ray, f64::INFINITY) else {
-            return self.background;
-        };
-        let material = &self.materials[self.objects[object].material];
-        // An unlit material needs no hit point: the seed computes it only for shading.
-        if let Some(color) = material.unlit() {
-            return color;
-        }
-        material.shade(&self.hit_at(ray, t, object), ray, self, stats)
+    /// The radiance of a ray that hits nothing: the background colour (seed §1).
+    #[inline]
+    pub fn miss(&self, ray: &Ray) -> Color {
+        let _ = ray;
+        self.background
     }
 }
 
@@ -170,7 +162,7 @@ mod tests {
     fn world_of(geoms: Vec<Geometry>) -> World {
         World {
             materials: vec![Material::Flat(Flat {
-                color: Color::WHITE,
+                color: Color::WHITE.into(),
             })],
             objects: geoms
                 .into_iter()

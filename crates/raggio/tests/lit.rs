@@ -249,7 +249,6 @@ fn no_shadow_acne_on_a_far_small_sphere() {
 
 #[test]
 fn the_acne_test_is_hard_an_epsilon_only_shadow_ray_fails_it() {
-    use raggio::camera::Camera;
     use raggio::geometry::{Shape, Sphere};
     use raggio::math::Vec3;
     use raggio::ray::{Ray, EPSILON};
@@ -269,7 +268,7 @@ fn the_acne_test_is_hard_an_epsilon_only_shadow_ray_fails_it() {
         let cam = raggio::camera::Orthographic::new(eye, look, Vec3::Y).unwrap();
         for i in 0..64 {
             for j in 0..64 {
-                let ray = cam.generate_ray(
+                let ray = cam.ray_through(
                     (f64::from(i) - 31.5) * 1.5625e-7,
                     (f64::from(j) - 31.5) * 1.5625e-7,
                 );

@@ -102,7 +102,7 @@ proptest! {
         t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
     ) {
         let world = World {
-            materials: vec![Material::Flat(Flat { color: Color::WHITE })],
+            materials: vec![Material::Flat(Flat { color: Color::WHITE.into() })],
             objects: geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
             ..World::default()
         };

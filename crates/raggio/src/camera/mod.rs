@@ -8,11 +8,36 @@ pub use view_plane::ViewPlane;
 
 use crate::ray::Ray;
 
-/// A camera turns a point of the view plane into a primary ray.
+/// One camera sample: which pixel, where inside it, and where on the lens.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSample {
+    /// The pixel's column in the film.
+    pub col: u32,
+    /// The pixel's row in the film (row 0 at the top).
+    pub row: u32,
+    /// The offset inside the pixel, in `[0, 1)²` (`(0.5, 0.5)` is the centre).
+    pub offset: [f64; 2],
+    /// A uniform sample of the unit square for cameras with a lens.
+    pub lens: [f64; 2],
+}
+
+/// A camera turns a pixel sample into a primary ray (RTFGU ch. 8–12).
 pub trait Camera: Send + Sync {
-    /// The primary ray through the view-plane point `(x, y)`, in world units relative to
-    /// the centre of the view plane, +x right and +y up (see [`ViewPlane::point`]).
-    fn generate_ray(&self, x: f64, y: f64) -> Ray;
+    /// The primary ray for `sample` on the view plane `vp`, or `None` when the sample
+    /// sees nothing (outside a fisheye's field of view, or the gap of a stereo pair):
+    /// the pixel then gets the background colour.
+    fn generate_ray(&self, vp: &ViewPlane, sample: &CameraSample) -> Option<Ray>;
+
+    /// The size of the film this camera fills for view plane `vp`: the view plane's
+    /// own size, except for cameras that put several views side by side.
+    fn film_size(&self, vp: &ViewPlane) -> (u32, u32) {
+        (vp.width, vp.height)
+    }
+
+    /// Whether the camera uses the lens sample (so callers can skip drawing one).
+    fn uses_lens(&self) -> bool {
+        false
+    }
 }
 
 /// The cameras raggio knows, dispatched statically.
@@ -24,9 +49,21 @@ pub enum AnyCamera {
 
 impl Camera for AnyCamera {
     #[inline]
-    fn generate_ray(&self, x: f64, y: f64) -> Ray {
+    fn generate_ray(&self, vp: &ViewPlane, sample: &CameraSample) -> Option<Ray> {
         match self {
-            AnyCamera::Orthographic(c) => c.generate_ray(x, y),
+            AnyCamera::Orthographic(c) => c.generate_ray(vp, sample),
+        }
+    }
+
+    fn film_size(&self, vp: &ViewPlane) -> (u32, u32) {
+        match self {
+            AnyCamera::Orthographic(c) => c.film_size(vp),
+        }
+    }
+
+    fn uses_lens(&self) -> bool {
+        match self {
+            AnyCamera::Orthographic(c) => c.uses_lens(),
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The orthographic camera: parallel rays from the view plane (seed §4; RTFGU ch. 3).
 
-use super::Camera;
+use super::{Camera, CameraSample, ViewPlane};
 use crate::math::{Point3, Vec3};
 use crate::ray::Ray;
 
@@ -40,10 +40,20 @@ impl Orthographic {
     }
 }
 
+impl Orthographic {
+    /// The ray through the view-plane point `(x, y)` (world units from the window's
+    /// centre, +x right, +y up): it starts there and travels along the view direction.
+    #[inline]
+    pub fn ray_through(&self, x: f64, y: f64) -> Ray {
+        Ray::new(self.eye + self.u * x + self.v * y, self.direction)
+    }
+}
+
 impl Camera for Orthographic {
     #[inline]
-    fn generate_ray(&self, x: f64, y: f64) -> Ray {
-        Ray::new(self.eye + self.u * x + self.v * y, self.direction)
+    fn generate_ray(&self, vp: &ViewPlane, s: &CameraSample) -> Option<Ray> {
+        let (x, y) = vp.point(s.col, s.row, s.offset[0], s.offset[1]);
+        Some(self.ray_through(x, y))
     }
 }
 
@@ -54,7 +64,7 @@ mod tests {
     #[test]
     fn defaults_reproduce_the_seed_exactly() {
         let cam = Orthographic::new(Vec3::new(0.0, 0.0, 100.0), Vec3::ZERO, Vec3::Y).unwrap();
-        let r = cam.generate_ray(-99.5, 37.5);
+        let r = cam.ray_through(-99.5, 37.5);
         assert_eq!(r.origin, Vec3::new(-99.5, 37.5, 100.0));
         assert_eq!(r.direction, Vec3::new(0.0, 0.0, -1.0));
     }
@@ -69,7 +79,7 @@ mod tests {
     #[test]
     fn looking_down_the_x_axis() {
         let cam = Orthographic::new(Vec3::new(10.0, 0.0, 0.0), Vec3::ZERO, Vec3::Y).unwrap();
-        let r = cam.generate_ray(1.0, 2.0);
+        let r = cam.ray_through(1.0, 2.0);
         assert_eq!(r.direction, Vec3::new(-1.0, 0.0, 0.0));
         // +x of the image is to the viewer's right: here world −z.
         assert_eq!(r.origin, Vec3::new(10.0, 2.0, -1.0));

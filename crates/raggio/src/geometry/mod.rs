@@ -13,10 +13,15 @@ pub use plane::Plane;
 pub use sphere::Sphere;
 
 use crate::hit::SurfacePoint;
+use crate::math::Aabb;
 use crate::ray::Ray;
 
 /// A surface that rays can hit.
 pub trait Shape: Send + Sync {
+    /// The axis-aligned box enclosing the shape, or `None` when it is unbounded (a
+    /// plane). Acceleration structures are built from these.
+    fn bounds(&self) -> Option<Aabb>;
+
     /// The smallest root `t` of the surface equation along `ray` with
     /// `t_min <= t <= t_max`, or `None` when there is none.
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64>;
@@ -51,6 +56,13 @@ pub enum Geometry {
 }
 
 impl Shape for Geometry {
+    fn bounds(&self) -> Option<Aabb> {
+        match self {
+            Geometry::Sphere(s) => s.bounds(),
+            Geometry::Plane(p) => p.bounds(),
+        }
+    }
+
     #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         match self {

@@ -2,7 +2,7 @@
 
 use super::Shape;
 use crate::hit::SurfacePoint;
-use crate::math::{gamma, Point3, Vec3};
+use crate::math::{gamma, Aabb, Point3, Vec3};
 use crate::ray::Ray;
 
 /// An infinite plane through `point` with unit normal `normal`.
@@ -26,6 +26,11 @@ impl Plane {
 }
 
 impl Shape for Plane {
+    /// A plane is unbounded: acceleration structures keep it outside.
+    fn bounds(&self) -> Option<Aabb> {
+        None
+    }
+
     #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let denom = ray.direction.dot(self.normal);
@@ -48,6 +53,8 @@ impl Shape for Plane {
             point,
             normal: self.normal,
             error,
+            uv: [0.0, 0.0],
+            local: point,
         }
     }
 }

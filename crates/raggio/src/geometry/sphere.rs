@@ -2,7 +2,7 @@
 
 use super::Shape;
 use crate::hit::SurfacePoint;
-use crate::math::{gamma, Point3};
+use crate::math::{gamma, Aabb, Point3, Vec3};
 use crate::ray::Ray;
 
 /// A sphere with centre `center` and radius `radius > 0`.
@@ -57,6 +57,11 @@ impl Sphere {
 }
 
 impl Shape for Sphere {
+    fn bounds(&self) -> Option<Aabb> {
+        let r = Vec3::splat(self.radius);
+        Some(Aabb::new(self.center - r, self.center + r))
+    }
+
     #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let (t0, t1) = self.roots(ray)?;
@@ -86,10 +91,16 @@ impl Shape for Sphere {
         let point = self.center + projected;
         // Error of the projected offset (γ5 |offset|) plus that of adding the centre.
         let error = (projected.abs() * gamma(5)) + (self.center.abs() + projected.abs()) * gamma(1);
+        // Spherical (u, v): u from the azimuth about +y, v from the polar angle
+        // (RTFGU §29.5, with v = 0 at the south pole).
+        let u = 0.5 + normal.x.atan2(normal.z) * (0.5 / std::f64::consts::PI);
+        let v = 1.0 - normal.y.clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
         SurfacePoint {
             point,
             normal,
             error,
+            uv: [u, v],
+            local: point,
         }
     }
 }
@@ -97,7 +108,6 @@ impl Shape for Sphere {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::Vec3;
     use crate::ray::EPSILON;
 
     fn unit() -> Sphere {

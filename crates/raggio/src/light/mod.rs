@@ -26,11 +26,20 @@ pub struct LightSample {
 /// A light that illuminates points from a direction.
 pub trait Illuminate {
     /// The light's contribution at `p`, or `None` when it cannot reach it (a point light
-    /// placed exactly at `p`).
-    fn illuminate(&self, p: Point3) -> Option<LightSample>;
+    /// placed exactly at `p`). `u` is a uniform sample of the unit square, which lights
+    /// with an extent use to pick a point on themselves; for those, `irradiance` is the
+    /// Monte Carlo estimate (radiance · geometry term / pdf), so averaging samples gives
+    /// the irradiance.
+    fn sample_li(&self, p: Point3, u: [f64; 2]) -> Option<LightSample>;
 
     /// Whether the light's visibility is tested with shadow rays.
     fn casts_shadows(&self) -> bool;
+
+    /// Whether the light is a single point or direction (a delta light), which ignores
+    /// the sample `u`: callers then need not draw one.
+    fn is_delta(&self) -> bool {
+        true
+    }
 }
 
 /// The direct lights raggio knows, dispatched statically.
@@ -44,10 +53,10 @@ pub enum Light {
 
 impl Illuminate for Light {
     #[inline]
-    fn illuminate(&self, p: Point3) -> Option<LightSample> {
+    fn sample_li(&self, p: Point3, u: [f64; 2]) -> Option<LightSample> {
         match self {
-            Light::Point(l) => l.illuminate(p),
-            Light::Directional(l) => l.illuminate(p),
+            Light::Point(l) => l.sample_li(p, u),
+            Light::Directional(l) => l.sample_li(p, u),
         }
     }
 

@@ -30,7 +30,7 @@ pub struct PointLight {
 
 impl Illuminate for PointLight {
     #[inline]
-    fn illuminate(&self, p: Point3) -> Option<LightSample> {
+    fn sample_li(&self, p: Point3, _: [f64; 2]) -> Option<LightSample> {
         let to_light = self.position - p;
         let d2 = to_light.length_squared();
         let distance = d2.sqrt();
@@ -69,7 +69,7 @@ mod tests {
             falloff: Falloff::InverseSquare,
             shadows: true,
         };
-        let s = l.illuminate(Vec3::ZERO).unwrap();
+        let s = l.sample_li(Vec3::ZERO, [0.5; 2]).unwrap();
         assert_eq!(s.wi, Vec3::Y);
         assert_eq!(s.distance, 4.0);
         assert_eq!(s.irradiance, Color::new(2.0, 2.0, 2.0));
@@ -78,9 +78,9 @@ mod tests {
             ..l
         };
         assert_eq!(
-            flat.illuminate(Vec3::ZERO).unwrap().irradiance,
+            flat.sample_li(Vec3::ZERO, [0.5; 2]).unwrap().irradiance,
             Color::splat(32.0)
         );
-        assert_eq!(l.illuminate(l.position), None);
+        assert_eq!(l.sample_li(l.position, [0.5; 2]), None);
     }
 }

@@ -3,19 +3,20 @@
 use super::Shade;
 use crate::color::Color;
 use crate::hit::Hit;
-use crate::ray::{Ray, RayStats};
-use crate::world::World;
+use crate::integrator::Tracer;
+use crate::ray::Ray;
+use crate::texture::{Evaluate, Texture};
 
 /// An unlit colour: the seed's "red where hit" (RTFGU ch. 3's single-colour tracer).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Flat {
     /// The colour returned for every hit.
-    pub color: Color,
+    pub color: Texture,
 }
 
 impl Shade for Flat {
     #[inline]
-    fn shade(&self, _: &Hit, _: &Ray, _: &World, _: &mut RayStats) -> Color {
-        self.color
+    fn shade(&self, hit: &Hit, _: &Ray, _: &mut Tracer<'_>) -> Color {
+        self.color.eval(&hit.surface)
     }
 }

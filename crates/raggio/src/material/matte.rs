@@ -3,9 +3,10 @@
 use super::Shade;
 use crate::color::Color;
 use crate::hit::Hit;
+use crate::integrator::Tracer;
 use crate::light::Illuminate;
-use crate::ray::{Ray, RayStats};
-use crate::world::World;
+use crate::ray::Ray;
+use crate::texture::{Evaluate, Texture};
 use std::f64::consts::PI;
 
 /// A Lambertian surface: `L = ka·cd·La + Σ kd·cd/π · E · cos θ` over the lights that
@@ -16,10 +17,10 @@ use std::f64::consts::PI;
 /// between the normal and the direction to the light. With `kd = 1` this is Mitsuba 3's
 /// `diffuse` BSDF with `reflectance = cd` (ρ/π · E cos θ); `ka` scales the world's
 /// ambient radiance `La`, which is black unless the scene has an `ambient` light.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Matte {
     /// The diffuse colour `cd`.
-    pub color: Color,
+    pub color: Texture,
     /// The ambient reflection coefficient `ka`.
     pub ka: f64,
     /// The diffuse reflection coefficient `kd`.
@@ -27,26 +28,31 @@ pub struct Matte {
 }
 
 impl Shade for Matte {
-    fn shade(&self, hit: &Hit, ray: &Ray, world: &World, stats: &mut RayStats) -> Color {
+    fn shade(&self, hit: &Hit, ray: &Ray, tracer: &mut Tracer<'_>) -> Color {
         // Both sides of a surface are matte: shade with the normal facing the viewer.
         let n = hit.facing_normal(ray.direction);
         let p = hit.point();
-        let mut radiance = self.color * world.ambient * self.ka;
+        let cd = self.color.eval(&hit.surface);
+        let world = tracer.world;
+        let mut radiance = cd * world.ambient * self.ka;
         for light in &world.lights {
-            let Some(sample) = light.illuminate(p) else {
+            let u = if light.is_delta() {
+                [0.5; 2]
+            } else {
+                tracer.next_2d()
+            };
+            let Some(sample) = light.sample_li(p, u) else {
                 continue;
             };
             let cos = n.dot(sample.wi);
             if cos <= 0.0 {
                 continue;
             }
-            if light.casts_shadows()
-                && !world.visible(&hit.surface, sample.wi, sample.distance, stats)
-            {
+            if light.casts_shadows() && !tracer.visible(&hit.surface, sample.wi, sample.distance) {
                 continue;
             }
             // Divide by π last, so that E = π, kd = cd = cos θ = 1 gives exactly 1.
-            radiance += self.color * sample.irradiance * (self.kd * cos) / PI;
+            radiance += cd * sample.irradiance * (self.kd * cos) / PI;
         }
         radiance
     }

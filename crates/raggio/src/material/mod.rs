@@ -8,14 +8,14 @@ pub use matte::Matte;
 
 use crate::color::Color;
 use crate::hit::Hit;
-use crate::ray::{Ray, RayStats};
-use crate::world::World;
+use crate::integrator::Tracer;
+use crate::ray::Ray;
 
 /// A material shades a hit: the outgoing radiance towards the ray's origin.
 pub trait Shade {
-    /// The radiance leaving `hit` back along `ray`, given the `world`'s lights.
-    /// Shadow rays cast on the way are counted in `stats`.
-    fn shade(&self, hit: &Hit, ray: &Ray, world: &World, stats: &mut RayStats) -> Color;
+    /// The radiance leaving `hit` back along `ray`. The `tracer` gives the world and its
+    /// lights, casts shadow and secondary rays, and supplies random samples.
+    fn shade(&self, hit: &Hit, ray: &Ray, tracer: &mut Tracer<'_>) -> Color;
 }
 
 /// The materials raggio knows, dispatched statically.
@@ -29,10 +29,10 @@ pub enum Material {
 
 impl Shade for Material {
     #[inline]
-    fn shade(&self, hit: &Hit, ray: &Ray, world: &World, stats: &mut RayStats) -> Color {
+    fn shade(&self, hit: &Hit, ray: &Ray, tracer: &mut Tracer<'_>) -> Color {
         match self {
-            Material::Flat(m) => m.shade(hit, ray, world, stats),
-            Material::Matte(m) => m.shade(hit, ray, world, stats),
+            Material::Flat(m) => m.shade(hit, ray, tracer),
+            Material::Matte(m) => m.shade(hit, ray, tracer),
         }
     }
 }
@@ -43,7 +43,7 @@ impl Material {
     #[inline]
     pub fn unlit(&self) -> Option<Color> {
         match self {
-            Material::Flat(m) => Some(m.color),
+            Material::Flat(m) => m.color.constant(),
             Material::Matte(_) => None,
         }
     }

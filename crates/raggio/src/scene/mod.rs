@@ -12,8 +12,9 @@ mod toml;
 
 pub use error::{Pos, SceneError};
 
-use crate::camera::{AnyCamera, ViewPlane};
+use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Encoding, MAX_PIXELS};
+use crate::integrator::Integrator;
 use crate::sampling::SamplerKind;
 use crate::world::World;
 use std::path::Path;
@@ -47,6 +48,8 @@ pub struct Scene {
     pub world: World,
     /// How 8-bit images are encoded (transfer curve, out-of-gamut colours).
     pub encoding: Encoding,
+    /// How radiance is computed.
+    pub integrator: Integrator,
 }
 
 /// The syntax of a scene file.
@@ -107,6 +110,12 @@ impl Scene {
             height: self.image.height,
             pixel_size: self.image.pixel_size,
         }
+    }
+
+    /// The size of the rendered image: the view plane's, or larger for a camera that
+    /// puts several views side by side (stereo).
+    pub fn film_size(&self) -> (u32, u32) {
+        self.camera.film_size(&self.view_plane())
     }
 
     /// Changes the resolution while keeping the view window: with a new width the window's

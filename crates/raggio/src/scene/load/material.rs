@@ -1,5 +1,6 @@
 //! Materials, inline or named in `[materials.NAME]`.
 
+use super::texture::texture;
 use super::{type_of, Result};
 use crate::material::{Flat, Material, Matte};
 use crate::scene::node::Node;
@@ -11,13 +12,13 @@ pub(super) fn material(file: &str, path: &str, node: &Node) -> Result<Material> 
         "flat" => {
             let f = Fields::new(file, path, node, &["type", "color"])?;
             Material::Flat(Flat {
-                color: f.required("color", f.color("color")?)?,
+                color: f.required("color", texture(&f, "color")?)?,
             })
         }
         _ => {
             let f = Fields::new(file, path, node, &["type", "color", "ka", "kd"])?;
             Material::Matte(Matte {
-                color: f.required("color", f.color("color")?)?,
+                color: f.required("color", texture(&f, "color")?)?,
                 ka: f.non_negative("ka")?.unwrap_or(0.0),
                 kd: f.non_negative("kd")?.unwrap_or(1.0),
             })

@@ -3,15 +3,18 @@
 
 mod camera;
 mod image;
+mod integrator;
 mod light;
 mod material;
 mod object;
+mod texture;
 
 use super::error::SceneError;
 use super::node::{Node, Value};
 use super::reader::{join, suggest, Fields};
 use super::Scene;
 use crate::color::Color;
+use crate::integrator::Integrator;
 use crate::ray::EPSILON;
 use crate::world::World;
 
@@ -37,6 +40,10 @@ pub(super) fn scene(root: &Node, file: &str) -> Result<Scene> {
     let camera = match top.get("camera") {
         Some(n) => camera::camera(file, n)?,
         None => camera::default_camera(),
+    };
+    let integrator = match top.get("integrator") {
+        Some(n) => integrator::integrator(file, n)?,
+        None => Integrator::RayCast,
     };
 
     let mut world = World {
@@ -87,6 +94,7 @@ pub(super) fn scene(root: &Node, file: &str) -> Result<Scene> {
         camera,
         world,
         encoding,
+        integrator,
     })
 }
 

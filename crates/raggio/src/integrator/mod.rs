@@ -1,0 +1,117 @@
+//! Integrators ("tracers" in RTFGU ch. 3, 14, 18, 24): how the radiance along a ray is
+//! computed from the world. The integrator is chosen per scene (`[integrator]`).
+//!
+//! A [`Tracer`] carries what one camera sample's computation needs: the world, the
+//! chosen integrator, the recursion depth, a random stream and the ray counters.
+//! Materials receive it in [`crate::material::Shade::shade`] and use it to cast shadow
+//! and secondary rays.
+
+use crate::color::Color;
+use crate::hit::SurfacePoint;
+use crate::material::Shade;
+use crate::math::Vec3;
+use crate::ray::{Ray, RayKind, RayStats};
+use crate::sampling::Pcg32;
+use crate::world::World;
+
+/// The integrators raggio knows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// Ray casting (RTFGU ch. 3, 14): direct lighting at the first hit, no secondary rays.
+    RayCast,
+    /// Whitted ray tracing (RTFGU ch. 24): mirror reflection and refraction recursively,
+    /// up to `max_depth` bounces.
+    Whitted {
+        /// The most secondary bounces along one path.
+        max_depth: u32,
+    },
+    /// Area lighting (RTFGU ch. 18): like Whitted, with area lights sampled for soft
+    /// shadows and emissive surfaces seen directly.
+    AreaLighting {
+        /// The most secondary bounces along one path.
+        max_depth: u32,
+    },
+}
+
+impl Integrator {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::RayCast => "raycast",
+            Integrator::Whitted { .. } => "whitted",
+            Integrator::AreaLighting { .. } => "area_lighting",
+        }
+    }
+
+    /// The most secondary bounces this integrator follows (0 for ray casting).
+    pub fn max_depth(self) -> u32 {
+        match self {
+            Integrator::RayCast => 0,
+            Integrator::Whitted { max_depth } | Integrator::AreaLighting { max_depth } => max_depth,
+        }
+    }
+}
+
+/// The state of one camera sample's radiance computation.
+pub struct Tracer<'a> {
+    /// What is rendered.
+    pub world: &'a World,
+    /// How.
+    pub integrator: Integrator,
+    /// Bounces taken so far: 0 for the primary ray.
+    pub depth: u32,
+    /// The random stream of this pixel (deterministic: seeded from the pixel index).
+    pub rng: &'a mut Pcg32,
+    /// Rays cast, by kind.
+    pub stats: &'a mut RayStats,
+}
+
+impl Tracer<'_> {
+    /// The radiance arriving along a camera ray.
+    #[inline]
+    pub fn trace_primary(&mut self, ray: &Ray) -> Color {
+        self.depth = 0;
+        self.stats.count(RayKind::Primary);
+        self.radiance(ray)
+    }
+
+    /// The radiance arriving along a reflected or refracted ray, one bounce deeper, or
+    /// black beyond the integrator's maximum depth.
+    pub fn trace_secondary(&mut self, ray: &Ray) -> Color {
+        if self.depth >= self.integrator.max_depth() {
+            return Color::BLACK;
+        }
+        self.stats.count(RayKind::Secondary);
+        self.depth += 1;
+        let c = self.radiance(ray);
+        self.depth -= 1;
+        c
+    }
+
+    /// Whether a light in unit direction `wi`, at distance `distance` (infinite for a
+    /// directional light), is visible from `surface`. Casts one shadow ray.
+    #[inline]
+    pub fn visible(&mut self, surface: &SurfacePoint, wi: Vec3, distance: f64) -> bool {
+        self.world.visible(surface, wi, distance, self.stats)
+    }
+
+    /// A uniform sample of the unit square, for lens, light and glossy sampling.
+    #[inline]
+    pub fn next_2d(&mut self) -> [f64; 2] {
+        [self.rng.next_f64(), self.rng.next_f64()]
+    }
+
+    fn radiance(&mut self, ray: &Ray) -> Color {
+        let world = self.world;
+        let Some((t, object)) = world.nearest_t(ray, f64::INFINITY) else {
+            return world.miss(ray);
+        };
+        let material = &world.materials[world.objects[object].material];
+        // An unlit material needs no hit point: the seed computes it only for shading.
+        if let Some(color) = material.unlit() {
+            return color;
+        }
+        let hit = world.hit_at(ray, t, object);
+        material.shade(&hit, ray, self)
+    }
+}
