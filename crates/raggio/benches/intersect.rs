@@ -13,7 +13,7 @@ use std::hint::black_box;
 fn seed_world() -> World {
     let flat = |r, g, b| {
         Material::Flat(Flat {
-            color: Color::new(r, g, b),
+            color: Color::new(r, g, b).into(),
         })
     };
     World {
