@@ -1,6 +1,6 @@
 //! Linear RGB radiance.
 
-use std::ops::{Add, AddAssign, Div, Mul};
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 /// A linear RGB triple: radiance, reflectance or a light's colour.
 ///
@@ -72,6 +72,14 @@ impl AddAssign for Color {
     #[inline]
     fn add_assign(&mut self, o: Color) {
         *self = *self + o;
+    }
+}
+
+impl Sub for Color {
+    type Output = Color;
+    #[inline]
+    fn sub(self, o: Color) -> Color {
+        Color::new(self.r - o.r, self.g - o.g, self.b - o.b)
     }
 }
 

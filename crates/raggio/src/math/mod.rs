@@ -1,9 +1,11 @@
 //! Vectors, points and the floating-point helpers that robust intersection needs.
 
 mod aabb;
+mod onb;
 mod vec3;
 
 pub use aabb::Aabb;
+pub use onb::Onb;
 pub use vec3::{Point3, Vec3};
 
 /// γ(n) = nε/(1 − nε), the bound on the relative error of n chained floating-point

@@ -1,6 +1,7 @@
 //! Sample patterns inside a pixel (RTFGU ch. 4–5) and the random numbers behind them.
 
 mod jittered;
+pub mod mapping;
 mod random;
 mod regular;
 mod rng;

@@ -17,7 +17,7 @@ use crate::film::{Encoding, MAX_PIXELS};
 use crate::integrator::Integrator;
 use crate::sampling::SamplerKind;
 use crate::world::World;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The most samples per pixel a scene may ask for.
 pub const MAX_SAMPLES: u32 = 1 << 16;
@@ -50,6 +50,31 @@ pub struct Scene {
     pub encoding: Encoding,
     /// How radiance is computed.
     pub integrator: Integrator,
+}
+
+/// Where scene text came from: the name used in error messages, and the directory that
+/// relative file names in the scene (image textures, meshes) are resolved against.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Source {
+    /// The file name as given, for messages.
+    pub name: String,
+    /// The directory of the scene file (the working directory for parsed strings).
+    pub base: PathBuf,
+}
+
+impl Source {
+    /// The path of a file the scene refers to: absolute as given, relative to the
+    /// scene's directory otherwise.
+    pub fn resolve(&self, file: &str) -> PathBuf {
+        self.base.join(file)
+    }
+}
+
+impl std::ops::Deref for Source {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.name
+    }
 }
 
 /// The syntax of a scene file.
@@ -91,16 +116,30 @@ impl Scene {
                 .map(|v| node::LineIndex::new(v).pos(v.len()));
             SceneError::new(&name, pos, None, "not a UTF-8 text file")
         })?;
-        Scene::parse(text, Syntax::from_path(path), &name)
+        let base = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        Scene::parse_source(text, Syntax::from_path(path), &Source { name, base })
     }
 
-    /// Parses and validates scene text; `name` is used in error messages.
+    /// Parses and validates scene text; `name` is used in error messages, and relative
+    /// file names in the scene are resolved against the working directory.
     pub fn parse(text: &str, syntax: Syntax, name: &str) -> Result<Scene, SceneError> {
-        let root = match syntax {
-            Syntax::Toml => toml::parse(text, name)?,
-            Syntax::Json => json::parse(text, name)?,
+        let source = Source {
+            name: name.to_owned(),
+            base: PathBuf::from("."),
         };
-        load::scene(&root, name)
+        Scene::parse_source(text, syntax, &source)
+    }
+
+    /// Parses and validates scene text from `source`.
+    pub fn parse_source(text: &str, syntax: Syntax, source: &Source) -> Result<Scene, SceneError> {
+        let root = match syntax {
+            Syntax::Toml => toml::parse(text, source)?,
+            Syntax::Json => json::parse(text, source)?,
+        };
+        load::scene(&root, source)
     }
 
     /// The view plane the image settings describe.

@@ -1,5 +1,9 @@
 //! Textures: colours that vary over a surface (RTFGU ch. 29–31).
 
+mod image;
+
+pub use image::ImageMap;
+
 use crate::color::Color;
 use crate::hit::SurfacePoint;
 

@@ -5,6 +5,7 @@ use crate::camera::{AnyCamera, Orthographic};
 use crate::math::Vec3;
 use crate::scene::node::Node;
 use crate::scene::reader::Fields;
+use crate::scene::Source;
 
 pub(super) fn default_camera() -> AnyCamera {
     // (0, 0, 100) looking at the origin with +y up: always a valid frame.
@@ -14,7 +15,7 @@ pub(super) fn default_camera() -> AnyCamera {
     }
 }
 
-pub(super) fn camera(file: &str, node: &Node) -> Result<AnyCamera> {
+pub(super) fn camera(file: &Source, node: &Node) -> Result<AnyCamera> {
     let f = Fields::new(file, "camera", node, &["type", "eye", "look_at", "up"])?;
     f.choice("type", &["orthographic"])?;
     let eye = f.vec3("eye")?.unwrap_or(Vec3::new(0.0, 0.0, 100.0));

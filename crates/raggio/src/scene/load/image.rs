@@ -5,9 +5,10 @@ use crate::film::{Encoding, OutOfGamut, Transfer};
 use crate::sampling::SamplerKind;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::Fields;
+use crate::scene::Source;
 use crate::scene::{check_resolution, ImageSettings, MAX_SAMPLES};
 
-pub(super) fn image(file: &str, node: &Node) -> Result<(ImageSettings, Encoding)> {
+pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encoding)> {
     let f = Fields::new(
         file,
         "image",

@@ -4,11 +4,12 @@ use super::Result;
 use crate::integrator::Integrator;
 use crate::scene::node::Node;
 use crate::scene::reader::Fields;
+use crate::scene::Source;
 
 /// The default bound on secondary bounces (RTFGU's `max_depth` in its examples).
 pub(crate) const DEFAULT_MAX_DEPTH: i64 = 5;
 
-pub(super) fn integrator(file: &str, node: &Node) -> Result<Integrator> {
+pub(super) fn integrator(file: &Source, node: &Node) -> Result<Integrator> {
     let f = Fields::new(file, "integrator", node, &["type", "max_depth"])?;
     let kind = f.choice("type", &["raycast", "whitted", "area_lighting"])?;
     let depth = f.int_in("max_depth", 0, 64)?;

@@ -5,9 +5,10 @@ use crate::color::Color;
 use crate::light::{Directional, Falloff, Light, PointLight};
 use crate::scene::node::Node;
 use crate::scene::reader::Fields;
+use crate::scene::Source;
 use crate::world::World;
 
-pub(super) fn light(file: &str, path: &str, node: &Node, world: &mut World) -> Result<()> {
+pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -> Result<()> {
     let kind = type_of(file, path, node, &["ambient", "point", "directional"])?;
     let allowed: &[&str] = match kind.as_str() {
         "ambient" => &["type", "color", "intensity"],

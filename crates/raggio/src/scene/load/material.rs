@@ -5,8 +5,9 @@ use super::{type_of, Result};
 use crate::material::{Flat, Material, Matte};
 use crate::scene::node::Node;
 use crate::scene::reader::Fields;
+use crate::scene::Source;
 
-pub(super) fn material(file: &str, path: &str, node: &Node) -> Result<Material> {
+pub(super) fn material(file: &Source, path: &str, node: &Node) -> Result<Material> {
     let kind = type_of(file, path, node, &["flat", "matte"])?;
     Ok(match kind.as_str() {
         "flat" => {

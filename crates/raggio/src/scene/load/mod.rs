@@ -16,11 +16,12 @@ use super::Scene;
 use crate::color::Color;
 use crate::integrator::Integrator;
 use crate::ray::EPSILON;
+use crate::scene::Source;
 use crate::world::World;
 
 pub(super) type Result<T> = std::result::Result<T, SceneError>;
 
-pub(super) fn scene(root: &Node, file: &str) -> Result<Scene> {
+pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
     let top = Fields::new(
         file,
         "",
@@ -112,7 +113,7 @@ fn array_of_tables<'a>(top: &Fields<'a>, key: &str, n: &'a Node) -> Result<&'a [
     }
 }
 
-pub(super) fn type_of(file: &str, path: &str, node: &Node, kinds: &[&str]) -> Result<String> {
+pub(super) fn type_of(file: &Source, path: &str, node: &Node, kinds: &[&str]) -> Result<String> {
     let any = Fields::new(file, path, node, &allow_all(node))?;
     let t = any.required("type", any.str("type")?)?;
     if kinds.contains(&t) {

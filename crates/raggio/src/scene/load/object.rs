@@ -5,10 +5,11 @@ use crate::geometry::{Geometry, Plane, Sphere};
 use crate::material::Material;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{join, suggest, Fields};
+use crate::scene::Source;
 use crate::world::Object;
 
 pub(super) fn object(
-    file: &str,
+    file: &Source,
     path: &str,
     node: &Node,
     names: &[&str],

@@ -1,0 +1,95 @@
+//! Mappings of unit-square samples onto other domains (RTFGU ch. 6–7; pbrt-v4 §A.5).
+
+use crate::math::Vec3;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+/// Shirley and Chiu's concentric map of `[0, 1)²` onto the unit disk ("A Low Distortion
+/// Map Between Disk and Square", 1997; RTFGU §6.2): it keeps strata compact, unlike the
+/// polar map `(√u, 2πv)`.
+#[inline]
+pub fn concentric_disk(u: [f64; 2]) -> (f64, f64) {
+    let a = 2.0 * u[0] - 1.0;
+    let b = 2.0 * u[1] - 1.0;
+    if a == 0.0 && b == 0.0 {
+        return (0.0, 0.0);
+    }
+    let (r, phi) = if a.abs() > b.abs() {
+        (a, FRAC_PI_4 * (b / a))
+    } else {
+        (b, FRAC_PI_2 - FRAC_PI_4 * (a / b))
+    };
+    (r * phi.cos(), r * phi.sin())
+}
+
+/// A direction on the hemisphere around +z with density `(e + 1)/(2π) · cos^e θ`
+/// (RTFGU §7.3): `e = 0` is uniform, `e = 1` cosine-weighted (Lambertian), large `e`
+/// concentrates samples about the pole (glossy lobes).
+#[inline]
+pub fn hemisphere_cosine_power(u: [f64; 2], e: f64) -> Vec3 {
+    let cos_theta = (1.0 - u[1]).powf(1.0 / (e + 1.0));
+    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let phi = 2.0 * PI * u[0];
+    Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta)
+}
+
+/// The density of [`hemisphere_cosine_power`] at a direction with `cos θ`.
+#[inline]
+pub fn hemisphere_cosine_power_pdf(cos_theta: f64, e: f64) -> f64 {
+    if cos_theta <= 0.0 {
+        0.0
+    } else {
+        (e + 1.0) / (2.0 * PI) * cos_theta.powf(e)
+    }
+}
+
+/// A uniformly distributed direction on the unit sphere (density 1/4π).
+#[inline]
+pub fn uniform_sphere(u: [f64; 2]) -> Vec3 {
+    let z = 1.0 - 2.0 * u[0];
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = 2.0 * PI * u[1];
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::Pcg32;
+
+    #[test]
+    fn concentric_disk_stays_in_the_disk_and_keeps_the_centre() {
+        assert_eq!(concentric_disk([0.5, 0.5]), (0.0, 0.0));
+        let (x, y) = concentric_disk([1.0, 0.5]);
+        assert!((x - 1.0).abs() < 1e-15 && y.abs() < 1e-15);
+        let mut rng = Pcg32::new(1, 1);
+        for _ in 0..10_000 {
+            let (x, y) = concentric_disk([rng.next_f64(), rng.next_f64()]);
+            assert!(x * x + y * y <= 1.0 + 1e-12);
+        }
+    }
+
+    #[test]
+    fn hemisphere_samples_are_unit_and_upward() {
+        let mut rng = Pcg32::new(2, 2);
+        for e in [0.0, 1.0, 10.0, 1000.0] {
+            for _ in 0..1000 {
+                let d = hemisphere_cosine_power([rng.next_f64(), rng.next_f64()], e);
+                assert!((d.length() - 1.0).abs() < 1e-12 && d.z >= 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_sphere_has_zero_mean() {
+        let mut rng = Pcg32::new(3, 3);
+        let n = 100_000;
+        let mut sum = Vec3::ZERO;
+        for _ in 0..n {
+            sum += uniform_sphere([rng.next_f64(), rng.next_f64()]);
+        }
+        // Each component has variance 1/3; 5σ of the mean.
+        assert!(
+            (sum / f64::from(n)).abs().max_component() < 5.0 * (1.0 / 3.0f64 / f64::from(n)).sqrt()
+        );
+    }
+}
