@@ -6,10 +6,14 @@
 //! the second only of the winner, as the seed prescribes (§1: the hit point is computed
 //! only for the winning `t`).
 
+mod disk;
 mod plane;
+mod rectangle;
 mod sphere;
 
+pub use disk::Disk;
 pub use plane::Plane;
+pub use rectangle::Rectangle;
 pub use sphere::Sphere;
 
 use crate::hit::SurfacePoint;
@@ -53,6 +57,10 @@ pub enum Geometry {
     Sphere(Sphere),
     /// An infinite plane.
     Plane(Plane),
+    /// A parallelogram (also an area light's shape).
+    Rectangle(Rectangle),
+    /// A disk (also an area light's shape).
+    Disk(Disk),
 }
 
 impl Shape for Geometry {
@@ -60,6 +68,8 @@ impl Shape for Geometry {
         match self {
             Geometry::Sphere(s) => s.bounds(),
             Geometry::Plane(p) => p.bounds(),
+            Geometry::Rectangle(r) => r.bounds(),
+            Geometry::Disk(d) => d.bounds(),
         }
     }
 
@@ -68,6 +78,8 @@ impl Shape for Geometry {
         match self {
             Geometry::Sphere(s) => s.hit_t(ray, t_min, t_max),
             Geometry::Plane(p) => p.hit_t(ray, t_min, t_max),
+            Geometry::Rectangle(r) => r.hit_t(ray, t_min, t_max),
+            Geometry::Disk(d) => d.hit_t(ray, t_min, t_max),
         }
     }
 
@@ -76,6 +88,8 @@ impl Shape for Geometry {
         match self {
             Geometry::Sphere(s) => s.surface_at(ray, t),
             Geometry::Plane(p) => p.surface_at(ray, t),
+            Geometry::Rectangle(r) => r.surface_at(ray, t),
+            Geometry::Disk(d) => d.surface_at(ray, t),
         }
     }
 }
