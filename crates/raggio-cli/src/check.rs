@@ -5,7 +5,7 @@ use raggio::camera::AnyCamera;
 use raggio::color::Color;
 use raggio::film::Transfer;
 use raggio::geometry::Geometry;
-use raggio::light::{Falloff, Light};
+use raggio::light::{Emitter, Falloff, Light};
 use raggio::material::Material;
 use raggio::math::Vec3;
 use raggio::scene::Scene;
@@ -74,10 +74,15 @@ fn summary(path: &Path, scene: &Scene) -> String {
         .iter()
         .filter(|o| matches!(o.geometry, Geometry::Sphere(_)))
         .count();
-    let planes = w.objects.len() - spheres;
+    let of = |f: fn(&Geometry) -> bool| w.objects.iter().filter(|o| f(&o.geometry)).count();
+    let rectangles = of(|g| matches!(g, Geometry::Rectangle(_)));
+    let disks = of(|g| matches!(g, Geometry::Disk(_)));
+    let planes = w.objects.len() - spheres - rectangles - disks;
     let parts: Vec<String> = [
         count(spheres, "sphere", "spheres"),
         count(planes, "plane", "planes"),
+        count(rectangles, "rectangle", "rectangles"),
+        count(disks, "disk", "disks"),
     ]
     .into_iter()
     .flatten()
@@ -88,9 +93,15 @@ fn summary(path: &Path, scene: &Scene) -> String {
         .iter()
         .filter(|m| matches!(m, Material::Flat(_)))
         .count();
+    let emissive = w
+        .materials
+        .iter()
+        .filter(|m| matches!(m, Material::Emissive(_)))
+        .count();
     let parts: Vec<String> = [
         count(flat, "flat", "flat"),
-        count(w.materials.len() - flat, "matte", "matte"),
+        count(w.materials.len() - flat - emissive, "matte", "matte"),
+        count(emissive, "emissive", "emissive"),
     ]
     .into_iter()
     .flatten()
@@ -129,10 +140,37 @@ fn summary(path: &Path, scene: &Scene) -> String {
                 d.intensity,
                 if d.shadows { ", shadows" } else { "" }
             ),
+            Light::Area(a) => format!(
+                "area ({}), radiance {} × {}, {} shadow sample(s)",
+                match a.shape {
+                    Emitter::Rectangle(_) => "rectangle",
+                    Emitter::Disk(_) => "disk",
+                    Emitter::Sphere(_) => "sphere",
+                },
+                c(a.color),
+                a.intensity,
+                a.samples
+            ),
+            Light::Environment(e) => format!(
+                "environment{}, radiance {} × {}, {} sample(s)",
+                if e.image.is_some() { " map" } else { "" },
+                c(e.color),
+                e.intensity,
+                e.samples
+            ),
         };
         out += &format!("{label}{line}\n");
     }
     out += &format!("  ambient     {}\n", c(w.ambient));
+    if let Some(ao) = &w.ambient_occlusion {
+        out += &format!(
+            "  occlusion   {} × {}, min amount {}, {} ray(s)\n",
+            c(ao.color),
+            ao.intensity,
+            ao.min_amount,
+            ao.samples
+        );
+    }
     out += &format!("  background  {}\n", c(w.background));
     out += &format!("  epsilon     {}\n", w.epsilon);
     out

@@ -3,7 +3,7 @@
 use crate::color::Color;
 use crate::geometry::{Geometry, Shape};
 use crate::hit::{Hit, SurfacePoint};
-use crate::light::Light;
+use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
 use crate::math::{Point3, Vec3};
 use crate::ray::{Ray, RayKind, RayStats, EPSILON};
@@ -30,6 +30,11 @@ pub struct World {
     pub ambient: Color,
     /// The colour of rays that hit nothing (seed §1: black by default).
     pub background: Color,
+    /// The environment light, if any: rays that hit nothing see it instead of the
+    /// background (also in [`World::lights`], which samples it).
+    pub environment: Option<Environment>,
+    /// The ambient occluder, if any (RTFGU ch. 17), added to `ambient`.
+    pub ambient_occlusion: Option<AmbientOcclusion>,
     /// The smallest valid ray parameter (seed §2: ε = 1e-6).
     pub epsilon: f64,
 }
@@ -42,6 +47,8 @@ impl Default for World {
             lights: Vec::new(),
             ambient: Color::BLACK,
             background: Color::BLACK,
+            environment: None,
+            ambient_occlusion: None,
             epsilon: EPSILON,
         }
     }
@@ -117,11 +124,14 @@ impl World {
         !self.occluded(&Ray::new(origin, wi), t_max)
     }
 
-    /// The radiance of a ray that hits nothing: the background colour (seed §1).
+    /// The radiance of a ray that hits nothing: the environment's in its direction when
+    /// there is an environment light, else the background colour (seed §1).
     #[inline]
     pub fn miss(&self, ray: &Ray) -> Color {
-        let _ = ray;
-        self.background
+        match &self.environment {
+            None => self.background,
+            Some(env) => env.radiance(ray.direction.normalize()),
+        }
     }
 }
 

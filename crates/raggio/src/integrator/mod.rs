@@ -8,25 +8,30 @@
 
 use crate::color::Color;
 use crate::hit::SurfacePoint;
+use crate::light::{Illuminate, Light};
 use crate::material::Shade;
-use crate::math::Vec3;
+use crate::math::{Onb, Vec3};
 use crate::ray::{Ray, RayKind, RayStats};
+use crate::sampling::mapping::hemisphere_cosine_power;
 use crate::sampling::Pcg32;
-use crate::world::World;
+use crate::world::{offset_ray_origin, World};
 
 /// The integrators raggio knows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Integrator {
     /// Ray casting (RTFGU ch. 3, 14): direct lighting at the first hit, no secondary rays.
+    /// Emissive surfaces show their radiance; an area light lights the scene from one
+    /// fixed point, its centre (hard shadows, no noise); environment and ambient
+    /// occlusion are sampled.
     RayCast,
     /// Whitted ray tracing (RTFGU ch. 24): mirror reflection and refraction recursively,
-    /// up to `max_depth` bounces.
+    /// up to `max_depth` bounces; lights as in [`Integrator::RayCast`].
     Whitted {
         /// The most secondary bounces along one path.
         max_depth: u32,
     },
-    /// Area lighting (RTFGU ch. 18): like Whitted, with area lights sampled for soft
-    /// shadows and emissive surfaces seen directly.
+    /// Area lighting (RTFGU ch. 18): like Whitted, but area lights are sampled over
+    /// their surface, `samples` shadow rays per shading point, for soft shadows.
     AreaLighting {
         /// The most secondary bounces along one path.
         max_depth: u32,
@@ -93,6 +98,52 @@ impl Tracer<'_> {
     #[inline]
     pub fn visible(&mut self, surface: &SurfacePoint, wi: Vec3, distance: f64) -> bool {
         self.world.visible(surface, wi, distance, self.stats)
+    }
+
+    /// Shadow samples to take of `light` at one shading point: its `samples`, except
+    /// that only [`Integrator::AreaLighting`] samples area lights (the others use one
+    /// fixed point of them).
+    #[inline]
+    pub fn light_samples(&self, light: &Light) -> u32 {
+        match (light, self.integrator) {
+            (Light::Area(_), Integrator::AreaLighting { .. }) => light.samples(),
+            (Light::Area(_), _) => 1,
+            _ => light.samples(),
+        }
+    }
+
+    /// The unit-square sample for one shadow sample of `light`: none is drawn for
+    /// delta lights, nor for area lights outside [`Integrator::AreaLighting`], which
+    /// get the centre `(½, ½)`.
+    #[inline]
+    pub fn light_u(&mut self, light: &Light) -> [f64; 2] {
+        match (light, self.integrator) {
+            (Light::Area(_), Integrator::AreaLighting { .. }) => self.next_2d(),
+            (Light::Area(_), _) => [0.5; 2],
+            _ if light.is_delta() => [0.5; 2],
+            _ => self.next_2d(),
+        }
+    }
+
+    /// The ambient radiance `La` at `surface` with the viewer-facing normal `n`: the
+    /// world's constant ambient, plus, with an ambient occluder, its radiance weighted
+    /// by the fraction of cosine-distributed rays that escape (RTFGU §17.4).
+    pub fn ambient(&mut self, surface: &SurfacePoint, n: Vec3) -> Color {
+        let world = self.world;
+        let Some(ao) = &world.ambient_occlusion else {
+            return world.ambient;
+        };
+        let frame = Onb::from_w(n);
+        let mut open = 0;
+        for _ in 0..ao.samples {
+            let w = frame.to_world(hemisphere_cosine_power(self.next_2d(), 1.0));
+            self.stats.count(RayKind::Shadow);
+            let ray = Ray::new(offset_ray_origin(surface, w), w);
+            if !world.occluded(&ray, ao.distance) {
+                open += 1;
+            }
+        }
+        world.ambient + ao.radiance(open)
     }
 
     /// A uniform sample of the unit square, for lens, light and glossy sampling.

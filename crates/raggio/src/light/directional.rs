@@ -20,7 +20,7 @@ pub struct Directional {
 
 impl Illuminate for Directional {
     #[inline]
-    fn sample_li(&self, _: Point3, _: [f64; 2]) -> Option<LightSample> {
+    fn sample_li(&self, _: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
         Some(LightSample {
             wi: -self.direction,
             distance: f64::INFINITY,

@@ -3,10 +3,16 @@
 //! Ambient light is not a [`Light`] here: it has no direction, and the world keeps the
 //! sum of all ambient lights as one radiance, `La`.
 
+mod ambient_occlusion;
+mod area;
 mod directional;
+mod environment;
 mod point;
 
+pub use ambient_occlusion::AmbientOcclusion;
+pub use area::{AreaLight, Emitter};
 pub use directional::Directional;
+pub use environment::Environment;
 pub use point::{Falloff, PointLight};
 
 use crate::color::Color;
@@ -26,11 +32,12 @@ pub struct LightSample {
 /// A light that illuminates points from a direction.
 pub trait Illuminate {
     /// The light's contribution at `p`, or `None` when it cannot reach it (a point light
-    /// placed exactly at `p`). `u` is a uniform sample of the unit square, which lights
+    /// placed exactly at `p`). `n` is the shading normal, facing the viewer: lights that
+    /// sample the hemisphere (the environment) need it; the others ignore it. `u` is a uniform sample of the unit square, which lights
     /// with an extent use to pick a point on themselves; for those, `irradiance` is the
     /// Monte Carlo estimate (radiance · geometry term / pdf), so averaging samples gives
     /// the irradiance.
-    fn sample_li(&self, p: Point3, u: [f64; 2]) -> Option<LightSample>;
+    fn sample_li(&self, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LightSample>;
 
     /// Whether the light's visibility is tested with shadow rays.
     fn casts_shadows(&self) -> bool;
@@ -39,6 +46,12 @@ pub trait Illuminate {
     /// the sample `u`: callers then need not draw one.
     fn is_delta(&self) -> bool {
         true
+    }
+
+    /// Shadow samples per shading point: 1 for delta lights, the scene's `samples` for
+    /// lights with an extent. Callers average the samples' contributions.
+    fn samples(&self) -> u32 {
+        1
     }
 }
 
@@ -49,14 +62,20 @@ pub enum Light {
     Point(PointLight),
     /// A directional light.
     Directional(Directional),
+    /// An emitting rectangle, disk or sphere.
+    Area(AreaLight),
+    /// Light from every direction at infinity.
+    Environment(Environment),
 }
 
 impl Illuminate for Light {
     #[inline]
-    fn sample_li(&self, p: Point3, u: [f64; 2]) -> Option<LightSample> {
+    fn sample_li(&self, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LightSample> {
         match self {
-            Light::Point(l) => l.sample_li(p, u),
-            Light::Directional(l) => l.sample_li(p, u),
+            Light::Point(l) => l.sample_li(p, n, u),
+            Light::Directional(l) => l.sample_li(p, n, u),
+            Light::Area(l) => l.sample_li(p, n, u),
+            Light::Environment(l) => l.sample_li(p, n, u),
         }
     }
 
@@ -65,6 +84,26 @@ impl Illuminate for Light {
         match self {
             Light::Point(l) => l.casts_shadows(),
             Light::Directional(l) => l.casts_shadows(),
+            Light::Area(l) => l.casts_shadows(),
+            Light::Environment(l) => l.casts_shadows(),
+        }
+    }
+
+    #[inline]
+    fn is_delta(&self) -> bool {
+        match self {
+            Light::Point(_) | Light::Directional(_) => true,
+            Light::Area(l) => l.is_delta(),
+            Light::Environment(l) => l.is_delta(),
+        }
+    }
+
+    #[inline]
+    fn samples(&self) -> u32 {
+        match self {
+            Light::Point(_) | Light::Directional(_) => 1,
+            Light::Area(l) => l.samples(),
+            Light::Environment(l) => l.samples(),
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use super::{Illuminate, LightSample};
 use crate::color::Color;
-use crate::math::Point3;
+use crate::math::{Point3, Vec3};
 
 /// How a point light's irradiance falls off with distance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,7 +30,7 @@ pub struct PointLight {
 
 impl Illuminate for PointLight {
     #[inline]
-    fn sample_li(&self, p: Point3, _: [f64; 2]) -> Option<LightSample> {
+    fn sample_li(&self, p: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
         let to_light = self.position - p;
         let d2 = to_light.length_squared();
         let distance = d2.sqrt();
@@ -69,7 +69,7 @@ mod tests {
             falloff: Falloff::InverseSquare,
             shadows: true,
         };
-        let s = l.sample_li(Vec3::ZERO, [0.5; 2]).unwrap();
+        let s = l.sample_li(Vec3::ZERO, Vec3::Y, [0.5; 2]).unwrap();
         assert_eq!(s.wi, Vec3::Y);
         assert_eq!(s.distance, 4.0);
         assert_eq!(s.irradiance, Color::new(2.0, 2.0, 2.0));
@@ -78,9 +78,11 @@ mod tests {
             ..l
         };
         assert_eq!(
-            flat.sample_li(Vec3::ZERO, [0.5; 2]).unwrap().irradiance,
+            flat.sample_li(Vec3::ZERO, Vec3::Y, [0.5; 2])
+                .unwrap()
+                .irradiance,
             Color::splat(32.0)
         );
-        assert_eq!(l.sample_li(l.position, [0.5; 2]), None);
+        assert_eq!(l.sample_li(l.position, Vec3::Y, [0.5; 2]), None);
     }
 }

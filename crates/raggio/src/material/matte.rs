@@ -34,25 +34,29 @@ impl Shade for Matte {
         let p = hit.point();
         let cd = self.color.eval(&hit.surface);
         let world = tracer.world;
-        let mut radiance = cd * world.ambient * self.ka;
+        let mut radiance = cd * tracer.ambient(&hit.surface, n) * self.ka;
         for light in &world.lights {
-            let u = if light.is_delta() {
-                [0.5; 2]
-            } else {
-                tracer.next_2d()
-            };
-            let Some(sample) = light.sample_li(p, u) else {
-                continue;
-            };
-            let cos = n.dot(sample.wi);
-            if cos <= 0.0 {
-                continue;
+            let count = tracer.light_samples(light);
+            // Average several shadow samples; one sample keeps its exact value.
+            let weight = 1.0 / f64::from(count);
+            for _ in 0..count {
+                let u = tracer.light_u(light);
+                let Some(sample) = light.sample_li(p, n, u) else {
+                    continue;
+                };
+                let cos = n.dot(sample.wi);
+                if cos <= 0.0 {
+                    continue;
+                }
+                if light.casts_shadows()
+                    && !tracer.visible(&hit.surface, sample.wi, sample.distance)
+                {
+                    continue;
+                }
+                // Divide by π last, so that E = π, kd = cd = cos θ = 1 gives exactly 1.
+                let c = cd * sample.irradiance * (self.kd * cos) / PI;
+                radiance += if count == 1 { c } else { c * weight };
             }
-            if light.casts_shadows() && !tracer.visible(&hit.surface, sample.wi, sample.distance) {
-                continue;
-            }
-            // Divide by π last, so that E = π, kd = cd = cos θ = 1 gives exactly 1.
-            radiance += cd * sample.irradiance * (self.kd * cos) / PI;
         }
         radiance
     }

@@ -1,8 +1,10 @@
 //! Materials: how a hit point turns the lights into a colour (seed §1, step 4).
 
+mod emissive;
 mod flat;
 mod matte;
 
+pub use emissive::Emissive;
 pub use flat::Flat;
 pub use matte::Matte;
 
@@ -25,6 +27,8 @@ pub enum Material {
     Flat(Flat),
     /// Lambertian diffuse with an ambient term (RTFGU ch. 14).
     Matte(Matte),
+    /// A glowing surface (the visible part of an area light, RTFGU §18.2).
+    Emissive(Emissive),
 }
 
 impl Shade for Material {
@@ -33,6 +37,7 @@ impl Shade for Material {
         match self {
             Material::Flat(m) => m.shade(hit, ray, tracer),
             Material::Matte(m) => m.shade(hit, ray, tracer),
+            Material::Emissive(m) => m.shade(hit, ray, tracer),
         }
     }
 }
@@ -44,7 +49,7 @@ impl Material {
     pub fn unlit(&self) -> Option<Color> {
         match self {
             Material::Flat(m) => m.color.constant(),
-            Material::Matte(_) => None,
+            Material::Matte(_) | Material::Emissive(_) => None,
         }
     }
 }

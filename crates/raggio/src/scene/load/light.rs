@@ -1,15 +1,38 @@
-//! `[[lights]]`: ambient, point and directional lights.
+//! `[[lights]]`: ambient, point, directional, area and environment lights, and the
+//! ambient occluder.
 
+use super::object::{disk, rectangle};
 use super::{type_of, Result};
 use crate::color::Color;
-use crate::light::{Directional, Falloff, Light, PointLight};
+use crate::geometry::{Geometry, Sphere};
+use crate::light::{
+    AmbientOcclusion, AreaLight, Directional, Emitter, Environment, Falloff, Light, PointLight,
+};
+use crate::material::{Emissive, Material};
 use crate::scene::node::Node;
-use crate::scene::reader::Fields;
+use crate::scene::reader::{join, Fields};
 use crate::scene::Source;
-use crate::world::World;
+use crate::texture::ImageMap;
+use crate::world::{Object, World};
+use std::sync::Arc;
+
+/// The most shadow (or occlusion) samples one light may take per shading point.
+const MAX_LIGHT_SAMPLES: i64 = 1024;
 
 pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -> Result<()> {
-    let kind = type_of(file, path, node, &["ambient", "point", "directional"])?;
+    let kind = type_of(
+        file,
+        path,
+        node,
+        &[
+            "ambient",
+            "point",
+            "directional",
+            "area",
+            "environment",
+            "ambient_occlusion",
+        ],
+    )?;
     let allowed: &[&str] = match kind.as_str() {
         "ambient" => &["type", "color", "intensity"],
         "point" => &[
@@ -20,12 +43,23 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
             "falloff",
             "shadows",
         ],
+        "area" => &["type", "color", "intensity", "shape", "samples"],
+        "environment" => &["type", "color", "intensity", "image", "samples"],
+        "ambient_occlusion" => &[
+            "type",
+            "color",
+            "intensity",
+            "min_amount",
+            "samples",
+            "distance",
+        ],
         _ => &["type", "color", "intensity", "direction", "shadows"],
     };
     let f = Fields::new(file, path, node, allowed)?;
     let color = f.color("color")?.unwrap_or(Color::WHITE);
     let intensity = f.non_negative("intensity")?.unwrap_or(1.0);
     let shadows = f.bool("shadows")?.unwrap_or(true);
+    let samples = f.int_in("samples", 1, MAX_LIGHT_SAMPLES)?.unwrap_or(1) as u32;
     match kind.as_str() {
         "ambient" => world.ambient += color * intensity,
         "point" => world.lights.push(Light::Point(PointLight {
@@ -38,6 +72,78 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
             },
             shadows,
         })),
+        "area" => {
+            let shape_node = f.get("shape").ok_or_else(|| f.missing("shape"))?;
+            let shape = emitter(file, &join(path, "shape"), shape_node)?;
+            // The light's visible surface: an emissive object with the same radiance.
+            world.materials.push(Material::Emissive(Emissive {
+                color: color.into(),
+                intensity,
+            }));
+            world.objects.push(Object {
+                geometry: match shape {
+                    Emitter::Rectangle(r) => Geometry::Rectangle(r),
+                    Emitter::Disk(d) => Geometry::Disk(d),
+                    Emitter::Sphere(s) => Geometry::Sphere(s),
+                },
+                material: world.materials.len() - 1,
+            });
+            world.lights.push(Light::Area(AreaLight {
+                shape,
+                color,
+                intensity,
+                samples,
+            }));
+        }
+        "environment" => {
+            if world.environment.is_some() {
+                return Err(f.error(
+                    "type",
+                    f.get("type").unwrap_or(node),
+                    "only one environment light is allowed",
+                ));
+            }
+            let image = match f.str("image")? {
+                None => None,
+                Some(name) => {
+                    let img = ImageMap::load(&file.resolve(name))
+                        .map_err(|m| f.error("image", f.get("image").unwrap_or(node), m))?;
+                    Some(Arc::new(img))
+                }
+            };
+            let env = Environment {
+                color,
+                intensity,
+                image,
+                samples,
+            };
+            world.environment = Some(env.clone());
+            world.lights.push(Light::Environment(env));
+        }
+        "ambient_occlusion" => {
+            if world.ambient_occlusion.is_some() {
+                return Err(f.error(
+                    "type",
+                    f.get("type").unwrap_or(node),
+                    "only one ambient_occlusion light is allowed",
+                ));
+            }
+            let min_amount = f.non_negative("min_amount")?.unwrap_or(0.0);
+            if min_amount > 1.0 {
+                return Err(f.error(
+                    "min_amount",
+                    f.get("min_amount").unwrap_or(node),
+                    format!("must be between 0 and 1, found {min_amount}"),
+                ));
+            }
+            world.ambient_occlusion = Some(AmbientOcclusion {
+                color,
+                intensity,
+                min_amount,
+                samples,
+                distance: f.positive("distance")?.unwrap_or(f64::INFINITY),
+            });
+        }
         _ => world.lights.push(Light::Directional(Directional {
             direction: f
                 .required("direction", f.direction("direction")?)?
@@ -48,4 +154,26 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
         })),
     }
     Ok(())
+}
+
+/// An area light's `shape` table.
+fn emitter(file: &Source, path: &str, node: &Node) -> Result<Emitter> {
+    let kind = type_of(file, path, node, &["rectangle", "disk", "sphere"])?;
+    Ok(match kind.as_str() {
+        "rectangle" => {
+            let f = Fields::new(file, path, node, &["type", "p0", "a", "b"])?;
+            Emitter::Rectangle(rectangle(&f, node)?)
+        }
+        "disk" => {
+            let f = Fields::new(file, path, node, &["type", "center", "normal", "radius"])?;
+            Emitter::Disk(disk(&f, node)?)
+        }
+        _ => {
+            let f = Fields::new(file, path, node, &["type", "center", "radius"])?;
+            Emitter::Sphere(Sphere::new(
+                f.required("center", f.vec3("center")?)?,
+                f.required("radius", f.positive("radius")?)?,
+            ))
+        }
+    })
 }

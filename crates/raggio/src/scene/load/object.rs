@@ -1,7 +1,7 @@
 //! `[[objects]]`: shapes and the material each one uses.
 
 use super::{material::material, type_of, Result};
-use crate::geometry::{Geometry, Plane, Sphere};
+use crate::geometry::{Disk, Geometry, Plane, Rectangle, Sphere};
 use crate::material::Material;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{join, suggest, Fields};
@@ -15,9 +15,11 @@ pub(super) fn object(
     names: &[&str],
     materials: &mut Vec<Material>,
 ) -> Result<Object> {
-    let kind = type_of(file, path, node, &["sphere", "plane"])?;
+    let kind = type_of(file, path, node, &["sphere", "plane", "rectangle", "disk"])?;
     let allowed: &[&str] = match kind.as_str() {
         "sphere" => &["type", "name", "material", "center", "radius"],
+        "rectangle" => &["type", "name", "material", "p0", "a", "b"],
+        "disk" => &["type", "name", "material", "center", "normal", "radius"],
         _ => &["type", "name", "material", "point", "normal"],
     };
     let f = Fields::new(file, path, node, allowed)?;
@@ -27,6 +29,8 @@ pub(super) fn object(
             f.required("center", f.vec3("center")?)?,
             f.required("radius", f.positive("radius")?)?,
         )),
+        "rectangle" => Geometry::Rectangle(rectangle(&f, node)?),
+        "disk" => Geometry::Disk(disk(&f, node)?),
         _ => {
             let point = f.required("point", f.vec3("point")?)?;
             let normal = f.required("normal", f.direction("normal")?)?;
@@ -77,4 +81,27 @@ pub(super) fn object(
         }
     };
     Ok(Object { geometry, material })
+}
+
+/// A rectangle from `p0`, `a`, `b` (objects and area lights).
+pub(super) fn rectangle(f: &Fields<'_>, node: &Node) -> Result<Rectangle> {
+    let p0 = f.required("p0", f.vec3("p0")?)?;
+    let a = f.required("a", f.vec3("a")?)?;
+    let b = f.required("b", f.vec3("b")?)?;
+    Rectangle::new(p0, a, b).ok_or_else(|| {
+        f.error(
+            "b",
+            f.get("b").unwrap_or(node),
+            "degenerate rectangle: edges `a` and `b` must be non-zero and not parallel (its area |a × b| is zero)",
+        )
+    })
+}
+
+/// A disk from `center`, `normal`, `radius` (objects and area lights).
+pub(super) fn disk(f: &Fields<'_>, node: &Node) -> Result<Disk> {
+    let center = f.required("center", f.vec3("center")?)?;
+    let normal = f.required("normal", f.direction("normal")?)?;
+    let radius = f.required("radius", f.positive("radius")?)?;
+    Disk::new(center, normal, radius)
+        .ok_or_else(|| f.error("radius", f.get("radius").unwrap_or(node), "invalid disk"))
 }
