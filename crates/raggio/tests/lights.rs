@@ -1,0 +1,338 @@
+//! Lights and integrators (RTFGU ch. 17–18) against analytic truths computed here: the
+//! white furnace, a disk light's irradiance, a light-tight box, ambient occlusion on an
+//! open plane and in a corner, and the soft-shadow penumbra.
+
+use raggio::film::Film;
+use raggio::render::{render, Flow, RenderOptions};
+use raggio::scene::{Scene, Syntax};
+use std::f64::consts::PI;
+
+fn render_text(text: &str) -> Film {
+    let scene = Scene::parse(text, Syntax::Toml, "test.toml").unwrap();
+    render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
+        .unwrap()
+        .film
+}
+
+/// A camera at height `y` looking straight down (image x = world x, image up = −z).
+fn camera_down(y: f64) -> String {
+    format!("[camera]\neye = [0.0, {y:?}, 0.0]\nlook_at = [0.0, 0.0, 0.0]\nup = [0.0, 0.0, -1.0]\n")
+}
+
+#[test]
+fn white_furnace_is_one_everywhere() {
+    // A white kd = 1 sphere inside a uniform environment of radiance 1 reflects exactly
+    // what arrives: radiance 1 on the sphere, 1 off it. Cosine sampling makes every
+    // sample 1 up to rounding (a convex object never shadows itself).
+    for (integrator, samples) in [("raycast", 1), ("area_lighting", 3)] {
+        let film = render_text(&format!(
+            r#"
+            [image]
+            width = 24
+            height = 24
+            pixel_size = 0.1
+            samples = 2
+            [integrator]
+            type = "{integrator}"
+            [[lights]]
+            type = "environment"
+            color = [1.0, 1.0, 1.0]
+            samples = {samples}
+            [[objects]]
+            type = "sphere"
+            center = [0.0, 0.0, 0.0]
+            radius = 1.0
+            material = {{ type = "matte", color = [1.0, 1.0, 1.0], kd = 1.0 }}
+            "#
+        ));
+        for px in film.pixels() {
+            for ch in px {
+                assert!((f64::from(*ch) - 1.0).abs() < 1e-6, "{integrator}: {px:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn furnace_with_a_coloured_map_sees_the_map_on_misses() {
+    // A 2×1 map (left half red, right half blue) seen by rays along −z: u = ½ is the
+    // boundary, so pixels see a mix; with no object every pixel is that lookup exactly.
+    let dir = std::env::temp_dir().join(format!("raggio-env-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut film = Film::new(2, 1).unwrap();
+    film.pixels_mut()[0] = [2.0, 0.0, 0.0];
+    film.pixels_mut()[1] = [0.0, 0.0, 4.0];
+    std::fs::write(
+        dir.join("env.exr"),
+        film.encode(raggio::film::ImageFormat::Exr, &Default::default())
+            .unwrap(),
+    )
+    .unwrap();
+    let text = r#"
+        [image]
+        width = 2
+        height = 2
+        [[lights]]
+        type = "environment"
+        image = "env.exr"
+        intensity = 0.5
+        [[objects]]
+        type = "sphere"
+        center = [100.0, 0.0, 0.0]
+        radius = 1.0
+        material = { type = "matte", color = [1.0, 1.0, 1.0] }
+        "#;
+    let source = raggio::scene::Source {
+        name: "env.toml".into(),
+        base: dir.clone(),
+    };
+    let scene = Scene::parse_source(text, Syntax::Toml, &source).unwrap();
+    let out = render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
+        .unwrap()
+        .film;
+    // Direction (0, 0, −1): u = ½, halfway between the texel centres: (1, 0, 2) · 0.5.
+    for px in out.pixels() {
+        assert_eq!(*px, [0.5, 0.0, 1.0]);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn disk_light_irradiance_matches_the_analytic_form() {
+    // A white kd = 1 floor under a downward disk of radius R at height h: the point
+    // below the centre receives E = L π R² / (h² + R²), and reflects E / π.
+    let (h, r, l) = (2.0, 1.5, 3.0);
+    let film = render_text(&format!(
+        r#"
+        [image]
+        width = 1
+        height = 1
+        pixel_size = 1e-4
+        samples = 64
+        {camera}
+        [integrator]
+        type = "area_lighting"
+        [[lights]]
+        type = "area"
+        intensity = {l:?}
+        samples = 1024
+        shape = {{ type = "disk", center = [0.0, {h:?}, 0.0], normal = [0.0, -1.0, 0.0], radius = {r:?} }}
+        [[objects]]
+        type = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [0.0, 1.0, 0.0]
+        material = {{ type = "matte", color = [1.0, 1.0, 1.0] }}
+        "#,
+        camera = camera_down(1.0)
+    ));
+    let want = l * PI * r * r / (h * h + r * r) / PI;
+    let got = f64::from(film.pixels()[0][0]);
+    // 65 536 samples of a bounded estimator: well under 1 % standard error.
+    assert!((got - want).abs() < 0.01 * want, "{got} vs {want}");
+}
+
+/// Six rectangles enclosing [−1, 1]³, outward normals, with `skip` left out.
+fn box_walls(skip: Option<usize>) -> String {
+    let walls = [
+        ("[-1.0, -1.0, -1.0]", "[0.0, 0.0, 2.0]", "[2.0, 0.0, 0.0]"), // floor, −y
+        ("[-1.0, 1.0, -1.0]", "[2.0, 0.0, 0.0]", "[0.0, 0.0, 2.0]"),  // ceiling, +y
+        ("[-1.0, -1.0, -1.0]", "[0.0, 2.0, 0.0]", "[0.0, 0.0, 2.0]"), // −x
+        ("[1.0, -1.0, -1.0]", "[0.0, 0.0, 2.0]", "[0.0, 2.0, 0.0]"),  // +x
+        ("[-1.0, -1.0, -1.0]", "[2.0, 0.0, 0.0]", "[0.0, 2.0, 0.0]"), // −z
+        ("[-1.0, -1.0, 1.0]", "[0.0, 2.0, 0.0]", "[2.0, 0.0, 0.0]"),  // +z
+    ];
+    let mut s = String::new();
+    for (i, (p0, a, b)) in walls.iter().enumerate() {
+        if Some(i) == skip {
+            continue;
+        }
+        s += &format!(
+            "[[objects]]\ntype = \"rectangle\"\np0 = {p0}\na = {a}\nb = {b}\nmaterial = \"wall\"\n"
+        );
+    }
+    s
+}
+
+fn box_scene(skip: Option<usize>) -> Film {
+    render_text(&format!(
+        r#"
+        [image]
+        width = 16
+        height = 16
+        pixel_size = 0.1
+        samples = 4
+        {camera}
+        [integrator]
+        type = "area_lighting"
+        [materials.wall]
+        type = "matte"
+        color = [0.5, 0.5, 0.5]
+        ka = 0.5
+        [[lights]]
+        type = "ambient"
+        intensity = 0.25
+        [[lights]]
+        type = "point"
+        position = [0.3, 3.0, 0.2]
+        intensity = 100.0
+        [[lights]]
+        type = "area"
+        intensity = 10.0
+        samples = 8
+        shape = {{ type = "rectangle", p0 = [-2.0, 4.0, -2.0], a = [4.0, 0.0, 0.0], b = [0.0, 0.0, 4.0] }}
+        {walls}
+        "#,
+        camera = camera_down(0.5),
+        walls = box_walls(skip)
+    ))
+}
+
+#[test]
+fn no_light_leaks_into_a_closed_box() {
+    // Inside the box only the ambient term remains: cd · La · ka, exactly.
+    let want = (0.5f64 * 0.25 * 0.5) as f32;
+    for px in box_scene(None).pixels() {
+        assert_eq!(*px, [want; 3]);
+    }
+    // Without the ceiling the same floor is lit: the test can see light.
+    let open = box_scene(Some(1));
+    assert!(open.pixels().iter().all(|p| p[0] > 2.0 * want));
+}
+
+fn ao_scene(wall: bool, samples: u32, distance: &str) -> Film {
+    let wall = if wall {
+        "[[objects]]\ntype = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [1.0, 0.0, 0.0]\nmaterial = \"m\"\n"
+    } else {
+        ""
+    };
+    render_text(&format!(
+        r#"
+        [image]
+        width = 8
+        height = 1
+        pixel_size = 0.25
+        samples = {samples}
+        {camera}
+        [materials.m]
+        type = "matte"
+        color = [1.0, 1.0, 1.0]
+        ka = 1.0
+        kd = 0.0
+        [[lights]]
+        type = "ambient_occlusion"
+        intensity = 0.8
+        min_amount = 0.25
+        samples = 16
+        {distance}
+        [[objects]]
+        type = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [0.0, 1.0, 0.0]
+        material = "m"
+        {wall}
+        "#,
+        camera = camera_down(1.0)
+    ))
+}
+
+#[test]
+fn ambient_occlusion_open_plane_gets_full_ambient() {
+    // Nothing above the plane: every occlusion ray escapes, La exactly.
+    for px in ao_scene(false, 4, "").pixels() {
+        assert_eq!(*px, [0.8f32; 3]);
+    }
+}
+
+#[test]
+fn ambient_occlusion_darkens_a_corner() {
+    // An infinite wall x = 0 on the floor: from any floor point every direction with
+    // d_x < 0 rises into the wall, so exactly half of the cosine-weighted hemisphere is
+    // blocked, and La (½ + ½ min_amount) = 0.8 · 0.625 = 0.5 on both sides.
+    // 4096 rays per pixel: σ = 0.8 · 0.75 · 0.5 / 64 ≈ 0.005.
+    let film = ao_scene(true, 256, "");
+    for c in 0..8 {
+        let v = f64::from(film.get(c, 0).r);
+        assert!((v - 0.5).abs() < 0.025, "pixel {c}: {v}");
+    }
+}
+
+#[test]
+fn ambient_occlusion_distance_limits_the_corner() {
+    // Blockers count only within 0.5: a point at x ≥ 0.5 from the wall meets it no
+    // nearer than x, so it gets full ambient exactly; nearer points get less.
+    let film = ao_scene(true, 64, "distance = 0.5");
+    let row: Vec<f64> = (4..8).map(|c| f64::from(film.get(c, 0).r)).collect();
+    assert_eq!(row[2..], [0.8f32 as f64; 2], "{row:?}");
+    assert!(row[0] < row[1] && row[1] < 0.8 && row[0] > 0.5, "{row:?}");
+}
+
+fn penumbra_row(integrator: &str, blocker: bool) -> Vec<f64> {
+    let blocker = if blocker {
+        r#"
+        [[objects]]
+        type = "rectangle"
+        p0 = [-10.0, 2.0, -10.0]
+        a = [10.0, 0.0, 0.0]
+        b = [0.0, 0.0, 20.0]
+        material = { type = "matte", color = [1.0, 1.0, 1.0] }
+        "#
+    } else {
+        ""
+    };
+    // A square light of width 2 at height 4 over x ∈ [−1, 1]; a blocker at height 2
+    // covering x < 0. A floor point at x sees the light points lx > −x: umbra for x < −1,
+    // full light for x > 1, a penumbra between whose brightness grows with x.
+    let film = render_text(&format!(
+        r#"
+        [image]
+        width = 16
+        height = 1
+        pixel_size = 0.25
+        samples = 16
+        sampler = "regular"
+        {camera}
+        [integrator]
+        type = "{integrator}"
+        [[lights]]
+        type = "area"
+        intensity = 5.0
+        samples = 256
+        shape = {{ type = "rectangle", p0 = [-1.0, 4.0, -1.0], a = [2.0, 0.0, 0.0], b = [0.0, 0.0, 2.0] }}
+        {blocker}
+        [[objects]]
+        type = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [0.0, 1.0, 0.0]
+        material = {{ type = "matte", color = [1.0, 1.0, 1.0] }}
+        "#,
+        camera = camera_down(1.0)
+    ));
+    (0..16).map(|c| f64::from(film.get(c, 0).r)).collect()
+}
+
+#[test]
+fn soft_shadow_penumbra_is_monotonic() {
+    // Pixel c covers floor x ∈ [−2 + c/4, −2 + (c+1)/4]. Dividing by the same render
+    // without the blocker (the same samples: every pixel's stream is seeded by its index)
+    // leaves the visible fraction of the light's irradiance, which must be 0 in the
+    // umbra, 1 in full light and rise through the penumbra.
+    let soft = penumbra_row("area_lighting", true);
+    let open = penumbra_row("area_lighting", false);
+    let frac: Vec<f64> = soft.iter().zip(&open).map(|(s, o)| s / o).collect();
+    for &v in &frac[..4] {
+        assert_eq!(v, 0.0, "{frac:?}");
+    }
+    for &v in &frac[4..12] {
+        assert!(v > 0.0 && v < 1.0, "{frac:?}");
+    }
+    for &v in &frac[12..] {
+        assert_eq!(v, 1.0, "{frac:?}");
+    }
+    for w in frac[3..13].windows(2) {
+        assert!(w[1] > w[0], "{frac:?}");
+    }
+    // Ray casting lights from the light's centre only: a hard shadow, no penumbra.
+    let hard = penumbra_row("raycast", true);
+    assert!(hard[..8].iter().all(|&v| v == 0.0), "{hard:?}");
+    assert!(hard[8..].iter().all(|&v| v > 0.0), "{hard:?}");
+}
