@@ -336,3 +336,22 @@ fn soft_shadow_penumbra_is_monotonic() {
     assert!(hard[..8].iter().all(|&v| v == 0.0), "{hard:?}");
     assert!(hard[8..].iter().all(|&v| v > 0.0), "{hard:?}");
 }
+
+#[test]
+fn book_scenes_load_with_their_lights() {
+    use raggio::light::Light;
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/book");
+    let area = Scene::load(&dir.join("lights-area.toml")).unwrap();
+    let areas = area
+        .world
+        .lights
+        .iter()
+        .filter(|l| matches!(l, Light::Area(_)));
+    assert_eq!(areas.count(), 3);
+    // Each area light adds its visible, emissive shape as an object.
+    assert_eq!(area.world.objects.len(), 4 + 3);
+    let env = Scene::load(&dir.join("lights-environment.toml")).unwrap();
+    assert!(env.world.environment.as_ref().unwrap().image.is_some());
+    let ao = Scene::load(&dir.join("lights-ambient-occlusion.toml")).unwrap();
+    assert_eq!(ao.world.ambient_occlusion.unwrap().samples, 8);
+}
