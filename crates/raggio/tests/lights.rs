@@ -251,7 +251,7 @@ fn ambient_occlusion_darkens_a_corner() {
     // 4096 rays per pixel: σ = 0.8 · 0.75 · 0.5 / 64 ≈ 0.005.
     let film = ao_scene(true, 256, "");
     for c in 0..8 {
-        let v = f64::from(film.get(c, 0).r);
+        let v = film.get(c, 0).r;
         assert!((v - 0.5).abs() < 0.025, "pixel {c}: {v}");
     }
 }
@@ -261,7 +261,7 @@ fn ambient_occlusion_distance_limits_the_corner() {
     // Blockers count only within 0.5: a point at x ≥ 0.5 from the wall meets it no
     // nearer than x, so it gets full ambient exactly; nearer points get less.
     let film = ao_scene(true, 64, "distance = 0.5");
-    let row: Vec<f64> = (4..8).map(|c| f64::from(film.get(c, 0).r)).collect();
+    let row: Vec<f64> = (4..8).map(|c| film.get(c, 0).r).collect();
     assert_eq!(row[2..], [0.8f32 as f64; 2], "{row:?}");
     assert!(row[0] < row[1] && row[1] < 0.8 && row[0] > 0.5, "{row:?}");
 }
@@ -307,7 +307,7 @@ fn penumbra_row(integrator: &str, blocker: bool) -> Vec<f64> {
         "#,
         camera = camera_down(1.0)
     ));
-    (0..16).map(|c| f64::from(film.get(c, 0).r)).collect()
+    (0..16).map(|c| film.get(c, 0).r).collect()
 }
 
 #[test]
