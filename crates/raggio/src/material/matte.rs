@@ -34,7 +34,12 @@ impl Shade for Matte {
         let p = hit.point();
         let cd = self.color.eval(&hit.surface);
         let world = tracer.world;
-        let mut radiance = cd * tracer.ambient(&hit.surface, n) * self.ka;
+        // With ka = 0 the ambient term is zero: skip it, and the occlusion rays with it.
+        let mut radiance = if self.ka > 0.0 {
+            cd * tracer.ambient(&hit.surface, n) * self.ka
+        } else {
+            Color::BLACK
+        };
         for light in &world.lights {
             let count = tracer.light_samples(light);
             // Average several shadow samples; one sample keeps its exact value.
