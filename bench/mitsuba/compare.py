@@ -364,6 +364,11 @@ def main() -> None:
     if not a.raggio.exists():
         sys.exit(f"no raggio binary at {a.raggio}: cargo build --release -p raggio-cli")
 
+    # raggio validates the scene (scenes.py trusts it): fail before rendering anything.
+    chk = subprocess.run([str(a.raggio), "check", str(a.scene)], capture_output=True, text=True)
+    if chk.returncode != 0:
+        sys.exit(chk.stderr.strip() or f"raggio check {a.scene} failed")
+
     import drjit as dr
     import mitsuba as mi
 
