@@ -15,7 +15,12 @@ use std::process::ExitCode;
 /// Scenes are TOML files (or JSON with the same schema, by the `.json` extension); the
 /// format is documented in docs/scene-format.md.
 #[derive(Parser, Debug)]
-#[command(name = "raggio", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "raggio",
+    version,
+    propagate_version = true,
+    after_help = "Examples:\n  raggio render scenes/seed/multiple-objects.toml -o out.png\n  raggio render scenes/seed/resolution.toml -o small.png --width 12 --height 8\n  raggio render scenes/seed/multiple-objects-lit.toml -o lit.exr --samples 64 --seed 7\n  raggio check scenes/seed/single-sphere.toml"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
