@@ -1,9 +1,21 @@
 //! Cameras and the view plane (seed §4).
 
+mod fisheye;
+mod frame;
 mod orthographic;
+mod pinhole;
+mod spherical;
+mod stereo;
+mod thin_lens;
 mod view_plane;
 
+pub use fisheye::Fisheye;
+pub use frame::Frame;
 pub use orthographic::Orthographic;
+pub use pinhole::{Pinhole, Projection};
+pub use spherical::Spherical;
+pub use stereo::{Eye, Stereo, Viewing};
+pub use thin_lens::ThinLens;
 pub use view_plane::ViewPlane;
 
 use crate::ray::Ray;
@@ -45,25 +57,43 @@ pub trait Camera: Send + Sync {
 pub enum AnyCamera {
     /// Parallel rays (seed §4).
     Orthographic(Orthographic),
+    /// Perspective through a point (RTFGU ch. 9).
+    Pinhole(Pinhole),
+    /// Perspective through a lens, with depth of field (RTFGU ch. 10).
+    ThinLens(ThinLens),
+    /// Equidistant fisheye (RTFGU §11.2).
+    Fisheye(Fisheye),
+    /// Spherical panorama (RTFGU §11.3).
+    Spherical(Spherical),
+    /// Two perspective eyes side by side (RTFGU ch. 12).
+    Stereo(Stereo),
+}
+
+/// Evaluates `$e` with `$c` bound to the camera inside whichever variant `$self` is.
+macro_rules! each {
+    ($self:expr, $c:ident => $e:expr) => {
+        match $self {
+            AnyCamera::Orthographic($c) => $e,
+            AnyCamera::Pinhole($c) => $e,
+            AnyCamera::ThinLens($c) => $e,
+            AnyCamera::Fisheye($c) => $e,
+            AnyCamera::Spherical($c) => $e,
+            AnyCamera::Stereo($c) => $e,
+        }
+    };
 }
 
 impl Camera for AnyCamera {
     #[inline]
     fn generate_ray(&self, vp: &ViewPlane, sample: &CameraSample) -> Option<Ray> {
-        match self {
-            AnyCamera::Orthographic(c) => c.generate_ray(vp, sample),
-        }
+        each!(self, c => c.generate_ray(vp, sample))
     }
 
     fn film_size(&self, vp: &ViewPlane) -> (u32, u32) {
-        match self {
-            AnyCamera::Orthographic(c) => c.film_size(vp),
-        }
+        each!(self, c => c.film_size(vp))
     }
 
     fn uses_lens(&self) -> bool {
-        match self {
-            AnyCamera::Orthographic(c) => c.uses_lens(),
-        }
+        each!(self, c => c.uses_lens())
     }
 }
