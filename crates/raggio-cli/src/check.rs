@@ -1,7 +1,7 @@
 //! `raggio check`: validate a scene and summarise it.
 
 use crate::Failure;
-use raggio::camera::AnyCamera;
+use raggio::camera::{AnyCamera, Pinhole, Projection, Viewing};
 use raggio::color::Color;
 use raggio::film::Transfer;
 use raggio::geometry::Geometry;
@@ -15,6 +15,16 @@ pub fn run(path: &Path) -> Result<(), Failure> {
     let scene = Scene::load(path).map_err(|e| Failure(e.to_string()))?;
     print!("{}", summary(path, &scene));
     Ok(())
+}
+
+/// A perspective camera's eye, direction and view-plane distance.
+fn perspective(p: &Pinhole) -> String {
+    let f = p.frame();
+    let d = match *p.projection() {
+        Projection::Distance { d, zoom } => format!("view plane at {d}, zoom {zoom}"),
+        Projection::Fov { degrees, .. } => format!("horizontal fov {degrees}°"),
+    };
+    format!("at {} looking along {}, {d}", v(f.eye), v(-f.w))
 }
 
 fn v(p: Vec3) -> String {
@@ -67,6 +77,46 @@ fn summary(path: &Path, scene: &Scene) -> String {
                 "  camera      orthographic, rays along {}\n",
                 v(o.direction())
             )
+        }
+        AnyCamera::Pinhole(p) => {
+            out += &format!("  camera      pinhole, {}\n", perspective(p));
+        }
+        AnyCamera::ThinLens(t) => {
+            out += &format!(
+                "  camera      thin lens, {}, lens radius {}, in focus at {}\n",
+                perspective(t.pinhole()),
+                t.lens_radius(),
+                t.focal_distance()
+            );
+        }
+        AnyCamera::Fisheye(f) => {
+            out += &format!(
+                "  camera      fisheye at {} looking along {}, psi_max {}°\n",
+                v(f.frame().eye),
+                v(-f.frame().w),
+                f.psi_max()
+            );
+        }
+        AnyCamera::Spherical(c) => {
+            let (lambda, psi) = c.fields_of_view();
+            out += &format!(
+                "  camera      spherical at {} looking along {}, lambda_max {lambda}°, psi_max {psi}°\n",
+                v(c.frame().eye),
+                v(-c.frame().w)
+            );
+        }
+        AnyCamera::Stereo(st) => {
+            let (l, r) = st.eyes();
+            let (fw, fh) = scene.film_size();
+            out += &format!(
+                "  camera      stereo ({} viewing), film {fw}×{fh}, eyes {} apart; left eye {}\n",
+                match st.viewing() {
+                    Viewing::Parallel => "parallel",
+                    Viewing::Transverse => "transverse",
+                },
+                (r.pinhole().frame().eye - l.pinhole().frame().eye).length(),
+                perspective(l.pinhole())
+            );
         }
     }
     let spheres = w

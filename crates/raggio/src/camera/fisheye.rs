@@ -13,6 +13,7 @@ use crate::ray::Ray;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fisheye {
     frame: Frame,
+    psi_max_degrees: f64,
     half_psi_max: f64,
 }
 
@@ -25,8 +26,19 @@ impl Fisheye {
         }
         Some(Fisheye {
             frame,
+            psi_max_degrees,
             half_psi_max: (0.5 * psi_max_degrees).to_radians(),
         })
+    }
+
+    /// The camera's frame.
+    pub fn frame(&self) -> &Frame {
+        &self.frame
+    }
+
+    /// The field of view `ψ_max` across the image circle, in degrees.
+    pub fn psi_max(&self) -> f64 {
+        self.psi_max_degrees
     }
 
     /// The ray through normalised view-plane point `(xn, yn)`, or `None` outside the

@@ -17,6 +17,8 @@ pub enum Projection {
     /// The view plane at the distance where the window's **width** subtends the
     /// horizontal field of view `fov`: `d = (width · s / 2) / tan(fov / 2)`.
     Fov {
+        /// The horizontal field of view in degrees, as given.
+        degrees: f64,
         /// `tan(fov / 2)`, precomputed.
         tan_half: f64,
     },
@@ -29,6 +31,7 @@ impl Projection {
             return None;
         }
         Some(Projection::Fov {
+            degrees: fov_degrees,
             tan_half: (0.5 * fov_degrees).to_radians().tan(),
         })
     }
@@ -41,7 +44,7 @@ impl Projection {
         let (x, y) = vp.point(s.col, s.row, s.offset[0], s.offset[1]);
         match *self {
             Projection::Distance { d, zoom } => (x / zoom, y / zoom, d),
-            Projection::Fov { tan_half } => (x, y, 0.5 * vp.window_width() / tan_half),
+            Projection::Fov { tan_half, .. } => (x, y, 0.5 * vp.window_width() / tan_half),
         }
     }
 }

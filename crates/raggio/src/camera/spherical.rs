@@ -11,6 +11,8 @@ use crate::ray::Ray;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spherical {
     frame: Frame,
+    /// `(λ_max, ψ_max)` in degrees, as given.
+    degrees: (f64, f64),
     half_lambda_max: f64,
     half_psi_max: f64,
 }
@@ -26,9 +28,20 @@ impl Spherical {
         }
         Some(Spherical {
             frame,
+            degrees: (lambda_max_degrees, psi_max_degrees),
             half_lambda_max: (0.5 * lambda_max_degrees).to_radians(),
             half_psi_max: (0.5 * psi_max_degrees).to_radians(),
         })
+    }
+
+    /// The camera's frame.
+    pub fn frame(&self) -> &Frame {
+        &self.frame
+    }
+
+    /// The horizontal and vertical fields of view `(λ_max, ψ_max)`, in degrees.
+    pub fn fields_of_view(&self) -> (f64, f64) {
+        self.degrees
     }
 
     /// The ray through the normalised view-plane point `(xn, yn)`.

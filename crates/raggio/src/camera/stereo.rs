@@ -23,7 +23,8 @@ pub enum Eye {
 }
 
 impl Eye {
-    fn pinhole(&self) -> &Pinhole {
+    /// The pinhole camera of the eye (for a thin lens, the one it replaces).
+    pub fn pinhole(&self) -> &Pinhole {
         match self {
             Eye::Pinhole(p) => p,
             Eye::ThinLens(t) => t.pinhole(),
@@ -106,6 +107,11 @@ impl Stereo {
             Viewing::Parallel => [(&self.left, 1.0), (&self.right, -1.0)],
             Viewing::Transverse => [(&self.right, -1.0), (&self.left, 1.0)],
         }
+    }
+
+    /// How the halves are arranged.
+    pub fn viewing(&self) -> Viewing {
+        self.viewing
     }
 
     /// The eye cameras, left then right.

@@ -40,6 +40,11 @@ impl ThinLens {
         ThinLens { pinhole, ..*self }
     }
 
+    /// The radius of the lens.
+    pub fn lens_radius(&self) -> f64 {
+        self.lens_radius
+    }
+
     /// The distance of the plane in focus from the lens, along the axis.
     pub fn focal_distance(&self) -> f64 {
         self.focal_distance

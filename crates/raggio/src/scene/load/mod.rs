@@ -39,7 +39,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
     let image_node = top.get("image").ok_or_else(|| top.missing("image"))?;
     let (image, encoding) = image::image(file, image_node)?;
     let camera = match top.get("camera") {
-        Some(n) => camera::camera(file, n)?,
+        Some(n) => camera::camera(file, n, &image)?,
         None => camera::default_camera(),
     };
     let integrator = match top.get("integrator") {
