@@ -86,7 +86,7 @@ mod tests {
         for psi_max in [10.0, 90.0, 180.0, 270.0, 360.0] {
             let cam = Fisheye::new(frame(), psi_max).unwrap();
             for (xn, yn) in [(0.0, 0.0), (0.3, 0.0), (0.0, -0.5), (0.6, 0.8), (-0.1, 0.2)] {
-                let r = ((xn * xn + yn * yn) as f64).sqrt();
+                let r = f64::hypot(xn, yn);
                 let ray = cam.ray_through_normalized(xn, yn).unwrap();
                 assert!((ray.direction.length() - 1.0).abs() < 1e-15);
                 let cos = ray.direction.dot(Vec3::X).clamp(-1.0, 1.0);

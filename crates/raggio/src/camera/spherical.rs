@@ -21,9 +21,9 @@ impl Spherical {
     /// The panorama at `frame` covering `lambda_max_degrees ∈ (0, 360]` horizontally and
     /// `psi_max_degrees ∈ (0, 180]` vertically; `None` outside those ranges.
     pub fn new(frame: Frame, lambda_max_degrees: f64, psi_max_degrees: f64) -> Option<Spherical> {
-        if !(lambda_max_degrees > 0.0 && lambda_max_degrees <= 360.0)
-            || !(psi_max_degrees > 0.0 && psi_max_degrees <= 180.0)
-        {
+        let lambda_ok = lambda_max_degrees > 0.0 && lambda_max_degrees <= 360.0;
+        let psi_ok = psi_max_degrees > 0.0 && psi_max_degrees <= 180.0;
+        if !(lambda_ok && psi_ok) {
             return None;
         }
         Some(Spherical {

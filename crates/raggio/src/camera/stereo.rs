@@ -81,7 +81,7 @@ impl Stereo {
         viewing: Viewing,
         gap: u32,
     ) -> Option<Stereo> {
-        if !(beta_degrees >= 0.0 && beta_degrees < 180.0) {
+        if !(0.0..180.0).contains(&beta_degrees) {
             return None;
         }
         let frame = *base.pinhole().frame();

@@ -18,9 +18,9 @@ impl ThinLens {
     /// The camera seeing through `pinhole`'s view plane with a lens of radius
     /// `lens_radius ≥ 0` focused at `focal_distance > 0`; `None` for other values.
     pub fn new(pinhole: Pinhole, lens_radius: f64, focal_distance: f64) -> Option<ThinLens> {
-        if !(lens_radius >= 0.0 && lens_radius.is_finite())
-            || !(focal_distance > 0.0 && focal_distance.is_finite())
-        {
+        let radius_ok = lens_radius >= 0.0 && lens_radius.is_finite();
+        let focal_ok = focal_distance > 0.0 && focal_distance.is_finite();
+        if !(radius_ok && focal_ok) {
             return None;
         }
         Some(ThinLens {
