@@ -234,6 +234,37 @@ fn example_scenes_load_with_their_cameras() {
     }
 }
 
+#[test]
+fn example_scenes_render_small_and_show_their_spheres() {
+    // At a tenth of the resolution, one sample: each view must see more than the sky
+    // and the ground, i.e. at least one strongly coloured (sphere) pixel.
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/book");
+    for file in [
+        "cameras-pinhole.toml",
+        "cameras-thin-lens.toml",
+        "cameras-fisheye.toml",
+        "cameras-spherical.toml",
+        "cameras-stereo.toml",
+    ] {
+        let mut s = Scene::load(&dir.join(file)).unwrap();
+        let w = s.image.width / 10;
+        s.set_resolution(Some(w), None).unwrap();
+        s.set_samples(1).unwrap();
+        let f = film(&s, 1);
+        assert_eq!((f.width(), f.height()), s.film_size());
+        let coloured = f
+            .pixels()
+            .iter()
+            .filter(|p| {
+                let max = p[0].max(p[1]).max(p[2]);
+                let min = p[0].min(p[1]).min(p[2]);
+                max > 0.2 && max - min > 0.5 * max
+            })
+            .count();
+        assert!(coloured > 0, "{file}: no sphere in sight");
+    }
+}
+
 fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
     (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
 }
