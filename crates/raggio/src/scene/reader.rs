@@ -3,12 +3,14 @@
 
 use super::error::{Pos, SceneError};
 use super::node::{Node, Value};
+use super::Source;
 use crate::color::Color;
 use crate::math::Vec3;
 
 /// A table being read: which keys exist, where, and which the schema allows.
 pub(crate) struct Fields<'a> {
-    pub(crate) file: &'a str,
+    /// The scene file: its name for messages and its directory for relative file names.
+    pub(crate) file: &'a Source,
     pub(crate) path: String,
     pub(crate) pos: Pos,
     entries: &'a [(String, Pos, Node)],
@@ -27,7 +29,7 @@ impl<'a> Fields<'a> {
     /// Reads `node` as a table, failing if it is something else or has a key outside
     /// `allowed` (with a suggestion for a near miss).
     pub(crate) fn new(
-        file: &'a str,
+        file: &'a Source,
         path: &str,
         node: &'a Node,
         allowed: &[&str],

@@ -1,10 +1,167 @@
-//! Textures: a colour key may hold a colour `[r, g, b]` or a texture table.
+//! Textures: a colour key may hold a colour `[r, g, b]` or a texture table
+//! `{ type = "checker3d", … }` (documented in `docs/scene-format.md`, "Textures").
 
-use super::Result;
-use crate::scene::reader::Fields;
-use crate::texture::Texture;
+use super::{type_of, Result};
+use crate::color::Color;
+use crate::math::Vec3;
+use crate::scene::node::{Node, Value};
+use crate::scene::reader::{join, Fields};
+use crate::texture::{
+    Checker3d, CheckerPlane, Fractal, ImageMap, ImageTexture, LatticeNoise, Mapping, Marble,
+    NoisePattern, NoiseTexture, Texture, TextureSpace, Wood,
+};
+use std::sync::Arc;
 
-/// The texture at `key`: a constant colour given as `[r, g, b]`.
+const KINDS: &[&str] = &[
+    "constant",
+    "checker3d",
+    "checker_plane",
+    "image",
+    "noise",
+    "fbm",
+    "turbulence",
+    "marble",
+    "wood",
+];
+
+/// The keys of every solid texture and mapping: where it sits and how large it is.
+const SPACE: &[&str] = &["center", "scale"];
+/// The keys of the noise and its octaves.
+const NOISE: &[&str] = &["noise"];
+const OCTAVES: &[&str] = &["octaves", "lacunarity", "gain"];
+const COLORS: &[&str] = &["color1", "color2"];
+
+/// The texture at `key`: a constant colour given as `[r, g, b]`, or a texture table.
 pub(super) fn texture(f: &Fields<'_>, key: &str) -> Result<Option<Texture>> {
-    Ok(f.color(key)?.map(Texture::Constant))
+    let Some(node) = f.get(key) else {
+        return Ok(None);
+    };
+    match &node.value {
+        Value::Table(_) => table(f, &join(&f.path, key), node).map(Some),
+        Value::Array(_) => Ok(f.color(key)?.map(Texture::Constant)),
+        v => Err(f.error(
+            key,
+            node,
+            format!(
+                "expected a colour [r, g, b] or a texture table, found {}",
+                v.type_name()
+            ),
+        )),
+    }
+}
+
+fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
+    let file = parent.file;
+    let kind = type_of(file, path, node, KINDS)?;
+    let mut allowed: Vec<&str> = vec!["type"];
+    let extra: &[&[&str]] = match kind.as_str() {
+        "constant" => &[&["color"]],
+        "checker3d" => &[&["size"], COLORS, SPACE],
+        "checker_plane" => &[&["size", "line_width", "line_color"], COLORS, SPACE],
+        "image" => &[&["file", "mapping"], SPACE],
+        "noise" => &[NOISE, COLORS, SPACE],
+        "fbm" | "turbulence" => &[NOISE, OCTAVES, COLORS, SPACE],
+        "marble" => &[&["amplitude"], NOISE, OCTAVES, COLORS, SPACE],
+        _ => &[&["rings", "amplitude"], NOISE, OCTAVES, COLORS, SPACE],
+    };
+    allowed.extend(extra.iter().flat_map(|keys| keys.iter()));
+    let f = Fields::new(file, path, node, &allowed)?;
+    let color1 = f.color("color1")?.unwrap_or(Color::BLACK);
+    let color2 = f.color("color2")?.unwrap_or(Color::WHITE);
+    let space = space(&f)?;
+    Ok(match kind.as_str() {
+        "constant" => Texture::Constant(f.required("color", f.color("color")?)?),
+        "checker3d" => Texture::Checker3d(Checker3d {
+            size: f.positive("size")?.unwrap_or(1.0),
+            color1,
+            color2,
+            space,
+        }),
+        "checker_plane" => Texture::CheckerPlane(CheckerPlane {
+            size: f.positive("size")?.unwrap_or(1.0),
+            color1,
+            color2,
+            line_width: f.non_negative("line_width")?.unwrap_or(0.0),
+            line_color: f.color("line_color")?.unwrap_or(Color::BLACK),
+            space,
+        }),
+        "image" => {
+            let name = f.required("file", f.str("file")?)?;
+            let image = ImageMap::load(&file.resolve(name))
+                .map_err(|m| f.error("file", f.get("file").unwrap_or(node), m))?;
+            let mapping =
+                match f.choice("mapping", &["uv", "spherical", "cylindrical", "planar"])? {
+                    None | Some("uv") => Mapping::Uv,
+                    Some("spherical") => Mapping::Spherical,
+                    Some("cylindrical") => Mapping::Cylindrical,
+                    Some(_) => Mapping::Planar,
+                };
+            Texture::Image(ImageTexture {
+                image: Arc::new(image),
+                mapping,
+                space,
+            })
+        }
+        "noise" | "fbm" | "turbulence" => Texture::Noise(NoiseTexture {
+            pattern: if kind == "turbulence" {
+                NoisePattern::Turbulence
+            } else {
+                NoisePattern::Fbm
+            },
+            fractal: fractal(&f, if kind == "noise" { 1 } else { 6 })?,
+            color1,
+            color2,
+            space,
+        }),
+        "marble" => Texture::Marble(Marble {
+            fractal: fractal(&f, 6)?,
+            amplitude: f.non_negative("amplitude")?.unwrap_or(1.0),
+            color1,
+            color2,
+            space,
+        }),
+        _ => Texture::Wood(Wood {
+            fractal: fractal(&f, 6)?,
+            rings: f.positive("rings")?.unwrap_or(1.0),
+            amplitude: f.non_negative("amplitude")?.unwrap_or(0.1),
+            color1,
+            color2,
+            space,
+        }),
+    })
+}
+
+/// `center` (vec3, default origin) and `scale` (a number or three numbers, all `> 0`,
+/// default 1).
+fn space(f: &Fields<'_>) -> Result<TextureSpace> {
+    let center = f.vec3("center")?.unwrap_or(Vec3::ZERO);
+    let scale = match f.get("scale") {
+        None => Vec3::splat(1.0),
+        Some(n) if matches!(n.value, Value::Array(_)) => {
+            let s = f.required("scale", f.vec3("scale")?)?;
+            if !(s.x > 0.0 && s.y > 0.0 && s.z > 0.0) {
+                return Err(f.error("scale", n, "every component must be positive"));
+            }
+            s
+        }
+        Some(_) => Vec3::splat(f.required("scale", f.positive("scale")?)?),
+    };
+    Ok(TextureSpace { center, scale })
+}
+
+/// The noise (`"perlin"` or `"value"`) and, where the texture takes them, its octaves
+/// (defaults: 1 octave for `noise`, else 6, lacunarity 2, gain ½).
+fn fractal(f: &Fields<'_>, default_octaves: u32) -> Result<Fractal> {
+    let noise = match f.choice("noise", &["perlin", "value"])? {
+        Some("value") => LatticeNoise::Value,
+        _ => LatticeNoise::Perlin,
+    };
+    Ok(Fractal {
+        noise,
+        octaves: f
+            .int_in("octaves", 1, 16)?
+            .map_or(default_octaves, |o| o as u32),
+        lacunarity: f.positive("lacunarity")?.unwrap_or(2.0),
+        gain: f.non_negative("gain")?.unwrap_or(0.5),
+    })
 }
