@@ -86,9 +86,7 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
             space,
         }),
         "image" => {
-            let name = f.required("file", f.str("file")?)?;
-            let image = ImageMap::load(&file.resolve(name))
-                .map_err(|m| f.error("file", f.get("file").unwrap_or(node), m))?;
+            // The mapping first: a typo there is reported without reading the file.
             let mapping =
                 match f.choice("mapping", &["uv", "spherical", "cylindrical", "planar"])? {
                     None | Some("uv") => Mapping::Uv,
@@ -96,6 +94,9 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
                     Some("cylindrical") => Mapping::Cylindrical,
                     Some(_) => Mapping::Planar,
                 };
+            let name = f.required("file", f.str("file")?)?;
+            let image = ImageMap::load(&file.resolve(name))
+                .map_err(|m| f.error("file", f.get("file").unwrap_or(node), m))?;
             Texture::Image(ImageTexture {
                 image: Arc::new(image),
                 mapping,
