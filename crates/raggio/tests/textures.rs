@@ -323,3 +323,19 @@ fn rendered_checker_matches_the_cell_parity_of_every_pixel_centre() {
     }
     assert!(seen[0] > 100 && seen[1] > 100);
 }
+
+#[test]
+fn the_example_scenes_load_with_their_image_relative_to_the_scene() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/book");
+    for name in [
+        "textures-checker.toml",
+        "textures-image.toml",
+        "textures-marble-wood.toml",
+    ] {
+        let s = Scene::load(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            s.world.materials.iter().all(|m| m.unlit().is_none()),
+            "{name}"
+        );
+    }
+}
