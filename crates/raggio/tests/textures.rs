@@ -339,3 +339,55 @@ fn the_example_scenes_load_with_their_image_relative_to_the_scene() {
         );
     }
 }
+
+mod properties {
+    use proptest::prelude::*;
+    use raggio::color::Color;
+    use raggio::math::Vec3;
+    use raggio::texture::{Checker3d, LatticeNoise, TextureSpace};
+
+    fn coord() -> impl Strategy<Value = f64> {
+        -1.0e3..1.0e3f64
+    }
+
+    proptest! {
+        /// Both noises are bounded and Lipschitz: |∂n/∂x| ≤ 8.5 (the fade weights'
+        /// derivatives sum to ≤ 3.75 over corner terms ≤ 2, plus the gradients ≤ 1).
+        #[test]
+        fn noise_is_bounded_and_lipschitz(
+            x in coord(), y in coord(), z in coord(),
+            dx in -1e-3..1e-3f64, dy in -1e-3..1e-3f64, dz in -1e-3..1e-3f64,
+        ) {
+            let p = Vec3::new(x, y, z);
+            let d = Vec3::new(dx, dy, dz);
+            for n in [LatticeNoise::Perlin, LatticeNoise::Value] {
+                let (a, b) = (n.eval(p), n.eval(p + d));
+                prop_assert!(a.abs() <= n.bound());
+                prop_assert!((a - b).abs() <= 8.5 * (dx.abs() + dy.abs() + dz.abs()) + 1e-9);
+            }
+        }
+
+        /// One cell along any axis flips the 3D checker's colour; two cells keep it.
+        #[test]
+        fn checker_flips_every_cell(
+            x in coord(), y in coord(), z in coord(), axis in 0usize..3, size in 0.1..10.0f64,
+        ) {
+            let c = Checker3d {
+                size,
+                color1: Color::WHITE,
+                color2: Color::BLACK,
+                space: TextureSpace::default(),
+            };
+            // Keep clear of cell boundaries, where rounding decides.
+            let f = |v: f64| { let t = v / size; t - t.floor() };
+            prop_assume!([x, y, z].iter().all(|&v| f(v) > 1e-3 && f(v) < 1.0 - 1e-3));
+            let p = Vec3::new(x, y, z);
+            let mut step = [0.0; 3];
+            step[axis] = size;
+            let s = Vec3::from(step);
+            prop_assert_ne!(c.at(p), c.at(p + s));
+            prop_assert_eq!(c.at(p), c.at(p + s * 2.0));
+            prop_assert_ne!(c.at(p), c.at(p - s));
+        }
+    }
+}

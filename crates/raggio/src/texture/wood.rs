@@ -33,7 +33,7 @@ impl Wood {
         let s = self.rings * (r + self.amplitude * self.fractal.fbm(p) / self.fractal.weight());
         let t = s - s.floor();
         // `s − ⌊s⌋` can round to 1 for tiny negative s; NaN for a non-finite point.
-        if t >= 0.0 && t < 1.0 {
+        if (0.0..1.0).contains(&t) {
             t
         } else {
             0.0

@@ -31,7 +31,7 @@ mod tests {
         // Either side of the seam on −z: u near 1 and near 0.
         let east = spherical(Vec3::new(1e-9, 0.0, -1.0))[0];
         let west = spherical(Vec3::new(-1e-9, 0.0, -1.0))[0];
-        assert!(east > 1.0 - 1e-9 && east <= 1.0 && west < 1e-9 && west >= 0.0);
+        assert!(east > 1.0 - 1e-9 && east <= 1.0 && (0.0..1e-9).contains(&west));
         // 45° north on +z: θ = π/4, v = ¾.
         assert!((spherical(Vec3::new(0.0, 1.0, 1.0))[1] - 0.75).abs() < 1e-15);
         assert_eq!(spherical(Vec3::ZERO), [0.5, 0.5]);
