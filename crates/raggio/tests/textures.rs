@@ -244,6 +244,9 @@ fn constant_colours_keep_the_fast_path_and_textures_do_not() {
     );
     let s = load(&dir.0, &flat("{ type = \"checker3d\" }")).unwrap();
     assert_eq!(s.world.materials[0].unlit(), None);
+    // `checker` is another name for `checker3d`.
+    let s = load(&dir.0, &flat("{ type = \"checker\", size = 2.0 }")).unwrap();
+    assert!(matches!(texture(&s), Texture::Checker3d(c) if c.size == 2.0));
 }
 
 #[test]

@@ -14,6 +14,7 @@ use std::sync::Arc;
 
 const KINDS: &[&str] = &[
     "constant",
+    "checker",
     "checker3d",
     "checker_plane",
     "image",
@@ -56,7 +57,7 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
     let mut allowed: Vec<&str> = vec!["type"];
     let extra: &[&[&str]] = match kind.as_str() {
         "constant" => &[&["color"]],
-        "checker3d" => &[&["size"], COLORS, SPACE],
+        "checker" | "checker3d" => &[&["size"], COLORS, SPACE],
         "checker_plane" => &[&["size", "line_width", "line_color"], COLORS, SPACE],
         "image" => &[&["file", "mapping"], SPACE],
         "noise" => &[NOISE, COLORS, SPACE],
@@ -71,7 +72,7 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
     let space = space(&f)?;
     Ok(match kind.as_str() {
         "constant" => Texture::Constant(f.required("color", f.color("color")?)?),
-        "checker3d" => Texture::Checker3d(Checker3d {
+        "checker" | "checker3d" => Texture::Checker3d(Checker3d {
             size: f.positive("size")?.unwrap_or(1.0),
             color1,
             color2,
