@@ -88,6 +88,20 @@ impl Tracer<'_> {
         c
     }
 
+    /// As [`Tracer::trace_secondary`], with the distance along `ray` to the surface it
+    /// hit (infinite when it hits nothing or is not traced): the path length through a
+    /// medium for Beer–Lambert attenuation (RTFGU §28.6). `ray.direction` must be unit.
+    pub fn trace_secondary_with_distance(&mut self, ray: &Ray) -> (Color, f64) {
+        if self.depth >= self.integrator.max_depth() {
+            return (Color::BLACK, f64::INFINITY);
+        }
+        self.stats.count(RayKind::Secondary);
+        self.depth += 1;
+        let c = self.radiance_and_distance(ray);
+        self.depth -= 1;
+        c
+    }
+
     /// Whether a light in unit direction `wi`, at distance `distance` (infinite for a
     /// directional light), is visible from `surface`. Casts one shadow ray.
     #[inline]
@@ -101,17 +115,23 @@ impl Tracer<'_> {
         [self.rng.next_f64(), self.rng.next_f64()]
     }
 
+    #[inline]
     fn radiance(&mut self, ray: &Ray) -> Color {
+        self.radiance_and_distance(ray).0
+    }
+
+    #[inline]
+    fn radiance_and_distance(&mut self, ray: &Ray) -> (Color, f64) {
         let world = self.world;
         let Some((t, object)) = world.nearest_t(ray, f64::INFINITY) else {
-            return world.miss(ray);
+            return (world.miss(ray), f64::INFINITY);
         };
         let material = &world.materials[world.objects[object].material];
         // An unlit material needs no hit point: the seed computes it only for shading.
         if let Some(color) = material.unlit() {
-            return color;
+            return (color, t);
         }
         let hit = world.hit_at(ray, t, object);
-        material.shade(&hit, ray, self)
+        (material.shade(&hit, ray, self), t)
     }
 }

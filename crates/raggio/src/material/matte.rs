@@ -1,13 +1,13 @@
 //! The matte material: ambient plus Lambertian diffuse (RTFGU ch. 14).
 
+use super::brdf::Lambertian;
+use super::direct::direct_lighting;
 use super::Shade;
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
-use crate::light::Illuminate;
 use crate::ray::Ray;
 use crate::texture::{Evaluate, Texture};
-use std::f64::consts::PI;
 
 /// A Lambertian surface: `L = ka·cd·La + Σ kd·cd/π · E · cos θ` over the lights that
 /// see the point.
@@ -31,29 +31,10 @@ impl Shade for Matte {
     fn shade(&self, hit: &Hit, ray: &Ray, tracer: &mut Tracer<'_>) -> Color {
         // Both sides of a surface are matte: shade with the normal facing the viewer.
         let n = hit.facing_normal(ray.direction);
-        let p = hit.point();
         let cd = self.color.eval(&hit.surface);
-        let world = tracer.world;
-        let mut radiance = cd * world.ambient * self.ka;
-        for light in &world.lights {
-            let u = if light.is_delta() {
-                [0.5; 2]
-            } else {
-                tracer.next_2d()
-            };
-            let Some(sample) = light.sample_li(p, u) else {
-                continue;
-            };
-            let cos = n.dot(sample.wi);
-            if cos <= 0.0 {
-                continue;
-            }
-            if light.casts_shadows() && !tracer.visible(&hit.surface, sample.wi, sample.distance) {
-                continue;
-            }
-            // Divide by π last, so that E = π, kd = cd = cos θ = 1 gives exactly 1.
-            radiance += cd * sample.irradiance * (self.kd * cos) / PI;
-        }
-        radiance
+        let ambient = Lambertian { kd: self.ka }.rho(cd) * tracer.world.ambient;
+        // kd·cd/π rounds so that E = π, kd = cd = cos θ = 1 still gives exactly 1.
+        let f = Lambertian { kd: self.kd }.f(cd);
+        ambient + direct_lighting(hit, n, tracer, |_| f)
     }
 }

@@ -1,10 +1,28 @@
 //! Materials: how a hit point turns the lights into a colour (seed §1, step 4).
 
+mod beer_lambert;
+pub mod brdf;
+pub mod btdf;
+mod dielectric;
+mod direct;
+mod emissive;
 mod flat;
+mod glossy_reflector;
 mod matte;
+mod phong;
+mod reflective;
+mod transparent;
 
+pub use beer_lambert::beer_lambert;
+pub use dielectric::Dielectric;
+pub use direct::direct_lighting;
+pub use emissive::Emissive;
 pub use flat::Flat;
+pub use glossy_reflector::GlossyReflector;
 pub use matte::Matte;
+pub use phong::Phong;
+pub use reflective::Reflective;
+pub use transparent::Transparent;
 
 use crate::color::Color;
 use crate::hit::Hit;
@@ -25,6 +43,18 @@ pub enum Material {
     Flat(Flat),
     /// Lambertian diffuse with an ambient term (RTFGU ch. 14).
     Matte(Matte),
+    /// Diffuse plus a glossy highlight (RTFGU ch. 15).
+    Phong(Phong),
+    /// Phong plus a perfect mirror (RTFGU ch. 24).
+    Reflective(Reflective),
+    /// Phong plus sampled glossy reflection (RTFGU ch. 25).
+    GlossyReflector(GlossyReflector),
+    /// Phong, a mirror and perfect transmission with fixed coefficients (RTFGU ch. 27).
+    Transparent(Transparent),
+    /// Fresnel reflection and transmission with Beer–Lambert media (RTFGU ch. 28).
+    Dielectric(Dielectric),
+    /// Light emitted from the front side (RTFGU §18.3).
+    Emissive(Emissive),
 }
 
 impl Shade for Material {
@@ -33,6 +63,12 @@ impl Shade for Material {
         match self {
             Material::Flat(m) => m.shade(hit, ray, tracer),
             Material::Matte(m) => m.shade(hit, ray, tracer),
+            Material::Phong(m) => m.shade(hit, ray, tracer),
+            Material::Reflective(m) => m.shade(hit, ray, tracer),
+            Material::GlossyReflector(m) => m.shade(hit, ray, tracer),
+            Material::Transparent(m) => m.shade(hit, ray, tracer),
+            Material::Dielectric(m) => m.shade(hit, ray, tracer),
+            Material::Emissive(m) => m.shade(hit, ray, tracer),
         }
     }
 }
@@ -44,7 +80,7 @@ impl Material {
     pub fn unlit(&self) -> Option<Color> {
         match self {
             Material::Flat(m) => m.color.constant(),
-            Material::Matte(_) => None,
+            _ => None,
         }
     }
 }

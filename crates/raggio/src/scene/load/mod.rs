@@ -31,6 +31,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
             "epsilon",
             "image",
             "camera",
+            "integrator",
             "lights",
             "objects",
             "materials",

@@ -1,0 +1,38 @@
+//! The reflective material: Phong plus a perfect mirror (RTFGU ch. 24).
+
+use super::brdf::PerfectSpecular;
+use super::phong::{view, Phong};
+use super::Shade;
+use crate::color::Color;
+use crate::hit::Hit;
+use crate::integrator::Tracer;
+use crate::ray::Ray;
+use crate::texture::{Evaluate, Texture};
+use crate::world::offset_ray_origin;
+
+/// `L = Phong + kr·cr·Li(r)`, with `r = −wo + 2(n·wo)n` the mirror direction
+/// (RTFGU eq. 24.4). `Li(r)` is traced one bounce deeper, so it is black under ray
+/// casting (no secondary rays) and recursive under Whitted tracing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reflective {
+    /// The direct part.
+    pub phong: Phong,
+    /// The mirror reflection coefficient `kr`.
+    pub kr: f64,
+    /// The mirror colour `cr`.
+    pub cr: Texture,
+}
+
+impl Shade for Reflective {
+    fn shade(&self, hit: &Hit, ray: &Ray, tracer: &mut Tracer<'_>) -> Color {
+        let (wo, n) = view(hit, ray);
+        let mut radiance = self.phong.direct(hit, wo, n, tracer);
+        if self.kr > 0.0 {
+            let cr = self.cr.eval(&hit.surface);
+            let (wi, scale) = PerfectSpecular { kr: self.kr }.sample(cr, wo, n);
+            let reflected = Ray::new(offset_ray_origin(&hit.surface, wi), wi);
+            radiance += scale * tracer.trace_secondary(&reflected);
+        }
+        radiance
+    }
+}
