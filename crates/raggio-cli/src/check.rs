@@ -83,18 +83,13 @@ fn summary(path: &Path, scene: &Scene) -> String {
     .flatten()
     .collect();
     out += &format!("  objects     {} ({})\n", w.objects.len(), parts.join(", "));
-    let flat = w
-        .materials
+    let parts: Vec<String> = Material::NAMES
         .iter()
-        .filter(|m| matches!(m, Material::Flat(_)))
-        .count();
-    let parts: Vec<String> = [
-        count(flat, "flat", "flat"),
-        count(w.materials.len() - flat, "matte", "matte"),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+        .filter_map(|&kind| {
+            let n = w.materials.iter().filter(|m| m.name() == kind).count();
+            count(n, kind, kind)
+        })
+        .collect();
     out += &format!(
         "  materials   {} ({})\n",
         w.materials.len(),

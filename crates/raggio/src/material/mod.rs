@@ -74,6 +74,32 @@ impl Shade for Material {
 }
 
 impl Material {
+    /// The `type` names of the materials in scene files, in the enum's order.
+    pub const NAMES: &'static [&'static str] = &[
+        "flat",
+        "matte",
+        "phong",
+        "reflective",
+        "glossy_reflector",
+        "transparent",
+        "dielectric",
+        "emissive",
+    ];
+
+    /// This material's `type` name in scene files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Material::Flat(_) => "flat",
+            Material::Matte(_) => "matte",
+            Material::Phong(_) => "phong",
+            Material::Reflective(_) => "reflective",
+            Material::GlossyReflector(_) => "glossy_reflector",
+            Material::Transparent(_) => "transparent",
+            Material::Dielectric(_) => "dielectric",
+            Material::Emissive(_) => "emissive",
+        }
+    }
+
     /// The colour of a material that ignores the lights and the hit point (`flat`), so the
     /// tracer can skip computing the surface.
     #[inline]
@@ -82,5 +108,22 @@ impl Material {
             Material::Flat(m) => m.color.constant(),
             _ => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_list_every_material_once() {
+        let m = Material::Emissive(Emissive {
+            color: Color::WHITE.into(),
+            intensity: 1.0,
+        });
+        assert!(Material::NAMES.contains(&m.name()));
+        let mut names = Material::NAMES.to_vec();
+        names.dedup();
+        assert_eq!(names.len(), 8);
     }
 }

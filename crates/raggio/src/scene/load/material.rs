@@ -11,22 +11,12 @@ use crate::scene::reader::Fields;
 use crate::scene::Source;
 use crate::texture::Texture;
 
-const KINDS: &[&str] = &[
-    "flat",
-    "matte",
-    "phong",
-    "reflective",
-    "glossy_reflector",
-    "transparent",
-    "dielectric",
-    "emissive",
-];
 
 /// The keys of the Phong part that the Phong-based materials share.
 const PHONG_KEYS: &[&str] = &["type", "color", "ka", "kd", "ks", "exp", "cs"];
 
 pub(super) fn material(file: &Source, path: &str, node: &Node) -> Result<Material> {
-    let kind = type_of(file, path, node, KINDS)?;
+    let kind = type_of(file, path, node, Material::NAMES)?;
     let keys = |extra: &[&'static str]| -> Vec<&'static str> {
         PHONG_KEYS.iter().chain(extra).copied().collect()
     };
