@@ -402,3 +402,28 @@ fn total_internal_reflection_starts_at_the_critical_angle() {
     }
     assert!(out > 50 && tir > 50, "{out} {tir}");
 }
+
+#[test]
+fn the_example_scenes_load_and_render_finite_non_black_images() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/book");
+    for name in ["phong", "reflective", "glossy", "transparent"] {
+        let path = dir.join(format!("materials-{name}.toml"));
+        let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        scene.set_resolution(Some(40), None).unwrap();
+        scene.set_samples(1).unwrap();
+        let film = render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
+            .unwrap()
+            .film;
+        assert!(film
+            .pixels()
+            .iter()
+            .flatten()
+            .all(|c| c.is_finite() && *c >= 0.0));
+        let lit = film
+            .pixels()
+            .iter()
+            .filter(|p| p.iter().any(|&c| c > 0.05))
+            .count();
+        assert!(lit > film.pixels().len() / 2, "{name}: {lit} lit pixels");
+    }
+}

@@ -11,7 +11,6 @@ use crate::scene::reader::Fields;
 use crate::scene::Source;
 use crate::texture::Texture;
 
-
 /// The keys of the Phong part that the Phong-based materials share.
 const PHONG_KEYS: &[&str] = &["type", "color", "ka", "kd", "ks", "exp", "cs"];
 
