@@ -427,3 +427,62 @@ fn the_example_scenes_load_and_render_finite_non_black_images() {
         assert!(lit > film.pixels().len() / 2, "{name}: {lit} lit pixels");
     }
 }
+
+#[test]
+fn whitted_recursion_multiplies_the_mirrors_and_stops_at_max_depth() {
+    // Camera rays (−z) meet a mirror facing (0, 1, 1) and go up (+y), meet a second
+    // mirror facing (0, −1, 1) and go back towards +z, to a flat plane behind the camera
+    // (rays start on the view plane, so the camera does not block them): two bounces,
+    // radiance (kr·cr)²·c. With max_depth = 1 the second mirror's reflection is black.
+    let scene = |depth: u32| {
+        format!(
+            r#"
+            [image]
+            width = 8
+            height = 8
+            pixel_size = 1.0
+            [integrator]
+            type = "whitted"
+            max_depth = {depth}
+            [materials.mirror]
+            type = "reflective"
+            color = [1.0, 1.0, 1.0]
+            kd = 0.0
+            ks = 0.0
+            kr = 0.75
+            cr = [1.0, 0.5, 1.0]
+            [[objects]]
+            type = "plane"
+            point = [0.0, 0.0, 0.0]
+            normal = [0.0, 1.0, 1.0]
+            material = "mirror"
+            [[objects]]
+            type = "plane"
+            point = [0.0, 50.0, 0.0]
+            normal = [0.0, -1.0, 1.0]
+            material = "mirror"
+            [[objects]]
+            type = "plane"
+            point = [0.0, 0.0, 300.0]
+            normal = [0.0, 0.0, -1.0]
+            material = {{ type = "flat", color = [0.8, 0.4, 0.2] }}
+            "#
+        )
+    };
+    let cr = [1.0, 0.5, 1.0];
+    for depth in [2, 5] {
+        let film = render_text(&scene(depth));
+        for p in film.pixels() {
+            for ch in 0..3 {
+                let k = 0.75 * cr[ch];
+                let want = k * (k * FLAT[ch]);
+                assert!(
+                    (f64::from(p[ch]) - want).abs() < 1e-7,
+                    "depth {depth}: {p:?}"
+                );
+            }
+        }
+    }
+    let film = render_text(&scene(1));
+    assert!(film.pixels().iter().all(|p| *p == [0.0; 3]));
+}
