@@ -1,4 +1,4 @@
-//! The emissive material: a surface that glows (RTFGU §18.2).
+//! Emissive surfaces: light that a surface gives off itself (RTFGU §18.3).
 
 use super::Shade;
 use crate::color::Color;
@@ -8,19 +8,20 @@ use crate::math::Vec3;
 use crate::ray::Ray;
 use crate::texture::{Evaluate, Texture};
 
-/// Emitted radiance `intensity · color` from the front side (along the outward
-/// normal), black from behind; lights nothing else by itself — an area light samples
-/// the same surface for that.
+/// A surface that emits radiance `ls·ce` from its front side (the side its outward
+/// normal points to) and nothing from the back, as the book's `Emissive`. It reflects
+/// nothing: its `shade` is its emission.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Emissive {
-    /// The emitted colour.
+    /// The emitted colour `ce`.
     pub color: Texture,
-    /// Its scale (the book's `ls`).
+    /// The radiance scale `ls`.
     pub intensity: f64,
 }
 
 impl Emissive {
-    /// The radiance leaving `hit` in the direction `wo` (towards the viewer).
+    /// The radiance emitted from `hit` towards `wo` (any length, pointing away from the
+    /// surface): `ls·ce` on the front side, black behind.
     #[inline]
     pub fn emitted(&self, hit: &Hit, wo: Vec3) -> Color {
         if hit.normal().dot(wo) > 0.0 {
