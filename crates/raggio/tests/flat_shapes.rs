@@ -75,3 +75,31 @@ proptest! {
         prop_assert!(disk.hit_t(&Ray::new(o, d), EPSILON, f64::INFINITY).is_none());
     }
 }
+
+proptest! {
+    #[test]
+    fn rays_through_a_shared_edge_hit_one_of_the_two_rectangles(
+        p0 in vec3(100.0),
+        (a, b) in edges(),
+        c in vec3(10.0),
+        s in 0.0..1.0f64,
+        o in vec3(200.0),
+    ) {
+        // Two parallelograms sharing the edge p0 + a … p0 + a + b: (p0, a, b) and
+        // (p0 + a, c, b), the second folded by any angle. A ray through a point of the
+        // edge must not slip between them (a light leak in a closed box).
+        let first = Rectangle::new(p0, a, b).unwrap();
+        let second = Rectangle::new(p0 + a, c, b);
+        prop_assume!(second.is_some());
+        let second = second.unwrap();
+        let target = p0 + a + b * s;
+        let d = target - o;
+        prop_assume!(d.length() > 1.0);
+        prop_assume!(d.normalize().dot(first.normal()).abs() > 0.05);
+        let ray = Ray::new(o, d);
+        prop_assert!(
+            first.hit_t(&ray, EPSILON, f64::INFINITY).is_some()
+                || second.hit_t(&ray, EPSILON, f64::INFINITY).is_some()
+        );
+    }
+}

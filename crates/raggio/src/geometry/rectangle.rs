@@ -22,6 +22,10 @@ pub struct Rectangle {
     normal: Vec3,
     /// `1 / |a × b|²`, for the `(u, v)` solve.
     inv_cross2: f64,
+    /// `|b| / |a × b|` and `|a| / |a × b|`: how much `u`, resp. `v`, changes per unit
+    /// of position error (`1 / (|a| sin θ)`), for the edge tolerance.
+    du_per_length: f64,
+    dv_per_length: f64,
 }
 
 impl Rectangle {
@@ -31,6 +35,7 @@ impl Rectangle {
         let cross = a.cross(b);
         let normal = cross.try_normalize()?;
         let inv_cross2 = 1.0 / cross.length_squared();
+        let area = cross.length();
         (p0.is_finite() && inv_cross2.is_finite()).then_some(Rectangle {
             p0,
             a,
@@ -38,6 +43,8 @@ impl Rectangle {
             cross,
             normal,
             inv_cross2,
+            du_per_length: b.length() / area,
+            dv_per_length: a.length() / area,
         })
     }
 
@@ -89,9 +96,18 @@ impl Shape for Rectangle {
         if !(t >= t_min && t <= t_max && t.is_finite()) {
             return None;
         }
-        let (u, v) = self.params(ray.at(t) - self.p0);
-        // Edges are inside: a ray through a shared edge hits one of two neighbours.
-        ((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v)).then_some(t)
+        let q = ray.at(t) - self.p0;
+        let (u, v) = self.params(q);
+        // Edges are inside, with a margin of the rounding error of (u, v): the hit point
+        // is off by at most ≈ γ7 (|o| + 2 |t d|) (as in `surface_at`), the subtraction
+        // and the cross products add a few ulps of |q|. Without it a ray through an edge
+        // shared by two rectangles can miss both (a light leak in a closed box; pbrt-v4
+        // §6.8 makes its triangles watertight for the same reason).
+        let err = (ray.origin.abs() + (ray.direction * t).abs() * 2.0 + self.p0.abs()).length()
+            * gamma(8)
+            + q.length() * gamma(6);
+        let (tu, tv) = (err * self.du_per_length, err * self.dv_per_length);
+        (u >= -tu && u <= 1.0 + tu && v >= -tv && v <= 1.0 + tv).then_some(t)
     }
 
     #[inline]
