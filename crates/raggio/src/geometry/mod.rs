@@ -8,9 +8,23 @@
 
 mod plane;
 mod sphere;
+// Shapes and instancing (RTFGU ch. 19–21).
+mod aa_box;
+mod annulus;
+mod cylinder;
+mod instance;
+mod torus;
+mod triangle;
 
 pub use plane::Plane;
 pub use sphere::Sphere;
+// Shapes and instancing (RTFGU ch. 19–21).
+pub use aa_box::AaBox;
+pub use annulus::Annulus;
+pub use cylinder::Cylinder;
+pub use instance::Instance;
+pub use torus::Torus;
+pub use triangle::Triangle;
 
 use crate::hit::SurfacePoint;
 use crate::math::Aabb;
@@ -53,6 +67,19 @@ pub enum Geometry {
     Sphere(Sphere),
     /// An infinite plane.
     Plane(Plane),
+    // Shapes and instancing (RTFGU ch. 19–21).
+    /// A triangle.
+    Triangle(Triangle),
+    /// An axis-aligned box.
+    AaBox(AaBox),
+    /// A flat ring.
+    Annulus(Annulus),
+    /// An open or closed cylinder about y.
+    Cylinder(Cylinder),
+    /// A torus about y.
+    Torus(Torus),
+    /// A shared shape under an affine transform.
+    Instance(Instance),
 }
 
 impl Shape for Geometry {
@@ -60,6 +87,12 @@ impl Shape for Geometry {
         match self {
             Geometry::Sphere(s) => s.bounds(),
             Geometry::Plane(p) => p.bounds(),
+            Geometry::Triangle(g) => g.bounds(),
+            Geometry::AaBox(g) => g.bounds(),
+            Geometry::Annulus(g) => g.bounds(),
+            Geometry::Cylinder(g) => g.bounds(),
+            Geometry::Torus(g) => g.bounds(),
+            Geometry::Instance(g) => g.bounds(),
         }
     }
 
@@ -68,6 +101,12 @@ impl Shape for Geometry {
         match self {
             Geometry::Sphere(s) => s.hit_t(ray, t_min, t_max),
             Geometry::Plane(p) => p.hit_t(ray, t_min, t_max),
+            Geometry::Triangle(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::AaBox(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Annulus(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Cylinder(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
         }
     }
 
@@ -76,6 +115,12 @@ impl Shape for Geometry {
         match self {
             Geometry::Sphere(s) => s.surface_at(ray, t),
             Geometry::Plane(p) => p.surface_at(ray, t),
+            Geometry::Triangle(g) => g.surface_at(ray, t),
+            Geometry::AaBox(g) => g.surface_at(ray, t),
+            Geometry::Annulus(g) => g.surface_at(ray, t),
+            Geometry::Cylinder(g) => g.surface_at(ray, t),
+            Geometry::Torus(g) => g.surface_at(ray, t),
+            Geometry::Instance(g) => g.surface_at(ray, t),
         }
     }
 }

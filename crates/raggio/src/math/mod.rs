@@ -2,10 +2,13 @@
 
 mod aabb;
 mod onb;
+pub mod poly;
+mod transform;
 mod vec3;
 
 pub use aabb::Aabb;
 pub use onb::Onb;
+pub use transform::{Matrix4, Transform};
 pub use vec3::{Point3, Vec3};
 
 /// γ(n) = nε/(1 − nε), the bound on the relative error of n chained floating-point

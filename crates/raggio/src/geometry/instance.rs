@@ -1,0 +1,76 @@
+//! Instancing: a shared shape seen through an affine transform (RTFGU ch. 21; pbrt-v4
+//! §3.9, §6.8.4).
+
+use super::{Geometry, Shape};
+use crate::hit::SurfacePoint;
+use crate::math::{Aabb, Transform};
+use crate::ray::Ray;
+use std::sync::Arc;
+
+/// The shape `shape` (in its object space) placed in the world by `transform`. Many
+/// instances may share one shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    /// The shape, in object space.
+    pub shape: Arc<Geometry>,
+    /// Object to world, with its inverse.
+    pub transform: Transform,
+}
+
+impl Instance {
+    /// Places `shape` by `transform`. An instance of an instance composes the two
+    /// transforms instead of nesting, so a ray is transformed once.
+    pub fn new(shape: Arc<Geometry>, transform: Transform) -> Instance {
+        match &*shape {
+            Geometry::Instance(inner) => Instance {
+                shape: inner.shape.clone(),
+                transform: inner.transform.then(&transform),
+            },
+            _ => Instance { shape, transform },
+        }
+    }
+
+    /// The ray in object space. The direction is not normalised, so `t` is the same in
+    /// both spaces (RTFGU §21.1).
+    #[inline]
+    fn object_ray(&self, ray: &Ray) -> Ray {
+        Ray::new(
+            self.transform.inverse_point(ray.origin),
+            self.transform.inverse_vector(ray.direction),
+        )
+    }
+}
+
+impl Shape for Instance {
+    fn bounds(&self) -> Option<Aabb> {
+        self.shape.bounds().map(|b| self.transform.aabb(&b))
+    }
+
+    #[inline]
+    fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        self.shape.hit_t(&self.object_ray(ray), t_min, t_max)
+    }
+
+    #[inline]
+    fn occludes(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.shape.occludes(&self.object_ray(ray), t_min, t_max)
+    }
+
+    fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
+        let s = self.shape.surface_at(&self.object_ray(ray), t);
+        // The object-space point and its error bound, carried to world space together
+        // (pbrt-v4 §6.8.4): the world point then lies within the bound of the true
+        // transformed surface, which is what the shadow-ray offset needs.
+        let (point, error) = self.transform.point_with_error(s.point, s.error);
+        // Normals by the inverse transpose (RTFGU §21.2.2), renormalised.
+        let n = self.transform.normal(s.normal);
+        let normal = n.try_normalize().unwrap_or(s.normal);
+        SurfacePoint {
+            point,
+            normal,
+            error,
+            uv: s.uv,
+            local: s.local,
+        }
+    }
+}
