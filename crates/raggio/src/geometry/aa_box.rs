@@ -3,7 +3,7 @@
 
 use super::Shape;
 use crate::hit::SurfacePoint;
-use crate::math::{gamma, Aabb, Point3, Vec3};
+use crate::math::{gamma, Aabb, Point3};
 use crate::ray::Ray;
 
 /// A solid axis-aligned box `[min, max]`; its normal is that of the face hit.
@@ -115,6 +115,7 @@ impl Shape for AaBox {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Vec3;
     use crate::ray::EPSILON;
 
     fn cube() -> AaBox {

@@ -3,7 +3,7 @@
 
 use super::{Geometry, Shape};
 use crate::hit::SurfacePoint;
-use crate::math::{Aabb, Transform};
+use crate::math::{Aabb, Transform, Vec3};
 use crate::ray::Ray;
 use std::sync::Arc;
 
@@ -30,14 +30,27 @@ impl Instance {
         }
     }
 
-    /// The ray in object space. The direction is not normalised, so `t` is the same in
-    /// both spaces (RTFGU §21.1).
+    /// The ray in object space, and the parameter `dt` its origin was advanced by.
+    ///
+    /// The direction is not normalised, so `t` means the same in both spaces (RTFGU
+    /// §21.1). The transformed origin carries rounding error; pbrt-v4 (§6.8.4, the
+    /// transformation of rays) moves it forward along the direction to the edge of its
+    /// error box, so that a shadow ray leaving a surface cannot start, after the
+    /// transform, back on the wrong side of it. `t` in object space is then `t − dt`.
     #[inline]
-    fn object_ray(&self, ray: &Ray) -> Ray {
-        Ray::new(
-            self.transform.inverse_point(ray.origin),
-            self.transform.inverse_vector(ray.direction),
-        )
+    fn object_ray(&self, ray: &Ray) -> (Ray, f64) {
+        let (o, e) = self
+            .transform
+            .inverse()
+            .point_with_error(ray.origin, Vec3::ZERO);
+        let d = self.transform.inverse_vector(ray.direction);
+        let len2 = d.length_squared();
+        let dt = if len2 > 0.0 {
+            d.abs().dot(e) / len2
+        } else {
+            0.0
+        };
+        (Ray::new(o + d * dt, d), dt)
     }
 }
 
@@ -48,16 +61,21 @@ impl Shape for Instance {
 
     #[inline]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        self.shape.hit_t(&self.object_ray(ray), t_min, t_max)
+        let (r, dt) = self.object_ray(ray);
+        // t_min stays as it is: hits between the original and the advanced origin are
+        // within the origin's rounding error, the self-intersections the advance removes.
+        self.shape.hit_t(&r, t_min, t_max - dt).map(|t| t + dt)
     }
 
     #[inline]
     fn occludes(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.shape.occludes(&self.object_ray(ray), t_min, t_max)
+        let (r, dt) = self.object_ray(ray);
+        self.shape.occludes(&r, t_min, t_max - dt)
     }
 
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
-        let s = self.shape.surface_at(&self.object_ray(ray), t);
+        let (r, dt) = self.object_ray(ray);
+        let s = self.shape.surface_at(&r, t - dt);
         // The object-space point and its error bound, carried to world space together
         // (pbrt-v4 §6.8.4): the world point then lies within the bound of the true
         // transformed surface, which is what the shadow-ray offset needs.

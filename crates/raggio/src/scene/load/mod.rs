@@ -8,6 +8,7 @@ mod light;
 mod material;
 mod object;
 mod texture;
+mod transform;
 
 use super::error::SceneError;
 use super::node::{Node, Value};
@@ -34,6 +35,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
             "lights",
             "objects",
             "materials",
+            "shapes",
         ],
     )?;
     let image_node = top.get("image").ok_or_else(|| top.missing("image"))?;
@@ -80,14 +82,23 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         }
     }
 
+    let shapes = match top.get("shapes") {
+        Some(n) => object::shapes(file, &top, n)?,
+        None => object::Shapes::default(),
+    };
     let objects = top.get("objects").ok_or_else(|| top.missing("objects"))?;
+    let mut ctx = object::Ctx {
+        file,
+        names: &names,
+        shapes: &shapes,
+        materials: &mut world.materials,
+        out: &mut world.objects,
+    };
     for (i, o) in array_of_tables(&top, "objects", objects)?
         .iter()
         .enumerate()
     {
-        let path = format!("objects[{i}]");
-        let object = object::object(file, &path, o, &names, &mut world.materials)?;
-        world.objects.push(object);
+        object::object(&mut ctx, &format!("objects[{i}]"), o)?;
     }
 
     Ok(Scene {

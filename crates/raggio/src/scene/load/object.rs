@@ -1,51 +1,292 @@
-//! `[[objects]]`: shapes and the material each one uses.
+//! `[[objects]]`: shapes, the material each one uses, their transforms, compound groups
+//! and instances of named `[shapes]`.
 
-use super::{material::material, type_of, Result};
-use crate::geometry::{Geometry, Plane, Sphere};
+use super::{material::material, transform::transform, type_of, Result};
+use crate::geometry::{
+    AaBox, Annulus, Cylinder, Geometry, Instance, Plane, Sphere, Torus, Triangle,
+};
 use crate::material::Material;
+use crate::math::Transform;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{join, suggest, Fields};
 use crate::scene::Source;
 use crate::world::Object;
+use std::sync::Arc;
 
-pub(super) fn object(
-    file: &Source,
+const SHAPES: &[&str] = &[
+    "sphere", "plane", "triangle", "box", "annulus", "cylinder", "torus",
+];
+
+/// The named shapes of `[shapes]`, each shared by every object that instances it.
+#[derive(Default)]
+pub(super) struct Shapes {
+    names: Vec<String>,
+    shapes: Vec<Arc<Geometry>>,
+}
+
+/// Reads `[shapes]`: a table of named shape tables (with an optional `transform`).
+pub(super) fn shapes(file: &Source, top: &Fields, node: &Node) -> Result<Shapes> {
+    let Value::Table(entries) = &node.value else {
+        return Err(top.error(
+            "shapes",
+            node,
+            format!(
+                "expected a table of named shapes, found {}",
+                node.value.type_name()
+            ),
+        ));
+    };
+    let mut out = Shapes::default();
+    for (name, _, n) in entries {
+        let path = join("shapes", name);
+        let kind = type_of(file, &path, n, SHAPES)?;
+        let mut allowed = keys(&kind).to_vec();
+        allowed.push("transform");
+        let f = Fields::new(file, &path, n, &allowed)?;
+        let g = place(shape(&f, &kind, n)?, transform(file, &f)?);
+        out.names.push(name.clone());
+        out.shapes.push(Arc::new(g));
+    }
+    Ok(out)
+}
+
+/// What an object is read with: the scene's names, and where the results go.
+pub(super) struct Ctx<'a> {
+    pub(super) file: &'a Source,
+    pub(super) names: &'a [&'a str],
+    pub(super) shapes: &'a Shapes,
+    pub(super) materials: &'a mut Vec<Material>,
+    pub(super) out: &'a mut Vec<Object>,
+}
+
+/// Reads one `[[objects]]` entry, appending it to `ctx.out` (a compound appends all its
+/// members, flattened).
+pub(super) fn object(ctx: &mut Ctx, path: &str, node: &Node) -> Result<()> {
+    object_in(ctx, path, node, None, None)
+}
+
+/// `parent` is the transform of the enclosing groups, applied after the object's own;
+/// `inherited` the enclosing group's material, for members without one.
+fn object_in(
+    ctx: &mut Ctx,
     path: &str,
     node: &Node,
-    names: &[&str],
-    materials: &mut Vec<Material>,
-) -> Result<Object> {
-    let kind = type_of(file, path, node, &["sphere", "plane"])?;
-    let allowed: &[&str] = match kind.as_str() {
-        "sphere" => &["type", "name", "material", "center", "radius"],
-        _ => &["type", "name", "material", "point", "normal"],
-    };
-    let f = Fields::new(file, path, node, allowed)?;
+    parent: Option<&Transform>,
+    inherited: Option<usize>,
+) -> Result<()> {
+    let file = ctx.file;
+    let is_named = matches!(&node.value, Value::Table(e) if e.iter().any(|(k, _, _)| k == "shape"));
+    if is_named {
+        let f = Fields::new(
+            file,
+            path,
+            node,
+            &["shape", "name", "material", "transform"],
+        )?;
+        f.str("name")?;
+        let name = f.required("shape", f.str("shape")?)?;
+        let Some(i) = ctx.shapes.names.iter().position(|n| n == name) else {
+            let known: Vec<&str> = ctx.shapes.names.iter().map(String::as_str).collect();
+            let hint = suggest(name, &known)
+                .map_or(String::new(), |s| format!(" (did you mean \"{s}\"?)"));
+            let defined = if known.is_empty() {
+                "no named shapes are defined (`[shapes.NAME]`)".to_owned()
+            } else {
+                format!("defined: {}", known.join(", "))
+            };
+            return Err(f.error(
+                "shape",
+                f.get("shape").unwrap_or(node),
+                format!("unknown shape \"{name}\"{hint}; {defined}"),
+            ));
+        };
+        let t = compose(transform(file, &f)?, parent);
+        let shared = ctx.shapes.shapes[i].clone();
+        let geometry = match t {
+            Some(t) => Geometry::Instance(Instance::new(shared, t)),
+            // No transform: the shape itself (an instance of an instance is flattened).
+            None => (*shared).clone(),
+        };
+        let material = material_of(ctx, &f, path, node, inherited)?;
+        ctx.out.push(Object { geometry, material });
+        return Ok(());
+    }
+    let mut kinds = SHAPES.to_vec();
+    kinds.push("compound");
+    let kind = type_of(file, path, node, &kinds)?;
+    if kind == "compound" {
+        let f = Fields::new(
+            file,
+            path,
+            node,
+            &["type", "name", "material", "transform", "objects"],
+        )?;
+        f.str("name")?;
+        let t = compose(transform(file, &f)?, parent);
+        let default = match f.get("material") {
+            Some(_) => Some(material_of(ctx, &f, path, node, inherited)?),
+            None => inherited,
+        };
+        let members = f.get("objects").ok_or_else(|| f.missing("objects"))?;
+        let Value::Array(items) = &members.value else {
+            return Err(f.error(
+                "objects",
+                members,
+                format!(
+                    "expected an array of object tables, found {}",
+                    members.value.type_name()
+                ),
+            ));
+        };
+        for (i, m) in items.iter().enumerate() {
+            object_in(ctx, &format!("{path}.objects[{i}]"), m, t.as_ref(), default)?;
+        }
+        return Ok(());
+    }
+    let mut allowed = keys(&kind).to_vec();
+    allowed.extend(["name", "material", "transform"]);
+    let f = Fields::new(file, path, node, &allowed)?;
     f.str("name")?;
-    let geometry = match kind.as_str() {
+    let g = shape(&f, &kind, node)?;
+    let geometry = place(g, compose(transform(file, &f)?, parent));
+    let material = material_of(ctx, &f, path, node, inherited)?;
+    ctx.out.push(Object { geometry, material });
+    Ok(())
+}
+
+/// The object's own transform followed by its groups'.
+fn compose(own: Option<Transform>, parent: Option<&Transform>) -> Option<Transform> {
+    match (own, parent) {
+        (Some(o), Some(p)) => Some(o.then(p)),
+        (o, None) => o,
+        (None, Some(p)) => Some(*p),
+    }
+}
+
+fn place(g: Geometry, t: Option<Transform>) -> Geometry {
+    match t {
+        Some(t) => Geometry::Instance(Instance::new(Arc::new(g), t)),
+        None => g,
+    }
+}
+
+/// The keys of each shape type (besides `name`, `material` and `transform`).
+fn keys(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "sphere" => &["type", "center", "radius"],
+        "plane" => &["type", "point", "normal"],
+        "triangle" => &["type", "v0", "v1", "v2"],
+        "box" => &["type", "min", "max"],
+        "annulus" => &["type", "center", "normal", "inner_radius", "outer_radius"],
+        "cylinder" => &["type", "y0", "y1", "radius", "closed"],
+        _ => &["type", "swept_radius", "tube_radius"],
+    }
+}
+
+fn shape(f: &Fields, kind: &str, node: &Node) -> Result<Geometry> {
+    let at = |key: &str| f.get(key).unwrap_or(node);
+    Ok(match kind {
         "sphere" => Geometry::Sphere(Sphere::new(
             f.required("center", f.vec3("center")?)?,
             f.required("radius", f.positive("radius")?)?,
         )),
-        _ => {
+        "plane" => {
             let point = f.required("point", f.vec3("point")?)?;
             let normal = f.required("normal", f.direction("normal")?)?;
             match Plane::new(point, normal) {
                 Some(p) => Geometry::Plane(p),
+                None => return Err(f.error("normal", at("normal"), "must be a non-zero vector")),
+            }
+        }
+        "triangle" => {
+            let v0 = f.required("v0", f.vec3("v0")?)?;
+            let v1 = f.required("v1", f.vec3("v1")?)?;
+            let v2 = f.required("v2", f.vec3("v2")?)?;
+            match Triangle::new(v0, v1, v2) {
+                Some(t) => Geometry::Triangle(t),
                 None => {
                     return Err(f.error(
-                        "normal",
-                        f.get("normal").unwrap_or(node),
-                        "must be a non-zero vector",
+                        "v2",
+                        at("v2"),
+                        "zero-area triangle: the three vertices are collinear",
                     ))
                 }
             }
         }
+        "box" => {
+            let min = f.required("min", f.vec3("min")?)?;
+            let max = f.required("max", f.vec3("max")?)?;
+            match AaBox::new(min, max) {
+                Some(b) => Geometry::AaBox(b),
+                None => {
+                    return Err(f.error(
+                        "max",
+                        at("max"),
+                        "empty box: every component of `max` must exceed that of `min`",
+                    ))
+                }
+            }
+        }
+        "annulus" => {
+            let center = f.required("center", f.vec3("center")?)?;
+            let normal = f.required("normal", f.direction("normal")?)?;
+            let inner = f.non_negative("inner_radius")?.unwrap_or(0.0);
+            let outer = f.required("outer_radius", f.positive("outer_radius")?)?;
+            match Annulus::new(center, normal, inner, outer) {
+                Some(a) => Geometry::Annulus(a),
+                None => {
+                    return Err(f.error(
+                        "inner_radius",
+                        at("inner_radius"),
+                        format!(
+                            "`inner_radius` ({inner}) must be less than `outer_radius` ({outer})"
+                        ),
+                    ))
+                }
+            }
+        }
+        "cylinder" => {
+            let y0 = f.f64("y0")?.unwrap_or(-1.0);
+            let y1 = f.f64("y1")?.unwrap_or(1.0);
+            let radius = f.positive("radius")?.unwrap_or(1.0);
+            let closed = f.bool("closed")?.unwrap_or(false);
+            match Cylinder::new(y0, y1, radius, closed) {
+                Some(c) => Geometry::Cylinder(c),
+                None => {
+                    return Err(f.error(
+                        "y1",
+                        at("y1"),
+                        format!("`y1` ({y1}) must be greater than `y0` ({y0})"),
+                    ))
+                }
+            }
+        }
+        _ => {
+            let a = f.required("swept_radius", f.positive("swept_radius")?)?;
+            let b = f.required("tube_radius", f.positive("tube_radius")?)?;
+            match Torus::new(a, b) {
+                Some(t) => Geometry::Torus(t),
+                None => return Err(f.error("tube_radius", at("tube_radius"), "bad radii")),
+            }
+        }
+    })
+}
+
+fn material_of(
+    ctx: &mut Ctx,
+    f: &Fields,
+    path: &str,
+    node: &Node,
+    inherited: Option<usize>,
+) -> Result<usize> {
+    let _ = node;
+    let Some(m) = f.get("material") else {
+        return inherited.ok_or_else(|| f.missing("material"));
     };
-    let m = f.get("material").ok_or_else(|| f.missing("material"))?;
-    let material = match &m.value {
+    let names = ctx.names;
+    match &m.value {
         Value::Str(name) => match names.iter().position(|n| n == name) {
-            Some(i) => i,
+            Some(i) => Ok(i),
             None => {
                 let hint = suggest(name, names)
                     .map_or(String::new(), |s| format!(" (did you mean \"{s}\"?)"));
@@ -54,27 +295,25 @@ pub(super) fn object(
                 } else {
                     format!("defined: {}", names.join(", "))
                 };
-                return Err(f.error(
+                Err(f.error(
                     "material",
                     m,
                     format!("unknown material \"{name}\"{hint}; {known}"),
-                ));
+                ))
             }
         },
         Value::Table(_) => {
-            materials.push(material(file, &join(path, "material"), m)?);
-            materials.len() - 1
+            ctx.materials
+                .push(material(ctx.file, &join(path, "material"), m)?);
+            Ok(ctx.materials.len() - 1)
         }
-        v => {
-            return Err(f.error(
-                "material",
-                m,
-                format!(
-                    "expected a material table or the name of one, found {}",
-                    v.type_name()
-                ),
-            ))
-        }
-    };
-    Ok(Object { geometry, material })
+        v => Err(f.error(
+            "material",
+            m,
+            format!(
+                "expected a material table or the name of one, found {}",
+                v.type_name()
+            ),
+        )),
+    }
 }
