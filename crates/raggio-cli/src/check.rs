@@ -74,10 +74,16 @@ fn summary(path: &Path, scene: &Scene) -> String {
         .iter()
         .filter(|o| matches!(o.geometry, Geometry::Sphere(_)))
         .count();
-    let planes = w.objects.len() - spheres;
+    let planes = w
+        .objects
+        .iter()
+        .filter(|o| matches!(o.geometry, Geometry::Plane(_)))
+        .count();
+    let others = w.objects.len() - spheres - planes;
     let parts: Vec<String> = [
         count(spheres, "sphere", "spheres"),
         count(planes, "plane", "planes"),
+        count(others, "other shape", "other shapes"),
     ]
     .into_iter()
     .flatten()
