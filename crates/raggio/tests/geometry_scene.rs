@@ -89,7 +89,10 @@ transform = [{ scale = [2, 1, 1] }, { translate = [3, 0, 0] }]
     .unwrap();
     let g = &s.world.objects[0].geometry;
     let b = g.bounds().unwrap();
-    assert!((b.min.x - 1.0).abs() < 1e-12 && (b.max.x - 5.0).abs() < 1e-12, "{b:?}");
+    assert!(
+        (b.min.x - 1.0).abs() < 1e-12 && (b.max.x - 5.0).abs() < 1e-12,
+        "{b:?}"
+    );
     assert!(g.hit_t(&down_z(4.9, 0.0), EPSILON, f64::INFINITY).is_some());
     assert!(g.hit_t(&down_z(5.1, 0.0), EPSILON, f64::INFINITY).is_none());
     // rotate_z = 90 then translate: the +x pole goes to +y, then up by 1.
@@ -105,7 +108,10 @@ transform = [{ rotate_z = 90 }, { translate = [0, 1, 0] }, { rotate = { axis = [
     )
     .unwrap();
     let b = s.world.objects[0].geometry.bounds().unwrap();
-    assert!((b.max.y - 3.0).abs() < 1e-12 && (b.min.y - 1.0).abs() < 1e-12, "{b:?}");
+    assert!(
+        (b.max.y - 3.0).abs() < 1e-12 && (b.min.y - 1.0).abs() < 1e-12,
+        "{b:?}"
+    );
 }
 
 #[test]

@@ -55,7 +55,8 @@ fn shape() -> impl Strategy<Value = Geometry> {
 fn any_shape() -> impl Strategy<Value = Geometry> {
     prop_oneof![
         shape(),
-        (shape(), transform()).prop_map(|(g, t)| Geometry::Instance(Instance::new(Arc::new(g), t))),
+        (shape(), transform())
+            .prop_map(|(g, t)| Geometry::Instance(Box::new(Instance::new(Arc::new(g), t)))),
     ]
 }
 
@@ -159,7 +160,7 @@ proptest! {
         g in shape(), t in transform(), o in vec3(12.0), target in vec3(2.0),
         (u, v) in (direction(), direction()),
     ) {
-        let inst = Geometry::Instance(Instance::new(Arc::new(g), t));
+        let inst = Geometry::Instance(Box::new(Instance::new(Arc::new(g), t)));
         let ray = Ray::new(o, target - o);
         prop_assume!(ray.direction.length() > 1e-2);
         let Some((t0, s)) = inst.intersect(&ray, EPSILON, f64::INFINITY) else { return Ok(()) };
@@ -232,8 +233,8 @@ proptest! {
         // A non-uniformly scaled sphere far from the origin: the world point carries the
         // rounding of the transform, and the offset origin must still clear the surface.
         let t = t.then(&Transform::translate(far));
-        let inst = Geometry::Instance(Instance::new(
-            Arc::new(Geometry::Sphere(Sphere::new(Vec3::ZERO, 1.0))), t));
+        let inst = Geometry::Instance(Box::new(Instance::new(
+            Arc::new(Geometry::Sphere(Sphere::new(Vec3::ZERO, 1.0))), t)));
         let centre = t.point(Vec3::ZERO);
         let ray = Ray::new(centre + o, target - o);
         prop_assume!(ray.direction.length() > 1e-3);
@@ -264,7 +265,7 @@ fn instances_share_one_shape() {
     assert!(Arc::ptr_eq(&a.shape, &b.shape));
     // An instance of an instance composes: first the inner transform, then the outer.
     let outer = Instance::new(
-        Arc::new(Geometry::Instance(a.clone())),
+        Arc::new(Geometry::Instance(Box::new(a.clone()))),
         Transform::scale(Vec3::splat(2.0)).unwrap(),
     );
     assert!(Arc::ptr_eq(&outer.shape, &shared));

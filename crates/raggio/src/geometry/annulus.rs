@@ -17,19 +17,17 @@ pub struct Annulus {
     pub inner: f64,
     /// The outer radius.
     pub outer: f64,
-    frame: Onb,
 }
 
 impl Annulus {
     /// Builds an annulus; `None` for a zero normal or unless `0 ≤ inner < outer`.
     pub fn new(center: Point3, normal: Vec3, inner: f64, outer: f64) -> Option<Annulus> {
         let normal = normal.try_normalize()?;
-        (inner >= 0.0 && inner < outer && outer.is_finite()).then(|| Annulus {
+        (inner >= 0.0 && inner < outer && outer.is_finite()).then_some(Annulus {
             center,
             normal,
             inner,
             outer,
-            frame: Onb::from_w(normal),
         })
     }
 }
@@ -67,7 +65,8 @@ impl Shape for Annulus {
         let error = (ray.origin.abs() + (ray.direction * t).abs() * 2.0) * gamma(7);
         // (u, v) = (angle around the normal / 2π, (r − inner)/(outer − inner)).
         let d = point - self.center;
-        let (x, y) = (d.dot(self.frame.u), d.dot(self.frame.v));
+        let frame = Onb::from_w(self.normal);
+        let (x, y) = (d.dot(frame.u), d.dot(frame.v));
         let u = 0.5 + y.atan2(x) * (0.5 / std::f64::consts::PI);
         let v = ((d.length() - self.inner) / (self.outer - self.inner)).clamp(0.0, 1.0);
         SurfacePoint {

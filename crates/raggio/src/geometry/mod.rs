@@ -78,8 +78,9 @@ pub enum Geometry {
     Cylinder(Cylinder),
     /// A torus about y.
     Torus(Torus),
-    /// A shared shape under an affine transform.
-    Instance(Instance),
+    /// A shared shape under an affine transform; boxed, as its two matrices would
+    /// otherwise make every `Geometry` (and the seed's sphere loop) five times larger.
+    Instance(Box<Instance>),
 }
 
 impl Shape for Geometry {
@@ -122,5 +123,21 @@ impl Shape for Geometry {
             Geometry::Torus(g) => g.surface_at(ray, t),
             Geometry::Instance(g) => g.surface_at(ray, t),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn geometry_stays_small() {
+        // The nearest-hit loop walks a Vec of objects: the new shapes must not bloat the
+        // seed's spheres and planes (an inline Instance would make this ≈ 270 bytes).
+        assert!(
+            std::mem::size_of::<Geometry>() <= 104,
+            "{}",
+            std::mem::size_of::<Geometry>()
+        );
     }
 }

@@ -103,7 +103,7 @@ fn object_in(
         let t = compose(transform(file, &f)?, parent);
         let shared = ctx.shapes.shapes[i].clone();
         let geometry = match t {
-            Some(t) => Geometry::Instance(Instance::new(shared, t)),
+            Some(t) => Geometry::Instance(Box::new(Instance::new(shared, t))),
             // No transform: the shape itself (an instance of an instance is flattened).
             None => (*shared).clone(),
         };
@@ -165,7 +165,7 @@ fn compose(own: Option<Transform>, parent: Option<&Transform>) -> Option<Transfo
 
 fn place(g: Geometry, t: Option<Transform>) -> Geometry {
     match t {
-        Some(t) => Geometry::Instance(Instance::new(Arc::new(g), t)),
+        Some(t) => Geometry::Instance(Box::new(Instance::new(Arc::new(g), t))),
         None => g,
     }
 }
