@@ -48,7 +48,8 @@ fn shape() -> impl Strategy<Value = Geometry> {
             .prop_map(|(c, n, i, o)| Geometry::Annulus(Annulus::new(c, n, i, o).unwrap())),
         (-2.0..0.0f64, 0.1..2.0f64, 0.1..2.0f64, any::<bool>())
             .prop_map(|(y0, h, r, c)| Geometry::Cylinder(Cylinder::new(y0, y0 + h, r, c).unwrap())),
-        (0.5..3.0f64, 0.1..1.5f64).prop_map(|(a, b)| Geometry::Torus(Torus::new(a, b).unwrap())),
+        (0.5..3.0f64, 0.05..0.95f64)
+            .prop_map(|(a, k)| Geometry::Torus(Torus::new(a, a * k).unwrap())),
     ]
 }
 
@@ -186,8 +187,9 @@ proptest! {
 
     #[test]
     fn torus_matches_a_dense_root_search(
-        a in 0.5..3.0f64, b in 0.1..1.5f64, o in vec3(8.0), target in vec3(2.0),
+        a in 0.5..3.0f64, k in 0.05..0.95f64, o in vec3(8.0), target in vec3(2.0),
     ) {
+        let b = a * k;
         let torus = Torus::new(a, b).unwrap();
         let ray = Ray::new(o, target - o);
         prop_assume!(ray.direction.length() > 1e-2);

@@ -16,9 +16,10 @@ pub struct Torus {
 }
 
 impl Torus {
-    /// Builds a torus; `None` unless both radii are positive and finite.
+    /// Builds a ring torus; `None` unless `0 < b < a`, finite. (With `b ≥ a` the quartic
+    /// also holds on an inner "lemon" surface, not the tube the normal here assumes.)
     pub fn new(a: f64, b: f64) -> Option<Torus> {
-        (a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()).then_some(Torus { a, b })
+        (b > 0.0 && b < a && a.is_finite()).then_some(Torus { a, b })
     }
 
     fn aabb(&self) -> Aabb {
@@ -134,6 +135,13 @@ mod tests {
         }
         let s = t.surface_at(&r, 2.5);
         assert!((s.normal - (-Vec3::X)).length() < 1e-12);
+    }
+
+    #[test]
+    fn only_ring_tori() {
+        assert!(Torus::new(1.0, 1.0).is_none());
+        assert!(Torus::new(1.0, 0.0).is_none());
+        assert!(Torus::new(1.0, 0.99).is_some());
     }
 
     #[test]

@@ -266,7 +266,13 @@ fn shape(f: &Fields, kind: &str, node: &Node) -> Result<Geometry> {
             let b = f.required("tube_radius", f.positive("tube_radius")?)?;
             match Torus::new(a, b) {
                 Some(t) => Geometry::Torus(t),
-                None => return Err(f.error("tube_radius", at("tube_radius"), "bad radii")),
+                None => {
+                    return Err(f.error(
+                        "tube_radius",
+                        at("tube_radius"),
+                        format!("`tube_radius` ({b}) must be less than `swept_radius` ({a})"),
+                    ))
+                }
             }
         }
     })
