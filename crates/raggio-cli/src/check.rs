@@ -119,25 +119,25 @@ fn summary(path: &Path, scene: &Scene) -> String {
             );
         }
     }
-    let spheres = w
+    let mut parts: Vec<String> = Geometry::NAMES
+        .iter()
+        .filter_map(|&(one, many)| {
+            let n = w
+                .objects
+                .iter()
+                .filter(|o| o.geometry.name() == one)
+                .count();
+            count(n, one, many)
+        })
+        .collect();
+    let instances = w
         .objects
         .iter()
-        .filter(|o| matches!(o.geometry, Geometry::Sphere(_)))
+        .filter(|o| matches!(o.geometry, Geometry::Instance(_)))
         .count();
-    let planes = w
-        .objects
-        .iter()
-        .filter(|o| matches!(o.geometry, Geometry::Plane(_)))
-        .count();
-    let others = w.objects.len() - spheres - planes;
-    let parts: Vec<String> = [
-        count(spheres, "sphere", "spheres"),
-        count(planes, "plane", "planes"),
-        count(others, "other shape", "other shapes"),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    if instances > 0 {
+        parts.push(format!("{instances} transformed"));
+    }
     out += &format!("  objects     {} ({})\n", w.objects.len(), parts.join(", "));
     let parts: Vec<String> = Material::NAMES
         .iter()

@@ -232,3 +232,32 @@ fn bad_values_name_their_key() {
         assert!(e.message.contains(msg), "{text}: {e}");
     }
 }
+
+#[test]
+fn every_loaded_shape_has_its_scene_type_name() {
+    let s = parse(
+        r#"
+[[objects]]
+type = "torus"
+swept_radius = 2
+tube_radius = 0.5
+material = "m"
+transform = [{ rotate_x = 45 }]
+[[objects]]
+type = "box"
+min = [0, 0, 0]
+max = [1, 1, 1]
+material = "m"
+"#,
+    )
+    .unwrap();
+    let names: Vec<&str> = s.world.objects.iter().map(|o| o.geometry.name()).collect();
+    assert_eq!(names, ["torus", "box"]);
+    // Every name the summary reports is a `type` the loader knows.
+    for (one, _) in Geometry::NAMES {
+        let e = parse(&format!("[[objects]]\ntype = \"{one}\"\nmaterial = \"m\""));
+        if let Err(e) = e {
+            assert!(!e.message.contains("unknown type"), "{one}: {e}");
+        }
+    }
+}

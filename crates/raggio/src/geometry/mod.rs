@@ -83,6 +83,34 @@ pub enum Geometry {
     Instance(Box<Instance>),
 }
 
+impl Geometry {
+    /// The scene-file type names of the shapes, singular and plural, in enum order.
+    pub const NAMES: &'static [(&'static str, &'static str)] = &[
+        ("sphere", "spheres"),
+        ("plane", "planes"),
+        // Shapes and instancing (RTFGU ch. 19–21).
+        ("triangle", "triangles"),
+        ("box", "boxes"),
+        ("annulus", "annuli"),
+        ("cylinder", "cylinders"),
+        ("torus", "tori"),
+    ];
+
+    /// The scene-file type name of the shape; for an instance, that of the shape placed.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Geometry::Sphere(_) => "sphere",
+            Geometry::Plane(_) => "plane",
+            Geometry::Triangle(_) => "triangle",
+            Geometry::AaBox(_) => "box",
+            Geometry::Annulus(_) => "annulus",
+            Geometry::Cylinder(_) => "cylinder",
+            Geometry::Torus(_) => "torus",
+            Geometry::Instance(i) => i.shape.name(),
+        }
+    }
+}
+
 impl Shape for Geometry {
     fn bounds(&self) -> Option<Aabb> {
         match self {
