@@ -119,24 +119,25 @@ fn summary(path: &Path, scene: &Scene) -> String {
             );
         }
     }
-    let spheres = w
+    let mut parts: Vec<String> = Geometry::NAMES
+        .iter()
+        .filter_map(|&(one, many)| {
+            let n = w
+                .objects
+                .iter()
+                .filter(|o| o.geometry.name() == one)
+                .count();
+            count(n, one, many)
+        })
+        .collect();
+    let instances = w
         .objects
         .iter()
-        .filter(|o| matches!(o.geometry, Geometry::Sphere(_)))
+        .filter(|o| matches!(o.geometry, Geometry::Instance(_)))
         .count();
-    let of = |f: fn(&Geometry) -> bool| w.objects.iter().filter(|o| f(&o.geometry)).count();
-    let rectangles = of(|g| matches!(g, Geometry::Rectangle(_)));
-    let disks = of(|g| matches!(g, Geometry::Disk(_)));
-    let planes = w.objects.len() - spheres - rectangles - disks;
-    let parts: Vec<String> = [
-        count(spheres, "sphere", "spheres"),
-        count(planes, "plane", "planes"),
-        count(rectangles, "rectangle", "rectangles"),
-        count(disks, "disk", "disks"),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    if instances > 0 {
+        parts.push(format!("{instances} transformed"));
+    }
     out += &format!("  objects     {} ({})\n", w.objects.len(), parts.join(", "));
     let parts: Vec<String> = Material::NAMES
         .iter()

@@ -10,11 +10,25 @@ mod disk;
 mod plane;
 mod rectangle;
 mod sphere;
+// Shapes and instancing (RTFGU ch. 19–21).
+mod aa_box;
+mod annulus;
+mod cylinder;
+mod instance;
+mod torus;
+mod triangle;
 
 pub use disk::Disk;
 pub use plane::Plane;
 pub use rectangle::Rectangle;
 pub use sphere::Sphere;
+// Shapes and instancing (RTFGU ch. 19–21).
+pub use aa_box::AaBox;
+pub use annulus::Annulus;
+pub use cylinder::Cylinder;
+pub use instance::Instance;
+pub use torus::Torus;
+pub use triangle::Triangle;
 
 use crate::hit::SurfacePoint;
 use crate::math::Aabb;
@@ -57,10 +71,57 @@ pub enum Geometry {
     Sphere(Sphere),
     /// An infinite plane.
     Plane(Plane),
-    /// A parallelogram (also an area light's shape).
-    Rectangle(Rectangle),
-    /// A disk (also an area light's shape).
-    Disk(Disk),
+    /// A parallelogram (also an area light's shape); boxed, as its precomputed edge data
+    /// would make every `Geometry` (and the seed's sphere loop) larger.
+    Rectangle(Box<Rectangle>),
+    /// A disk (also an area light's shape); boxed like the rectangle.
+    Disk(Box<Disk>),
+    // Shapes and instancing (RTFGU ch. 19–21).
+    /// A triangle.
+    Triangle(Triangle),
+    /// An axis-aligned box.
+    AaBox(AaBox),
+    /// A flat ring.
+    Annulus(Annulus),
+    /// An open or closed cylinder about y.
+    Cylinder(Cylinder),
+    /// A torus about y.
+    Torus(Torus),
+    /// A shared shape under an affine transform; boxed, as its two matrices would
+    /// otherwise make every `Geometry` (and the seed's sphere loop) five times larger.
+    Instance(Box<Instance>),
+}
+
+impl Geometry {
+    /// The scene-file type names of the shapes, singular and plural, in enum order.
+    pub const NAMES: &'static [(&'static str, &'static str)] = &[
+        ("sphere", "spheres"),
+        ("plane", "planes"),
+        ("rectangle", "rectangles"),
+        ("disk", "disks"),
+        // Shapes and instancing (RTFGU ch. 19–21).
+        ("triangle", "triangles"),
+        ("box", "boxes"),
+        ("annulus", "annuli"),
+        ("cylinder", "cylinders"),
+        ("torus", "tori"),
+    ];
+
+    /// The scene-file type name of the shape; for an instance, that of the shape placed.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Geometry::Sphere(_) => "sphere",
+            Geometry::Plane(_) => "plane",
+            Geometry::Rectangle(_) => "rectangle",
+            Geometry::Disk(_) => "disk",
+            Geometry::Triangle(_) => "triangle",
+            Geometry::AaBox(_) => "box",
+            Geometry::Annulus(_) => "annulus",
+            Geometry::Cylinder(_) => "cylinder",
+            Geometry::Torus(_) => "torus",
+            Geometry::Instance(i) => i.shape.name(),
+        }
+    }
 }
 
 impl Shape for Geometry {
@@ -70,6 +131,12 @@ impl Shape for Geometry {
             Geometry::Plane(p) => p.bounds(),
             Geometry::Rectangle(r) => r.bounds(),
             Geometry::Disk(d) => d.bounds(),
+            Geometry::Triangle(g) => g.bounds(),
+            Geometry::AaBox(g) => g.bounds(),
+            Geometry::Annulus(g) => g.bounds(),
+            Geometry::Cylinder(g) => g.bounds(),
+            Geometry::Torus(g) => g.bounds(),
+            Geometry::Instance(g) => g.bounds(),
         }
     }
 
@@ -80,6 +147,12 @@ impl Shape for Geometry {
             Geometry::Plane(p) => p.hit_t(ray, t_min, t_max),
             Geometry::Rectangle(r) => r.hit_t(ray, t_min, t_max),
             Geometry::Disk(d) => d.hit_t(ray, t_min, t_max),
+            Geometry::Triangle(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::AaBox(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Annulus(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Cylinder(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
         }
     }
 
@@ -90,6 +163,28 @@ impl Shape for Geometry {
             Geometry::Plane(p) => p.surface_at(ray, t),
             Geometry::Rectangle(r) => r.surface_at(ray, t),
             Geometry::Disk(d) => d.surface_at(ray, t),
+            Geometry::Triangle(g) => g.surface_at(ray, t),
+            Geometry::AaBox(g) => g.surface_at(ray, t),
+            Geometry::Annulus(g) => g.surface_at(ray, t),
+            Geometry::Cylinder(g) => g.surface_at(ray, t),
+            Geometry::Torus(g) => g.surface_at(ray, t),
+            Geometry::Instance(g) => g.surface_at(ray, t),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn geometry_stays_small() {
+        // The nearest-hit loop walks a Vec of objects: the new shapes must not bloat the
+        // seed's spheres and planes (an inline Instance would make this ≈ 270 bytes).
+        assert!(
+            std::mem::size_of::<Geometry>() <= 104,
+            "{}",
+            std::mem::size_of::<Geometry>()
+        );
     }
 }

@@ -82,8 +82,8 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
             }));
             world.objects.push(Object {
                 geometry: match shape {
-                    Emitter::Rectangle(r) => Geometry::Rectangle(r),
-                    Emitter::Disk(d) => Geometry::Disk(d),
+                    Emitter::Rectangle(r) => Geometry::Rectangle(Box::new(r)),
+                    Emitter::Disk(d) => Geometry::Disk(Box::new(d)),
                     Emitter::Sphere(s) => Geometry::Sphere(s),
                 },
                 material: world.materials.len() - 1,
