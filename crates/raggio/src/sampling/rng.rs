@@ -36,6 +36,22 @@ impl Pcg32 {
         xorshifted.rotate_right(rot)
     }
 
+    /// A uniform integer in `[0, bound)` (`bound ≥ 1`), without the bias of `% bound`:
+    /// Lemire's multiply-and-reject ("Fast Random Integer Generation in an Interval",
+    /// 2019).
+    #[inline]
+    pub fn bounded(&mut self, bound: u32) -> u32 {
+        debug_assert!(bound > 0);
+        let mut m = u64::from(self.next_u32()) * u64::from(bound);
+        if (m as u32) < bound {
+            let threshold = bound.wrapping_neg() % bound;
+            while (m as u32) < threshold {
+                m = u64::from(self.next_u32()) * u64::from(bound);
+            }
+        }
+        (m >> 32) as u32
+    }
+
     /// A uniform number in `[0, 1)`.
     #[inline]
     pub fn next_f64(&mut self) -> f64 {
@@ -56,6 +72,19 @@ mod tests {
             got,
             [0xa15c02b7, 0x7b47f409, 0xba1d3330, 0x83d2f293, 0xbfa4784b, 0xcbed606e]
         );
+    }
+
+    #[test]
+    fn bounded_stays_below_and_hits_every_value() {
+        let mut rng = Pcg32::new(1, 9);
+        for bound in [1u32, 2, 3, 7, 100] {
+            let mut seen = vec![0u32; bound as usize];
+            for _ in 0..(200 * bound) {
+                seen[rng.bounded(bound) as usize] += 1;
+            }
+            // Each value expects 200 hits; a missing or doubled one would be far off.
+            assert!(seen.iter().all(|&c| (100..300).contains(&c)), "{seen:?}");
+        }
     }
 
     #[test]

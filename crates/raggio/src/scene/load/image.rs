@@ -34,10 +34,13 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
         ));
     }
     let samples = f.int_in("samples", 1, i64::from(MAX_SAMPLES))?.unwrap_or(1) as u32;
-    let sampler = match f.choice("sampler", &["jittered", "regular", "random"])? {
-        Some("regular") => SamplerKind::Regular,
-        Some("random") => SamplerKind::Random,
-        _ => SamplerKind::Jittered,
+    let names = SamplerKind::ALL.map(SamplerKind::name);
+    let sampler = match f.choice("sampler", &names)? {
+        Some(name) => SamplerKind::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .unwrap_or(SamplerKind::Jittered),
+        None => SamplerKind::Jittered,
     };
     let transfer = match f.get("gamma") {
         None => Transfer::Srgb,
