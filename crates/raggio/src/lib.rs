@@ -38,6 +38,7 @@
 
 pub mod camera;
 pub mod color;
+pub mod filter;
 pub mod film;
 pub mod geometry;
 pub mod hit;

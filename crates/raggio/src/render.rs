@@ -9,6 +9,7 @@
 use crate::camera::{Camera, CameraSample};
 use crate::color::Color;
 use crate::film::{Film, FilmError};
+use crate::filter::Reconstruct;
 use crate::integrator::Tracer;
 use crate::ray::RayStats;
 use crate::sampling::{Pcg32, Sampler};
@@ -143,6 +144,13 @@ pub fn render_tile(
     let spp = scene.image.samples as usize;
     samples.resize(spp, [0.0; 2]);
     let sampler = scene.image.sampler;
+    let filter = scene.image.filter;
+    // The box over the pixel (the default) takes the samples as they are and averages
+    // them: no per-sample work beyond the seed's. Other filters spread the samples over
+    // their support (one sample stays the pixel centre); those that are not sampled in
+    // proportion to themselves also weigh each sample (see `crate::filter`).
+    let spread = spp > 1 && !filter.is_pixel_box();
+    let weighted = spread && !filter.equal_weights();
     let camera = &scene.camera;
     let uses_lens = camera.uses_lens();
     let mut stats = RayStats::default();
@@ -152,6 +160,12 @@ pub fn render_tile(
             let index = u64::from(row) * u64::from(film_width) + u64::from(col);
             let mut rng = Pcg32::new(seed, index);
             sampler.pixel_samples(&mut rng, samples);
+            if spread {
+                for s in samples.iter_mut() {
+                    let p = filter.sample(*s);
+                    *s = [0.5 + p[0], 0.5 + p[1]];
+                }
+            }
             let mut tracer = Tracer {
                 world: &scene.world,
                 integrator: scene.integrator,
@@ -160,6 +174,7 @@ pub fn render_tile(
                 stats: &mut stats,
             };
             let mut sum = Color::BLACK;
+            let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
             for &offset in samples.iter() {
                 let lens = if uses_lens {
                     tracer.next_2d()
@@ -172,13 +187,27 @@ pub fn render_tile(
                     offset,
                     lens,
                 };
-                sum += match camera.generate_ray(&vp, &sample) {
+                let l = match camera.generate_ray(&vp, &sample) {
                     Some(ray) => tracer.trace_primary(&ray),
                     None => scene.world.background,
                 };
+                sum += l;
+                if weighted {
+                    let w = filter.eval(offset[0] - 0.5, offset[1] - 0.5);
+                    weighted_sum += l * w;
+                    weight_sum += w;
+                }
             }
-            // The box filter: the mean of the pixel's samples (RTFGU §4.1).
-            let c = if spp == 1 { sum } else { sum / spp as f64 };
+            // The box filter: the mean of the pixel's samples (RTFGU §4.1). A weighted
+            // filter: Σ wᵢ Lᵢ / Σ wᵢ (pbrt-v4 §8.8.1), falling back to the mean in the
+            // rare case that negative lobes (Mitchell) leave no positive total weight.
+            let c = if spp == 1 {
+                sum
+            } else if weighted && weight_sum > 0.0 {
+                weighted_sum / weight_sum
+            } else {
+                sum / spp as f64
+            };
             out[i] = [c.r as f32, c.g as f32, c.b as f32];
             i += 1;
         }

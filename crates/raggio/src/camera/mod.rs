@@ -15,7 +15,8 @@ pub struct CameraSample {
     pub col: u32,
     /// The pixel's row in the film (row 0 at the top).
     pub row: u32,
-    /// The offset inside the pixel, in `[0, 1)²` (`(0.5, 0.5)` is the centre).
+    /// The offset inside the pixel, in `[0, 1)²` (`(0.5, 0.5)` is the centre); a wider
+    /// reconstruction filter than the pixel's box spreads it over `0.5 ± radius`.
     pub offset: [f64; 2],
     /// A uniform sample of the unit square for cameras with a lens.
     pub lens: [f64; 2],

@@ -14,6 +14,7 @@ pub use error::{Pos, SceneError};
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Encoding, MAX_PIXELS};
+use crate::filter::Filter;
 use crate::integrator::Integrator;
 use crate::sampling::SamplerKind;
 use crate::world::World;
@@ -35,6 +36,9 @@ pub struct ImageSettings {
     pub samples: u32,
     /// The pattern of samples inside a pixel.
     pub sampler: SamplerKind,
+    /// How the samples are combined into the pixel's value (the box over the pixel, the
+    /// mean, unless the scene says otherwise).
+    pub filter: Filter,
 }
 
 /// A complete scene: image settings, camera, world and the 8-bit encoding.

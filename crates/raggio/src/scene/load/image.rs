@@ -2,6 +2,7 @@
 
 use super::Result;
 use crate::film::{Encoding, OutOfGamut, Transfer};
+use crate::filter::{BoxFilter, Filter, Gaussian, Mitchell, Tent};
 use crate::sampling::SamplerKind;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::Fields;
@@ -19,6 +20,11 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
             "pixel_size",
             "samples",
             "sampler",
+            "filter",
+            "filter_radius",
+            "filter_sigma",
+            "filter_b",
+            "filter_c",
             "gamma",
             "out_of_gamut",
         ],
@@ -42,6 +48,7 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
             .unwrap_or(SamplerKind::Jittered),
         None => SamplerKind::Jittered,
     };
+    let filter = filter(&f)?;
     let transfer = match f.get("gamma") {
         None => Transfer::Srgb,
         Some(Node {
@@ -66,6 +73,7 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
         pixel_size: f.positive("pixel_size")?.unwrap_or(1.0),
         samples,
         sampler,
+        filter,
     };
     Ok((
         settings,
@@ -74,4 +82,63 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
             out_of_gamut,
         },
     ))
+}
+
+/// The widest filter radius accepted, in pixels: wider is a blur better done otherwise,
+/// and would spread a pixel's samples over thousands of pixels.
+const MAX_FILTER_RADIUS: f64 = 64.0;
+
+/// `filter`, `filter_radius` and the parameters of the filter chosen (pbrt-v4 §8.8);
+/// a parameter of another filter than the one chosen is an error, not ignored.
+fn filter(f: &Fields) -> Result<Filter> {
+    let name = f.choice("filter", &["box", "tent", "gaussian", "mitchell"])?;
+    let name = name.unwrap_or("box");
+    for (key, owner) in [
+        ("filter_sigma", "gaussian"),
+        ("filter_b", "mitchell"),
+        ("filter_c", "mitchell"),
+    ] {
+        if name != owner {
+            if let Some(n) = f.get(key) {
+                return Err(f.error(
+                    key,
+                    n,
+                    format!("only applies to filter = \"{owner}\" (the filter is \"{name}\")"),
+                ));
+            }
+        }
+    }
+    let radius = f.positive("filter_radius")?;
+    if let (Some(r), Some(n)) = (radius, f.get("filter_radius")) {
+        if r > MAX_FILTER_RADIUS {
+            return Err(f.error(
+                "filter_radius",
+                n,
+                format!("must be at most {MAX_FILTER_RADIUS} pixels, found {r}"),
+            ));
+        }
+    }
+    let unit = |key: &str, default: f64| -> Result<f64> {
+        match (f.f64(key)?, f.get(key)) {
+            (Some(v), Some(n)) if !(0.0..=1.0).contains(&v) => Err(f.error(
+                key,
+                n,
+                format!("must be between 0 and 1, found {v}"),
+            )),
+            (v, _) => Ok(v.unwrap_or(default)),
+        }
+    };
+    Ok(match name {
+        "tent" => Filter::Tent(Tent::new(radius.unwrap_or(1.0))),
+        "gaussian" => {
+            let sigma = f.positive("filter_sigma")?.unwrap_or(0.5);
+            Filter::Gaussian(Gaussian::new(radius.unwrap_or(1.5), sigma))
+        }
+        "mitchell" => Filter::Mitchell(Mitchell::new(
+            radius.unwrap_or(2.0),
+            unit("filter_b", 1.0 / 3.0)?,
+            unit("filter_c", 1.0 / 3.0)?,
+        )),
+        _ => Filter::Box(BoxFilter::new(radius.unwrap_or(0.5))),
+    })
 }
