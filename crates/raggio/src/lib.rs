@@ -38,8 +38,8 @@
 
 pub mod camera;
 pub mod color;
-pub mod filter;
 pub mod film;
+pub mod filter;
 pub mod geometry;
 pub mod hit;
 pub mod integrator;

@@ -87,7 +87,10 @@ mod tests {
             // k(0) = (6 − 2B)/6, k(±1) = B/6, k(±2) = 0 (the paper's conditions).
             assert!((m.k(0.0) - (6.0 - 2.0 * b) / 6.0).abs() < 1e-15);
             assert!((m.k(1.0) - b / 6.0).abs() < 1e-13);
-            assert!((m.k(1.0 - 1e-12) - b / 6.0).abs() < 1e-10, "continuous at 1");
+            assert!(
+                (m.k(1.0 - 1e-12) - b / 6.0).abs() < 1e-10,
+                "continuous at 1"
+            );
             assert!(m.k(2.0 - 1e-12).abs() < 1e-10, "continuous at 2");
             assert_eq!(m.k(2.0), 0.0);
             // Radius 2 is the paper's own scale: f₁ = k.

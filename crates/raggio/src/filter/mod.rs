@@ -160,7 +160,10 @@ mod tests {
     fn integral_1d(f: &Filter, n: usize) -> f64 {
         let r = f.radius();
         let h = 2.0 * r / n as f64;
-        (0..n).map(|i| f.eval_1d(-r + (i as f64 + 0.5) * h)).sum::<f64>() * h
+        (0..n)
+            .map(|i| f.eval_1d(-r + (i as f64 + 0.5) * h))
+            .sum::<f64>()
+            * h
     }
 
     #[test]

@@ -53,13 +53,19 @@ mod tests {
     #[test]
     fn matches_the_radical_inverse_definition_exactly() {
         for i in (0..5000u32).chain([65535, 65536, 1 << 31, u32::MAX - 1]) {
-            assert_eq!(radical_inverse_2(i), radical_inverse_by_digits(u64::from(i), 2));
+            assert_eq!(
+                radical_inverse_2(i),
+                radical_inverse_by_digits(u64::from(i), 2)
+            );
         }
         assert_eq!(radical_inverse_2(1), 0.5);
         assert_eq!(radical_inverse_2(6), 0.375); // 110₂ → 0.011₂
         for n in [2u32, 16, 100] {
             for i in 0..n {
-                let want = [i as f64 / n as f64, radical_inverse_by_digits(u64::from(i), 2)];
+                let want = [
+                    i as f64 / n as f64,
+                    radical_inverse_by_digits(u64::from(i), 2),
+                ];
                 assert_eq!(hammersley(i, n), want);
             }
         }

@@ -92,4 +92,51 @@ mod tests {
             (sum / f64::from(n)).abs().max_component() < 5.0 * (1.0 / 3.0f64 / f64::from(n)).sqrt()
         );
     }
+
+    /// The Monte Carlo estimate of `∫ g(cos θ) dω` over the hemisphere from `n`
+    /// cosine-power samples, and its standard error (from the sample variance).
+    fn estimate(e: f64, n: u32, g: impl Fn(f64) -> f64) -> (f64, f64) {
+        let mut rng = Pcg32::new(12, e.to_bits());
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for _ in 0..n {
+            let d = hemisphere_cosine_power([rng.next_f64(), rng.next_f64()], e);
+            // The density written out here, independently of the module's pdf.
+            let pdf = (e + 1.0) / (2.0 * PI) * d.z.powf(e);
+            assert!((hemisphere_cosine_power_pdf(d.z, e) - pdf).abs() <= 1e-12 * pdf);
+            let v = g(d.z) / pdf;
+            sum += v;
+            sum2 += v * v;
+        }
+        let n = f64::from(n);
+        let mean = sum / n;
+        let var = (sum2 / n - mean * mean).max(0.0);
+        (mean, (var / n).sqrt())
+    }
+
+    #[test]
+    fn hemisphere_samples_integrate_cosines() {
+        // ∫ cos θ dω = π and ∫ cos² θ dω = 2π/3 over the hemisphere (RTFGU §13.6). With
+        // e = 1 the estimator of the first is cos θ / (cos θ/π) = π for every sample: the
+        // cosine-weighted estimator has no variance, which is why matte surfaces use it.
+        // (Exponents above 1 would give cos θ / pdf an infinite variance: no test.)
+        let n = 200_000;
+        for e in [0.0, 0.5, 1.0] {
+            for (g, want) in [
+                (&(|c: f64| c) as &dyn Fn(f64) -> f64, PI),
+                (&|c: f64| c * c, 2.0 * PI / 3.0),
+            ] {
+                let (mean, se) = estimate(e, n, g);
+                assert!(
+                    (mean - want).abs() <= 4.0 * se + 1e-12,
+                    "e = {e}: {mean} vs {want} (standard error {se})"
+                );
+                // The bound must be informative: a few per cent at most.
+                assert!(se < 0.02 * want, "e = {e}: standard error {se}");
+            }
+            if e == 1.0 {
+                let (mean, se) = estimate(e, 1000, |c| c);
+                assert!((mean - PI).abs() < 1e-12 && se < 1e-6, "{mean} {se}");
+            }
+        }
+    }
 }

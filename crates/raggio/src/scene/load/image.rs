@@ -120,11 +120,9 @@ fn filter(f: &Fields) -> Result<Filter> {
     }
     let unit = |key: &str, default: f64| -> Result<f64> {
         match (f.f64(key)?, f.get(key)) {
-            (Some(v), Some(n)) if !(0.0..=1.0).contains(&v) => Err(f.error(
-                key,
-                n,
-                format!("must be between 0 and 1, found {v}"),
-            )),
+            (Some(v), Some(n)) if !(0.0..=1.0).contains(&v) => {
+                Err(f.error(key, n, format!("must be between 0 and 1, found {v}")))
+            }
             (v, _) => Ok(v.unwrap_or(default)),
         }
     };
