@@ -193,7 +193,7 @@ pub fn render_tile(
                 };
                 sum += l;
                 if weighted {
-                    let w = filter.eval(offset[0] - 0.5, offset[1] - 0.5);
+                    let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
                     weighted_sum += l * w;
                     weight_sum += w;
                 }

@@ -161,8 +161,9 @@ fn cdf(f: &Filter, d: f64) -> f64 {
 fn filters_reconstruct_a_straight_edge_as_their_integral() {
     // White left of x = 0.3, black right of it. Separability makes a pixel's expected
     // value the filter's 1D integral over the white part: F(0.3 − x_c) with x_c the
-    // pixel centre (c − w/2 + ½). With 1024 stratified samples the estimate is within a
-    // few thousandths; 0.01 is still far below the differences between the filters.
+    // pixel centre (c − w/2 + ½). With 4096 stratified samples the estimate is within a
+    // few thousandths (Mitchell's weights of both signs are the noisiest: about ±0.003
+    // over seeds); 0.01 is still far below the differences between the filters.
     let edge = 0.3;
     let cases: [(&str, Filter); 6] = [
         (
@@ -193,7 +194,7 @@ fn filters_reconstruct_a_straight_edge_as_their_integral() {
             let s = edge_scene(
                 w,
                 edge,
-                &format!("samples = 1024\nsampler = \"{sampler}\"\n{keys}"),
+                &format!("samples = 4096\nsampler = \"{sampler}\"\n{keys}"),
             );
             assert_eq!(&s.image.filter, filter, "{keys}");
             let film = render_with(&s, 2, 32);

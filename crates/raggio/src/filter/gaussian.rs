@@ -1,6 +1,6 @@
 //! The truncated Gaussian filter (pbrt-v4 §8.8.3).
 
-use super::{stretch, Reconstruct};
+use super::{table_weight, Reconstruct, Table};
 
 /// `f₁(x) = (g(x) − g(r)) / N` on `[−r, r]` with `g(x) = exp(−x² / 2σ²)`: the Gaussian
 /// lowered by its value at the radius so it reaches zero there without a step, and
@@ -14,6 +14,8 @@ pub struct Gaussian {
     floor: f64,
     /// `1 / N`.
     scale: f64,
+    /// The sampling density.
+    table: Table,
 }
 
 impl Gaussian {
@@ -32,11 +34,14 @@ impl Gaussian {
             s += g(f64::from(i) * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
         }
         let half = s * h / 3.0;
+        let scale = 1.0 / (2.0 * half);
+        let table = Table::new(radius, |x| ((-alpha * x * x).exp() - floor).max(0.0));
         Gaussian {
             radius,
             alpha,
             floor,
-            scale: 1.0 / (2.0 * half),
+            scale,
+            table,
         }
     }
 
@@ -61,11 +66,16 @@ impl Reconstruct for Gaussian {
 
     #[inline]
     fn sample(&self, u: [f64; 2]) -> [f64; 2] {
-        [stretch(u[0], self.radius), stretch(u[1], self.radius)]
+        [self.table.sample(u[0]), self.table.sample(u[1])]
     }
 
     fn equal_weights(&self) -> bool {
         false
+    }
+
+    #[inline]
+    fn weight(&self, p: [f64; 2]) -> f64 {
+        table_weight(self, &self.table, p[0]) * table_weight(self, &self.table, p[1])
     }
 }
 

@@ -1,7 +1,7 @@
 //! The Mitchell–Netravali filter (D. P. Mitchell and A. N. Netravali, "Reconstruction
 //! Filters in Computer Graphics", SIGGRAPH 1988; pbrt-v4 §8.8.4).
 
-use super::{stretch, Reconstruct};
+use super::{table_weight, Reconstruct, Table};
 
 /// The cubic `k(x)` of Mitchell and Netravali on `[−2, 2]`, with the paper's 1/6:
 ///
@@ -18,12 +18,21 @@ pub struct Mitchell {
     radius: f64,
     b: f64,
     c: f64,
+    /// The sampling density, proportional to `|f₁|`.
+    table: Table,
 }
 
 impl Mitchell {
     /// The filter of `radius` pixels (`> 0`) with parameters `b` and `c`.
     pub fn new(radius: f64, b: f64, c: f64) -> Mitchell {
-        Mitchell { radius, b, c }
+        let mut m = Mitchell {
+            radius,
+            b,
+            c,
+            table: Table::new(radius, |_| 1.0),
+        };
+        m.table = Table::new(radius, |x| m.eval_1d(x));
+        m
     }
 
     /// The parameters `(B, C)`.
@@ -68,11 +77,16 @@ impl Reconstruct for Mitchell {
 
     #[inline]
     fn sample(&self, u: [f64; 2]) -> [f64; 2] {
-        [stretch(u[0], self.radius), stretch(u[1], self.radius)]
+        [self.table.sample(u[0]), self.table.sample(u[1])]
     }
 
     fn equal_weights(&self) -> bool {
         false
+    }
+
+    #[inline]
+    fn weight(&self, p: [f64; 2]) -> f64 {
+        table_weight(self, &self.table, p[0]) * table_weight(self, &self.table, p[1])
     }
 }
 

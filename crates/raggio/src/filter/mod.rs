@@ -11,18 +11,21 @@
 //!
 //! - box and tent are sampled exactly in proportion to `f`, so every weight is 1 and the
 //!   value is the plain mean;
-//! - Gaussian and Mitchell–Netravali are sampled uniformly over the support with weight
-//!   `wᵢ = f(pᵢ)` (the ratio estimator of `∫ f L / ∫ f`, which keeps a constant region
-//!   exactly constant; Mitchell's weights may be negative).
+//! - Gaussian and Mitchell–Netravali are sampled from a tabulated density `p ≈ |f|`
+//!   ([`Table`]) with weight `wᵢ = f(pᵢ)/p(pᵢ)`, nearly constant (and negative in
+//!   Mitchell's lobes). Dividing by `Σ wᵢ` rather than by the sample count (pbrt-v4's
+//!   `RGBFilm`) keeps a constant region exactly constant.
 
 mod box_filter;
 mod gaussian;
 mod mitchell;
+mod table;
 mod tent;
 
 pub use box_filter::BoxFilter;
 pub use gaussian::Gaussian;
 pub use mitchell::Mitchell;
+pub use table::Table;
 pub use tent::Tent;
 
 /// A reconstruction filter.
@@ -45,8 +48,14 @@ pub trait Reconstruct {
     fn sample(&self, u: [f64; 2]) -> [f64; 2];
 
     /// Whether [`Reconstruct::sample`] is proportional to the filter, so every sample
-    /// weighs the same; otherwise a sample at `p` weighs `f(p)`.
+    /// weighs the same; otherwise a sample at `p` weighs [`Reconstruct::weight`].
     fn equal_weights(&self) -> bool;
+
+    /// The weight `f(p)/pdf(p)` of a sample at `p` drawn by [`Reconstruct::sample`].
+    #[inline]
+    fn weight(&self, _p: [f64; 2]) -> f64 {
+        1.0
+    }
 }
 
 /// The filters raggio knows, chosen with `filter = "…"` in `[image]`.
@@ -127,12 +136,33 @@ impl Reconstruct for Filter {
             Filter::Mitchell(f) => f.equal_weights(),
         }
     }
+
+    #[inline]
+    fn weight(&self, p: [f64; 2]) -> f64 {
+        match self {
+            Filter::Box(f) => f.weight(p),
+            Filter::Tent(f) => f.weight(p),
+            Filter::Gaussian(f) => f.weight(p),
+            Filter::Mitchell(f) => f.weight(p),
+        }
+    }
 }
 
 /// `(2u − 1) r`: the unit interval stretched over `[−r, r]`, with ½ going to 0 exactly.
 #[inline]
 pub(crate) fn stretch(u: f64, r: f64) -> f64 {
     (2.0 * u - 1.0) * r
+}
+
+/// The weight `f₁(x)/p(x)` of a tabulated sample on one axis.
+#[inline]
+pub(crate) fn table_weight(f: &impl Reconstruct, table: &Table, x: f64) -> f64 {
+    let p = table.pdf(x);
+    if p > 0.0 {
+        f.eval_1d(x) / p
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -254,6 +284,75 @@ mod tests {
                     "{f:?} bin {b}: {c} vs {expect}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn weighted_samples_estimate_integrals_against_the_filter() {
+        // E[w g(p)] = ∫∫ f g for any g: here g = 1 (total weight 1), g = x² + y²
+        // (twice the second moment m₂ = ∫ x² f₁, by the midpoint rule) and g = x⁴ y,
+        // odd (0). Within 5 standard errors of the sample mean.
+        let mut rng = Pcg32::new(10, 3);
+        for f in all() {
+            let r = f.radius();
+            let m = 100_000;
+            let h = 2.0 * r / m as f64;
+            let m2: f64 = (0..m)
+                .map(|i| {
+                    let x = -r + (i as f64 + 0.5) * h;
+                    x * x * f.eval_1d(x)
+                })
+                .sum::<f64>()
+                * h;
+            type G = fn(f64, f64) -> f64;
+            let tests: [(G, f64); 3] = [
+                (|_, _| 1.0, 1.0),
+                (|x, y| x * x + y * y, 2.0 * m2),
+                (|x, y| x.powi(4) * y, 0.0),
+            ];
+            for (g, want) in tests {
+                let n = 100_000;
+                let (mut s, mut s2) = (0.0, 0.0);
+                for _ in 0..n {
+                    let p = f.sample([rng.next_f64(), rng.next_f64()]);
+                    let v = f.weight(p) * g(p[0], p[1]);
+                    s += v;
+                    s2 += v * v;
+                }
+                let mean = s / n as f64;
+                let se = ((s2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
+                assert!(
+                    (mean - want).abs() <= 5.0 * se + 1e-9,
+                    "{f:?}: {mean} vs {want} (se {se})"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn tabulated_weights_stay_near_one_in_magnitude() {
+        // The point of importance sampling: |w| = |f|/p is close to its ideal value
+        // (∫|f₁|)² for most samples (it strays only in bins where f falls to a root),
+        // never f(p) · area as with uniform samples. (∫|f₁| > 1 with negative lobes.)
+        let mut rng = Pcg32::new(2, 7);
+        for f in all().into_iter().filter(|f| !f.equal_weights()) {
+            let r = f.radius();
+            let m = 100_000;
+            let h = 2.0 * r / m as f64;
+            let abs_1d: f64 = (0..m)
+                .map(|i| f.eval_1d(-r + (i as f64 + 0.5) * h).abs())
+                .sum::<f64>()
+                * h;
+            let ideal = abs_1d * abs_1d;
+            let n = 10_000;
+            let mut near = 0;
+            for _ in 0..n {
+                let p = f.sample([rng.next_f64(), rng.next_f64()]);
+                let w = f.weight(p).abs() / ideal;
+                assert!(w < 4.5, "{} at {p:?}: {w}", f.name());
+                near += usize::from((0.8..1.25).contains(&w));
+            }
+            assert!(near > n * 9 / 10, "{}: {near} of {n} near 1", f.name());
         }
     }
 }
