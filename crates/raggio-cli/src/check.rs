@@ -4,6 +4,7 @@ use crate::Failure;
 use raggio::camera::AnyCamera;
 use raggio::color::Color;
 use raggio::film::Transfer;
+use raggio::filter::Reconstruct;
 use raggio::geometry::Geometry;
 use raggio::light::{Falloff, Light};
 use raggio::material::Material;
@@ -48,9 +49,14 @@ fn summary(path: &Path, scene: &Scene) -> String {
         img.samples,
         if img.samples == 1 { "" } else { "s" },
         if img.samples == 1 {
-            "pixel centre"
+            "pixel centre".to_owned()
         } else {
-            img.sampler.name()
+            format!(
+                "{}, {} filter of radius {}",
+                img.sampler.name(),
+                img.filter.name(),
+                img.filter.radius()
+            )
         }
     );
     let transfer = match scene.encoding.transfer {

@@ -285,7 +285,14 @@ fn filter_keys_are_read() {
             "must be between 0 and 1",
         ),
         ("filter_radius = 0.0", "must be positive"),
-        ("filter_radius = 100.0", "must be at most 64"),
+        (
+            "filter_radius = 100.0",
+            "must be between 0.001 and 64 pixels",
+        ),
+        (
+            "filter = \"gaussian\"\nfilter_sigma = 1e-9",
+            "must be between 0.001 and 64",
+        ),
         ("filter = \"lanczos\"", "unknown value"),
     ] {
         let text = format!(

@@ -33,7 +33,13 @@ impl Table {
                 .sum::<f64>()
                 / 16.0;
         }
-        let total: f64 = mass.iter().sum();
+        let mut total: f64 = mass.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
+            // A filter that vanishes or overflows numerically everywhere (the scene's
+            // bounds keep this from happening): sample uniformly rather than divide by 0.
+            mass = [1.0; BINS / 2];
+            total = half as f64;
+        }
         let mut cdf = [0.0; BINS + 1];
         let mut pdf = [0.0; BINS];
         cdf[half] = 0.5;

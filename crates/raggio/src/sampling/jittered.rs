@@ -1,6 +1,6 @@
 //! The jittered (stratified) pattern: one random sample per cell (RTFGU §5.2.2).
 
-use super::{grid, Pcg32, Sampler};
+use super::{grid, Pcg32, Sampler, ONE_MINUS};
 
 /// One uniform sample in each cell of a `columns × rows` grid (see [`super::grid`]).
 #[derive(Clone, Copy, Debug, Default)]
@@ -19,8 +19,6 @@ impl Sampler for Jittered {
         }
     }
 }
-
-const ONE_MINUS: f64 = 1.0 - f64::EPSILON / 2.0;
 
 #[cfg(test)]
 mod tests {

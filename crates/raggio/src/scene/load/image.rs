@@ -88,6 +88,25 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
 /// and would spread a pixel's samples over thousands of pixels.
 const MAX_FILTER_RADIUS: f64 = 64.0;
 
+/// The smallest filter radius or Gaussian σ accepted, in pixels: below it the filter is
+/// a point sample anyway, and `exp(−x²/2σ²)` would lose all precision.
+const MIN_FILTER_SIZE: f64 = 1e-3;
+
+/// A positive number in `[lo, hi]` (pixels).
+fn in_range(f: &Fields, key: &str, lo: f64, hi: f64) -> Result<Option<f64>> {
+    let v = f.positive(key)?;
+    if let (Some(x), Some(n)) = (v, f.get(key)) {
+        if !(lo..=hi).contains(&x) {
+            return Err(f.error(
+                key,
+                n,
+                format!("must be between {lo} and {hi} pixels, found {x}"),
+            ));
+        }
+    }
+    Ok(v)
+}
+
 /// `filter`, `filter_radius` and the parameters of the filter chosen (pbrt-v4 §8.8);
 /// a parameter of another filter than the one chosen is an error, not ignored.
 fn filter(f: &Fields) -> Result<Filter> {
@@ -108,16 +127,7 @@ fn filter(f: &Fields) -> Result<Filter> {
             }
         }
     }
-    let radius = f.positive("filter_radius")?;
-    if let (Some(r), Some(n)) = (radius, f.get("filter_radius")) {
-        if r > MAX_FILTER_RADIUS {
-            return Err(f.error(
-                "filter_radius",
-                n,
-                format!("must be at most {MAX_FILTER_RADIUS} pixels, found {r}"),
-            ));
-        }
-    }
+    let radius = in_range(f, "filter_radius", MIN_FILTER_SIZE, MAX_FILTER_RADIUS)?;
     let unit = |key: &str, default: f64| -> Result<f64> {
         match (f.f64(key)?, f.get(key)) {
             (Some(v), Some(n)) if !(0.0..=1.0).contains(&v) => {
@@ -129,7 +139,8 @@ fn filter(f: &Fields) -> Result<Filter> {
     Ok(match name {
         "tent" => Filter::Tent(Tent::new(radius.unwrap_or(1.0))),
         "gaussian" => {
-            let sigma = f.positive("filter_sigma")?.unwrap_or(0.5);
+            let sigma = in_range(f, "filter_sigma", MIN_FILTER_SIZE, MAX_FILTER_RADIUS)?;
+            let sigma = sigma.unwrap_or(0.5);
             Filter::Gaussian(Gaussian::new(radius.unwrap_or(1.5), sigma))
         }
         "mitchell" => Filter::Mitchell(Mitchell::new(
