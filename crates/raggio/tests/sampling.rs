@@ -306,3 +306,65 @@ fn filter_keys_are_read() {
         assert!(e.contains(msg), "{extra}: {e}");
     }
 }
+
+mod patterns {
+    use proptest::prelude::*;
+    use raggio::sampling::{grid, Pcg32, Sampler, SamplerKind};
+
+    /// How many samples fall in each of `cols × rows` equal cells of the unit square.
+    fn counts(out: &[[f64; 2]], cols: usize, rows: usize) -> Vec<usize> {
+        let mut c = vec![0; cols * rows];
+        for s in out {
+            let (x, y) = ((s[0] * cols as f64) as usize, (s[1] * rows as f64) as usize);
+            c[y * cols + x] += 1;
+        }
+        c
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Every sampler at every sample count: inside the unit square, one sample is the
+        /// centre, and each pattern keeps its stratification (RTFGU §5.2).
+        #[test]
+        fn every_pattern_keeps_its_strata(n in 1usize..300, seed: u64, stream: u64) {
+            let (cols, rows) = grid(n);
+            for kind in SamplerKind::ALL {
+                let mut out = vec![[f64::NAN; 2]; n];
+                kind.pixel_samples(&mut Pcg32::new(seed, stream), &mut out);
+                prop_assert!(out.iter().flatten().all(|v| (0.0..1.0).contains(v)), "{kind:?}");
+                if n == 1 {
+                    prop_assert_eq!(&out, &vec![[0.5, 0.5]]);
+                    continue;
+                }
+                let one_each = |c: Vec<usize>| c.iter().all(|&k| k == 1);
+                match kind {
+                    SamplerKind::Jittered | SamplerKind::Regular => {
+                        prop_assert!(one_each(counts(&out, cols, rows)), "{kind:?}");
+                    }
+                    SamplerKind::NRooks => {
+                        prop_assert!(one_each(counts(&out, n, 1)), "columns");
+                        prop_assert!(one_each(counts(&out, 1, n)), "rows");
+                    }
+                    SamplerKind::MultiJittered => {
+                        prop_assert!(one_each(counts(&out, cols, rows)), "cells");
+                        prop_assert!(one_each(counts(&out, n, 1)), "columns");
+                        prop_assert!(one_each(counts(&out, 1, n)), "rows");
+                    }
+                    SamplerKind::Hammersley => {
+                        // x = i/n exactly; y's first ⌊log₂ n⌋ bits are a permutation, so
+                        // each of the 2^m rows with 2^m ≤ n holds ⌊n/2^m⌋ or one more.
+                        for (i, s) in out.iter().enumerate() {
+                            prop_assert_eq!(s[0], i as f64 / n as f64);
+                        }
+                        let m = usize::BITS - 1 - n.leading_zeros();
+                        let rows_m = 1usize << m;
+                        let c = counts(&out, 1, rows_m);
+                        prop_assert!(c.iter().all(|&k| k == n / rows_m || k == n / rows_m + 1), "{c:?}");
+                    }
+                    SamplerKind::Random => {}
+                }
+            }
+        }
+    }
+}
