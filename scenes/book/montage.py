@@ -3,7 +3,8 @@
 enlarged by an integer factor without interpolation, with a grey border: the figures of
 docs/images/sampling-*.png. Standard library only.
 
-Usage: montage.py OUT.png SCALE across|down IMAGE.pfm...
+Usage: montage.py OUT.png SCALE across|down [--crop X,Y,W,H] IMAGE.pfm...
+(--crop keeps the W×H pixels from column X, row Y of each image, row 0 at the top.)
 """
 import struct
 import sys
@@ -41,7 +42,14 @@ def srgb(v):
 def main():
     out, scale, direction, paths = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4:]
     border = 2 * scale if scale > 1 else 2
+    crop = None
+    if paths[0] == "--crop":
+        crop = [int(v) for v in paths[1].split(",")]
+        paths = paths[2:]
     images = [read_pfm(p) for p in paths]
+    if crop:
+        x0, y0, cw, ch = crop
+        images = [(cw, ch, [row[3 * x0 : 3 * (x0 + cw)] for row in rows[y0 : y0 + ch]]) for _, _, rows in images]
     grey = bytes([128, 128, 128])
     tiles = []
     for w, h, rows in images:

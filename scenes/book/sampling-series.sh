@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders the sampling scenes with every sampler and every filter (RTFGU ch. 4–5,
 # pbrt-v4 §8.8) and puts each series side by side (montage.py) as in
-# docs/images/sampling-patterns.png and docs/images/sampling-filters.png.
+# docs/images/sampling-patterns.png, sampling-patterns-detail.png and sampling-filters.png.
 # Usage: scenes/book/sampling-series.sh [OUT_DIR]   (default: out/sampling)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -37,6 +37,9 @@ done
 printf '%s\n' "${filters[@]}"
 
 python3 "$here/montage.py" "$out/sampling-patterns.png" 1 across "${patterns[@]}"
+# The outer rings, where they are thinner than a pixel, enlarged 3×.
+python3 "$here/montage.py" "$out/sampling-patterns-detail.png" 3 across --crop 150,20,44,60 "${patterns[@]}"
 python3 "$here/montage.py" "$out/sampling-filters.png" 4 down "${filters[@]}"
 echo "$out/sampling-patterns.png"
+echo "$out/sampling-patterns-detail.png"
 echo "$out/sampling-filters.png"
