@@ -1,12 +1,12 @@
 //! `raggio check`: validate a scene and summarise it.
 
 use crate::Failure;
-use raggio::camera::AnyCamera;
+use raggio::camera::{AnyCamera, Pinhole, Projection, Viewing};
 use raggio::color::Color;
 use raggio::film::Transfer;
 use raggio::filter::Reconstruct;
 use raggio::geometry::Geometry;
-use raggio::light::{Falloff, Light};
+use raggio::light::{Emitter, Falloff, Light};
 use raggio::material::Material;
 use raggio::math::Vec3;
 use raggio::scene::Scene;
@@ -16,6 +16,16 @@ pub fn run(path: &Path) -> Result<(), Failure> {
     let scene = Scene::load(path).map_err(|e| Failure(e.to_string()))?;
     print!("{}", summary(path, &scene));
     Ok(())
+}
+
+/// A perspective camera's eye, direction and view-plane distance.
+fn perspective(p: &Pinhole) -> String {
+    let f = p.frame();
+    let d = match *p.projection() {
+        Projection::Distance { d, zoom } => format!("view plane at {d}, zoom {zoom}"),
+        Projection::Fov { degrees, .. } => format!("horizontal fov {degrees}°"),
+    };
+    format!("at {} looking along {}, {d}", v(f.eye), v(-f.w))
 }
 
 fn v(p: Vec3) -> String {
@@ -74,33 +84,73 @@ fn summary(path: &Path, scene: &Scene) -> String {
                 v(o.direction())
             )
         }
+        AnyCamera::Pinhole(p) => {
+            out += &format!("  camera      pinhole, {}\n", perspective(p));
+        }
+        AnyCamera::ThinLens(t) => {
+            out += &format!(
+                "  camera      thin lens, {}, lens radius {}, in focus at {}\n",
+                perspective(t.pinhole()),
+                t.lens_radius(),
+                t.focal_distance()
+            );
+        }
+        AnyCamera::Fisheye(f) => {
+            out += &format!(
+                "  camera      fisheye at {} looking along {}, psi_max {}°\n",
+                v(f.frame().eye),
+                v(-f.frame().w),
+                f.psi_max()
+            );
+        }
+        AnyCamera::Spherical(c) => {
+            let (lambda, psi) = c.fields_of_view();
+            out += &format!(
+                "  camera      spherical at {} looking along {}, lambda_max {lambda}°, psi_max {psi}°\n",
+                v(c.frame().eye),
+                v(-c.frame().w)
+            );
+        }
+        AnyCamera::Stereo(st) => {
+            let (l, r) = st.eyes();
+            let (fw, fh) = scene.film_size();
+            out += &format!(
+                "  camera      stereo ({} viewing), film {fw}×{fh}, eyes {} apart; left eye {}\n",
+                match st.viewing() {
+                    Viewing::Parallel => "parallel",
+                    Viewing::Transverse => "transverse",
+                },
+                (r.pinhole().frame().eye - l.pinhole().frame().eye).length(),
+                perspective(l.pinhole())
+            );
+        }
     }
     let spheres = w
         .objects
         .iter()
         .filter(|o| matches!(o.geometry, Geometry::Sphere(_)))
         .count();
-    let planes = w.objects.len() - spheres;
+    let of = |f: fn(&Geometry) -> bool| w.objects.iter().filter(|o| f(&o.geometry)).count();
+    let rectangles = of(|g| matches!(g, Geometry::Rectangle(_)));
+    let disks = of(|g| matches!(g, Geometry::Disk(_)));
+    let planes = w.objects.len() - spheres - rectangles - disks;
     let parts: Vec<String> = [
         count(spheres, "sphere", "spheres"),
         count(planes, "plane", "planes"),
+        count(rectangles, "rectangle", "rectangles"),
+        count(disks, "disk", "disks"),
     ]
     .into_iter()
     .flatten()
     .collect();
     out += &format!("  objects     {} ({})\n", w.objects.len(), parts.join(", "));
-    let flat = w
-        .materials
+    let parts: Vec<String> = Material::NAMES
         .iter()
-        .filter(|m| matches!(m, Material::Flat(_)))
-        .count();
-    let parts: Vec<String> = [
-        count(flat, "flat", "flat"),
-        count(w.materials.len() - flat, "matte", "matte"),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+        .filter_map(|&kind| {
+            let n = w.materials.iter().filter(|m| m.name() == kind).count();
+            count(n, kind, kind)
+        })
+        .collect();
     out += &format!(
         "  materials   {} ({})\n",
         w.materials.len(),
@@ -135,10 +185,37 @@ fn summary(path: &Path, scene: &Scene) -> String {
                 d.intensity,
                 if d.shadows { ", shadows" } else { "" }
             ),
+            Light::Area(a) => format!(
+                "area ({}), radiance {} × {}, {} shadow sample(s)",
+                match a.shape {
+                    Emitter::Rectangle(_) => "rectangle",
+                    Emitter::Disk(_) => "disk",
+                    Emitter::Sphere(_) => "sphere",
+                },
+                c(a.color),
+                a.intensity,
+                a.samples
+            ),
+            Light::Environment(e) => format!(
+                "environment{}, radiance {} × {}, {} sample(s)",
+                if e.image.is_some() { " map" } else { "" },
+                c(e.color),
+                e.intensity,
+                e.samples
+            ),
         };
         out += &format!("{label}{line}\n");
     }
     out += &format!("  ambient     {}\n", c(w.ambient));
+    if let Some(ao) = &w.ambient_occlusion {
+        out += &format!(
+            "  occlusion   {} × {}, min amount {}, {} ray(s)\n",
+            c(ao.color),
+            ao.intensity,
+            ao.min_amount,
+            ao.samples
+        );
+    }
     out += &format!("  background  {}\n", c(w.background));
     out += &format!("  epsilon     {}\n", w.epsilon);
     out

@@ -368,3 +368,33 @@ mod patterns {
         }
     }
 }
+
+#[test]
+fn example_scenes_load_and_render() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/book");
+    let mut p = Scene::load(&dir.join("sampling-patterns.toml")).unwrap();
+    assert_eq!(p.image.sampler, SamplerKind::MultiJittered);
+    assert_eq!((p.image.samples, p.image.filter), (16, Filter::default()));
+    assert!(p.image.width <= 400 && p.image.height <= 300);
+    // At a quarter of the resolution the rings are far below a pixel: grey, between the
+    // exact white and black of the disk's inner rings and the background.
+    p.set_resolution(Some(50), None).unwrap();
+    p.set_samples(4).unwrap();
+    let film = render_with(&p, 2, 32);
+    let values: Vec<f32> = film.pixels().iter().map(|c| c[0]).collect();
+    assert!(values.iter().any(|&v| v == 0.0));
+    assert!(values.iter().any(|&v| v > 0.2 && v < 0.8));
+
+    let mut f = Scene::load(&dir.join("sampling-filters.toml")).unwrap();
+    assert_eq!(
+        f.image.filter,
+        Filter::Mitchell(Mitchell::new(2.0, 1.0 / 3.0, 1.0 / 3.0))
+    );
+    assert!(f.image.width <= 400 && f.image.height <= 300);
+    f.set_samples(4).unwrap();
+    let film = render_with(&f, 2, 32);
+    // Deep inside the disk (centre x = −30 → column 18) the weighted mean of white is
+    // white exactly; far from everything, black exactly.
+    assert_eq!(film.pixels()[(24 * f.image.width + 18) as usize], [1.0; 3]);
+    assert_eq!(film.pixels()[0], [0.0; 3]);
+}
