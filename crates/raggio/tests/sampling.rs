@@ -382,7 +382,7 @@ fn example_scenes_load_and_render() {
     p.set_samples(4).unwrap();
     let film = render_with(&p, 2, 32);
     let values: Vec<f32> = film.pixels().iter().map(|c| c[0]).collect();
-    assert!(values.iter().any(|&v| v == 0.0));
+    assert!(values.contains(&0.0));
     assert!(values.iter().any(|&v| v > 0.2 && v < 0.8));
 
     let mut f = Scene::load(&dir.join("sampling-filters.toml")).unwrap();
