@@ -39,6 +39,7 @@
 pub mod camera;
 pub mod color;
 pub mod film;
+pub mod filter;
 pub mod geometry;
 pub mod hit;
 pub mod integrator;
