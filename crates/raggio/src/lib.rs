@@ -45,6 +45,7 @@ pub mod integrator;
 pub mod light;
 pub mod material;
 pub mod math;
+pub mod mesh;
 pub mod ray;
 pub mod render;
 pub mod sampling;

@@ -1,0 +1,259 @@
+//! Wavefront OBJ meshes with their MTL diffuse colours, read with the `tobj` crate.
+//!
+//! Faces are triangulated (fans) and the per-corner `v/vt/vn` triples are unified into
+//! single-indexed vertices (tobj's `single_index`), so that positions, normals and uvs
+//! share one index as [`TriangleMesh`] wants. The OBJ's objects and groups are merged
+//! *per material*: one [`ObjGroup`] per `usemtl` material (and one for faces without a
+//! material), carrying the material's `Kd` when the MTL file gives it. Normals or uvs
+//! that only some faces of a group have are dropped for that group.
+
+use super::{MeshError, MeshReport, TriangleMesh};
+use std::collections::BTreeMap;
+use std::io::{BufRead, Read};
+use std::path::Path;
+
+/// The meshes of an OBJ file, one per material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjScene {
+    /// The per-material groups, in order of their material index (no material last).
+    pub groups: Vec<ObjGroup>,
+    /// Why the MTL library could not be read, when the OBJ names one that fails; the
+    /// groups then have no colours.
+    pub mtl_error: Option<String>,
+}
+
+/// The triangles of an OBJ file that share a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjGroup {
+    /// The MTL material's name, `None` for faces without `usemtl`.
+    pub material: Option<String>,
+    /// The material's diffuse colour `Kd` (linear RGB, as MTL specifies it), if given.
+    pub diffuse: Option<[f64; 3]>,
+    /// The triangles.
+    pub mesh: TriangleMesh,
+    /// What validation dropped.
+    pub report: MeshReport,
+}
+
+/// Reads the OBJ file at `path`; `mtllib` files are found relative to its folder.
+pub fn load_obj(path: &Path) -> Result<ObjScene, MeshError> {
+    let f = std::fs::File::open(path)
+        .map_err(|e| MeshError::new(format!("cannot open {}: {e}", path.display())))?;
+    read_obj(std::io::BufReader::new(f), path.parent())
+}
+
+/// A reader that counts the lines tobj has consumed, so that its errors, which carry no
+/// position, can be given the line they stopped at.
+struct LineCounter<R> {
+    inner: R,
+    lines: usize,
+}
+
+impl<R: BufRead> Read for LineCounter<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.lines += buf[..n].iter().filter(|&&b| b == b'\n').count();
+        Ok(n)
+    }
+}
+
+impl<R: BufRead> BufRead for LineCounter<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        self.inner.fill_buf()
+    }
+    fn consume(&mut self, amt: usize) {
+        if let Ok(b) = self.inner.fill_buf() {
+            self.lines += b[..amt.min(b.len())]
+                .iter()
+                .filter(|&&c| c == b'\n')
+                .count();
+        }
+        self.inner.consume(amt);
+    }
+}
+
+/// Reads an OBJ from `source`; `mtllib` names are resolved against `base` (no MTL is
+/// read when `base` is `None`).
+pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, MeshError> {
+    let mut reader = LineCounter {
+        inner: source,
+        lines: 0,
+    };
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let loaded = tobj::load_obj_buf(&mut reader, &options, |p| match base {
+        Some(dir) => {
+            let f =
+                std::fs::File::open(dir.join(p)).map_err(|_| tobj::LoadError::OpenFileFailed)?;
+            tobj::load_mtl_buf(&mut std::io::BufReader::new(f))
+        }
+        None => Err(tobj::LoadError::OpenFileFailed),
+    });
+    let (models, materials) = loaded.map_err(|e| MeshError {
+        // The failing line has been consumed, newline included (unless it is the last).
+        line: Some(reader.lines.max(1)),
+        message: format!("invalid OBJ: {e}"),
+    })?;
+    let (materials, mtl_error) = match materials {
+        Ok(m) => (m, None),
+        Err(e) => (
+            Vec::new(),
+            Some(format!("cannot read the MTL library: {e}")),
+        ),
+    };
+    // Merge models per material, Some(i) in index order, None last.
+    let mut by_material: BTreeMap<(bool, usize), TriangleMesh> = BTreeMap::new();
+    let mut report = MeshReport::default();
+    for model in models {
+        let m = model.mesh;
+        let n = m.positions.len() / 3;
+        let triples = |v: &[f32]| -> Vec<[f32; 3]> {
+            v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+        };
+        let positions = triples(&m.positions);
+        let normals = (m.normals.len() == 3 * n && n > 0).then(|| triples(&m.normals));
+        let uvs = (m.texcoords.len() == 2 * n && n > 0)
+            .then(|| m.texcoords.chunks_exact(2).map(|c| [c[0], c[1]]).collect());
+        let indices = m
+            .indices
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        let (mesh, r) = TriangleMesh::new(positions, normals, uvs, indices)?;
+        report.degenerate += r.degenerate;
+        let key = match m.material_id {
+            Some(i) if i < materials.len() => (false, i),
+            _ => (true, 0),
+        };
+        match by_material.get_mut(&key) {
+            Some(existing) => existing.append(mesh)?,
+            None => {
+                by_material.insert(key, mesh);
+            }
+        }
+    }
+    let groups = by_material
+        .into_iter()
+        .map(|((none, i), mesh)| {
+            let mat = (!none).then(|| &materials[i]);
+            ObjGroup {
+                material: mat.map(|m| m.name.clone()),
+                diffuse: mat.and_then(|m| m.diffuse).map(|d| d.map(f64::from)),
+                report: MeshReport::default(),
+                mesh,
+            }
+        })
+        .collect::<Vec<_>>();
+    let mut groups = groups;
+    if let Some(g) = groups.first_mut() {
+        // Degenerate counts are per file: reported on the first group.
+        g.report = report;
+    }
+    Ok(ObjScene { groups, mtl_error })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OBJ: &str = "# two materials, a quad with normals and uvs, and a bare triangle
+mtllib colours.mtl
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 2
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+vn 0 0 1
+o first
+usemtl red
+f 1/1/1 2/2/1 3/3/1 4/4/1
+o second
+usemtl blue
+f 1 2 5
+o third
+usemtl red
+f 2 3 5
+";
+
+    const MTL: &str = "newmtl red
+Kd 0.8 0.1 0.1
+newmtl blue
+Kd 0.1 0.2 0.9
+";
+
+    #[test]
+    fn groups_per_material_with_colours() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("m.obj"), OBJ).unwrap();
+        std::fs::write(dir.path().join("colours.mtl"), MTL).unwrap();
+        let s = load_obj(&dir.path().join("m.obj")).unwrap();
+        assert_eq!(s.mtl_error, None);
+        assert_eq!(s.groups.len(), 2);
+        let red = s
+            .groups
+            .iter()
+            .find(|g| g.material.as_deref() == Some("red"))
+            .unwrap();
+        let blue = s
+            .groups
+            .iter()
+            .find(|g| g.material.as_deref() == Some("blue"))
+            .unwrap();
+        // f32 values widened: compare with the f32 roundings of the file's decimals.
+        assert_eq!(red.diffuse, Some([0.8f32, 0.1, 0.1].map(f64::from)));
+        assert_eq!(blue.diffuse, Some([0.1f32, 0.2, 0.9].map(f64::from)));
+        // The quad (2 triangles) and the third object's triangle merge into red.
+        assert_eq!(red.mesh.triangle_count(), 3);
+        assert_eq!(blue.mesh.triangle_count(), 1);
+        // Normals and uvs of the quad do not survive merging with the bare triangle.
+        assert!(red.mesh.normals().is_none());
+        assert_eq!(blue.mesh.bounds().unwrap().max.z, 2.0);
+    }
+
+    #[test]
+    fn normals_and_uvs_kept_when_all_faces_have_them() {
+        let src =
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\nf 1/1/1 2/2/1 3/3/1\n";
+        let s = read_obj(src.as_bytes(), None).unwrap();
+        assert_eq!(s.groups.len(), 1);
+        let m = &s.groups[0].mesh;
+        assert_eq!(m.normals().unwrap()[0], [0.0, 0.0, 1.0]);
+        assert_eq!(m.uvs().unwrap()[2], [1.0, 1.0]);
+        assert_eq!(s.groups[0].material, None);
+    }
+
+    #[test]
+    fn missing_mtl_is_reported_not_fatal() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("m.obj"), OBJ).unwrap();
+        let s = load_obj(&dir.path().join("m.obj")).unwrap();
+        assert!(s.mtl_error.is_some());
+        assert!(s.groups.iter().all(|g| g.diffuse.is_none()));
+    }
+
+    #[test]
+    fn malformed_inputs_are_errors_with_lines_not_panics() {
+        let bad = [
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 7\n",
+            "v 0 0 0\nv 1 zz 0\n",
+            "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n",
+            "v 0 0 0\nf 1 2 -9\n",
+            "vn 0 0\n",
+        ];
+        for (i, b) in bad.iter().enumerate() {
+            let r = std::panic::catch_unwind(|| read_obj(b.as_bytes(), None));
+            let r = r.unwrap_or_else(|_| panic!("input {i} panicked"));
+            assert!(r.is_err(), "input {i} was accepted: {r:?}");
+        }
+        let e = read_obj(bad[1].as_bytes(), None).unwrap_err();
+        assert_eq!(e.line, Some(2), "{e}");
+        assert!(load_obj(Path::new("/nonexistent/x.obj")).is_err());
+    }
+}
