@@ -5,6 +5,7 @@
 use raggio::math::Vec3;
 use raggio::mesh::grid::grid;
 use raggio::mesh::icosphere::icosphere;
+use raggio::mesh::watertight::moller_trumbore;
 use raggio::mesh::{RayTri, TriangleMesh};
 use raggio::ray::Ray;
 use raggio::sampling::mapping::uniform_sphere;
@@ -69,6 +70,34 @@ fn a_million_rays_from_inside_an_icosphere_all_hit() {
         }
     }
     assert_eq!(misses, 0, "rays escaped the closed mesh");
+}
+
+/// The control for the test above: the same kind of rays, aimed exactly at vertices and
+/// edge midpoints, leak through a closed mesh when the intersection is the classic
+/// Möller–Trumbore test, so the million-ray test can fail.
+#[test]
+fn the_leak_test_catches_a_non_watertight_intersector() {
+    let m = icosphere(1).unwrap();
+    let edge_list: Vec<(u32, u32)> = edges(&m).into_keys().collect();
+    let mut rng = Pcg32::new(2013, 2);
+    let mut leaks = 0;
+    for i in 0..20_000u32 {
+        let o = in_ball(&mut rng, 0.9);
+        let target = if i % 2 == 0 {
+            vertex(&m, rng.next_u32() % m.positions().len() as u32)
+        } else {
+            let (a, b) = edge_list[rng.next_u32() as usize % edge_list.len()];
+            (vertex(&m, a) + vertex(&m, b)) * 0.5
+        };
+        let ray = Ray::new(o, target - o);
+        let hit = (0..m.triangle_count()).any(|t| {
+            let [p0, p1, p2] = m.vertices(t);
+            moller_trumbore(&ray, p0, p1, p2).is_some_and(|h| h.t > 0.0)
+        });
+        leaks += u32::from(!hit);
+    }
+    assert!(leaks > 0, "Möller–Trumbore did not leak");
+    eprintln!("Möller–Trumbore: {leaks} of 20000 rays leaked");
 }
 
 #[test]
