@@ -17,6 +17,8 @@ use std::path::Path;
 pub struct ObjScene {
     /// The per-material groups, in order of their material index (no material last).
     pub groups: Vec<ObjGroup>,
+    /// What validation dropped, over the whole file.
+    pub report: MeshReport,
     /// Why the MTL library could not be read, when the OBJ names one that fails; the
     /// groups then have no colours.
     pub mtl_error: Option<String>,
@@ -31,8 +33,6 @@ pub struct ObjGroup {
     pub diffuse: Option<[f64; 3]>,
     /// The triangles.
     pub mesh: TriangleMesh,
-    /// What validation dropped.
-    pub report: MeshReport,
 }
 
 /// Reads the OBJ file at `path`; `mtllib` files are found relative to its folder.
@@ -142,17 +142,15 @@ pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, 
             ObjGroup {
                 material: mat.map(|m| m.name.clone()),
                 diffuse: mat.and_then(|m| m.diffuse).map(|d| d.map(f64::from)),
-                report: MeshReport::default(),
                 mesh,
             }
         })
-        .collect::<Vec<_>>();
-    let mut groups = groups;
-    if let Some(g) = groups.first_mut() {
-        // Degenerate counts are per file: reported on the first group.
-        g.report = report;
-    }
-    Ok(ObjScene { groups, mtl_error })
+        .collect();
+    Ok(ObjScene {
+        groups,
+        report,
+        mtl_error,
+    })
 }
 
 #[cfg(test)]
@@ -227,6 +225,14 @@ Kd 0.1 0.2 0.9
         assert_eq!(m.normals().unwrap()[0], [0.0, 0.0, 1.0]);
         assert_eq!(m.uvs().unwrap()[2], [1.0, 1.0]);
         assert_eq!(s.groups[0].material, None);
+    }
+
+    #[test]
+    fn degenerate_faces_are_counted() {
+        let src = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\nf 1 2 4\n";
+        let s = read_obj(src.as_bytes(), None).unwrap();
+        assert_eq!(s.report.degenerate, 2);
+        assert_eq!(s.groups[0].mesh.triangle_count(), 1);
     }
 
     #[test]
