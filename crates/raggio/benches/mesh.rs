@@ -21,6 +21,10 @@ fn bench(c: &mut Criterion) {
             b.iter(|| icosphere(black_box(level)).unwrap())
         });
     }
+    // The benchmark mesh: 1 310 720 triangles.
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(20 * 4u64.pow(8)));
+    g.bench_function("level 8", |b| b.iter(|| icosphere(black_box(8)).unwrap()));
     g.finish();
 
     // 1000 rays from inside the level-2 icosphere (320 triangles): 320 000 tests a pass.

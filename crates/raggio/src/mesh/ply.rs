@@ -131,23 +131,47 @@ end_header
         assert_eq!(m.uvs().unwrap()[2], [1.0, 1.0]);
     }
 
-    /// A binary little-endian file written byte by byte: double positions, uint
-    /// indices, no normals.
-    fn binary() -> Vec<u8> {
-        let mut b = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\n\
+    /// A binary file written byte by byte: double positions, uint indices, no normals.
+    fn binary_with(big_endian: bool) -> Vec<u8> {
+        let order = if big_endian { "big" } else { "little" };
+        let mut b = format!(
+            "ply\nformat binary_{order}_endian 1.0\nelement vertex 3\n\
 property double x\nproperty double y\nproperty double z\n\
 element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
-            .to_vec();
+        )
+        .into_bytes();
         for p in [[0.0f64, 0.0, 1.0], [2.0, 0.0, 1.0], [0.0, 3.0, 1.0]] {
             for c in p {
-                b.extend_from_slice(&c.to_le_bytes());
+                b.extend_from_slice(&if big_endian {
+                    c.to_be_bytes()
+                } else {
+                    c.to_le_bytes()
+                });
             }
         }
         b.push(3);
         for i in [0u32, 1, 2] {
-            b.extend_from_slice(&i.to_le_bytes());
+            b.extend_from_slice(&if big_endian {
+                i.to_be_bytes()
+            } else {
+                i.to_le_bytes()
+            });
         }
         b
+    }
+
+    fn binary() -> Vec<u8> {
+        binary_with(false)
+    }
+
+    #[test]
+    fn binary_big_endian() {
+        let (m, _) = read_ply(&mut binary_with(true).as_slice()).unwrap();
+        assert_eq!(
+            m.positions(),
+            &[[0.0, 0.0, 1.0], [2.0, 0.0, 1.0], [0.0, 3.0, 1.0]]
+        );
+        assert_eq!(m.indices(), &[[0, 1, 2]]);
     }
 
     #[test]
