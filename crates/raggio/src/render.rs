@@ -6,7 +6,7 @@
 //! samples in a fixed order, so the bytes of the image do not depend on the number of
 //! threads or the order in which tiles finish.
 
-use crate::camera::{Camera, CameraSample};
+use crate::camera::{AnyCamera, Camera, CameraSample};
 use crate::color::Color;
 use crate::film::{Film, FilmError};
 use crate::filter::Reconstruct;
@@ -139,6 +139,27 @@ pub fn render_tile(
     out: &mut [[f32; 3]],
     samples: &mut Vec<[f64; 2]>,
 ) -> RayStats {
+    // Dispatch on the camera once per tile, not once per sample: each camera gets its own
+    // copy of the sample loop, with its ray generation inlined.
+    match &scene.camera {
+        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples),
+        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples),
+        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples),
+        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples),
+        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples),
+        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples),
+    }
+}
+
+/// [`render_tile`] with the scene's camera `camera`, of a concrete type.
+fn tile_with<C: Camera>(
+    scene: &Scene,
+    camera: &C,
+    seed: u64,
+    tile: Tile,
+    out: &mut [[f32; 3]],
+    samples: &mut Vec<[f64; 2]>,
+) -> RayStats {
     let vp = scene.view_plane();
     let (film_width, _) = scene.film_size();
     let spp = scene.image.samples as usize;
@@ -151,7 +172,6 @@ pub fn render_tile(
     // proportion to themselves also weigh each sample (see `crate::filter`).
     let spread = spp > 1 && !filter.is_pixel_box();
     let weighted = spread && !filter.equal_weights();
-    let camera = &scene.camera;
     let uses_lens = camera.uses_lens();
     let mut stats = RayStats::default();
     let mut i = 0;

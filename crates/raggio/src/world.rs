@@ -65,7 +65,7 @@ impl World {
     }
 
     /// The `t` and object index of the nearest hit, without its surface data.
-    #[inline]
+    #[inline(always)]
     pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize)> {
         let mut best_t = t_max;
         let mut best = None;

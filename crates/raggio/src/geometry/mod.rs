@@ -124,6 +124,25 @@ impl Geometry {
     }
 }
 
+impl Geometry {
+    /// [`Shape::hit_t`] for every shape but the sphere and the plane.
+    #[inline(never)]
+    fn hit_t_other(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        match self {
+            Geometry::Sphere(s) => s.hit_t(ray, t_min, t_max),
+            Geometry::Plane(p) => p.hit_t(ray, t_min, t_max),
+            Geometry::Rectangle(r) => r.hit_t(ray, t_min, t_max),
+            Geometry::Disk(d) => d.hit_t(ray, t_min, t_max),
+            Geometry::Triangle(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::AaBox(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Annulus(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Cylinder(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
+        }
+    }
+}
+
 impl Shape for Geometry {
     fn bounds(&self) -> Option<Aabb> {
         match self {
@@ -142,17 +161,13 @@ impl Shape for Geometry {
 
     #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        // The seed's two shapes are tested inline; the others out of line, so that their
+        // code does not crowd the nearest-hit loop (measured: the inlined twelve-way
+        // match cost the flat seed scene 14% more instructions per ray).
         match self {
             Geometry::Sphere(s) => s.hit_t(ray, t_min, t_max),
             Geometry::Plane(p) => p.hit_t(ray, t_min, t_max),
-            Geometry::Rectangle(r) => r.hit_t(ray, t_min, t_max),
-            Geometry::Disk(d) => d.hit_t(ray, t_min, t_max),
-            Geometry::Triangle(g) => g.hit_t(ray, t_min, t_max),
-            Geometry::AaBox(g) => g.hit_t(ray, t_min, t_max),
-            Geometry::Annulus(g) => g.hit_t(ray, t_min, t_max),
-            Geometry::Cylinder(g) => g.hit_t(ray, t_min, t_max),
-            Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
-            Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
+            other => other.hit_t_other(ray, t_min, t_max),
         }
     }
 

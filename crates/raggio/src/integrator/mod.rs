@@ -171,7 +171,7 @@ impl Tracer<'_> {
         self.radiance_and_distance(ray).0
     }
 
-    #[inline]
+    #[inline(always)]
     fn radiance_and_distance(&mut self, ray: &Ray) -> (Color, f64) {
         let world = self.world;
         let Some((t, object)) = world.nearest_t(ray, f64::INFINITY) else {
