@@ -36,6 +36,7 @@
 // comparison is false for NaN, so the negation is true. That is the point, not a slip.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod accel;
 pub mod camera;
 pub mod color;
 pub mod film;

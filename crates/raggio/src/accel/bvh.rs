@@ -1,0 +1,761 @@
+//! A binary BVH built with the binned surface area heuristic, flattened into one array
+//! of 32-byte nodes (pbrt-v4 §7.3).
+//!
+//! Memory: node bounds are stored as `f32`, rounded *outward* from the `f64` boxes, so a
+//! node is 24 bytes of bounds plus two `u32`s = 32 bytes, half of what `f64` bounds
+//! would take. With leaves of up to [`MAX_LEAF_SIZE`] primitives a build has fewer
+//! than `2N / leaf` nodes, so the hierarchy costs ≲ 16–32 bytes per primitive plus 4 for
+//! the index array, which keeps a triangle mesh (≈ 12–24 bytes per triangle of shared
+//! vertices and indices) under the 64-byte budget the project set. Outward rounding
+//! only ever enlarges a box, so it can cost a few extra box visits, never a miss.
+//!
+//! The ray/box slab test runs in `f64` on the `f32` bounds (exactly representable), with
+//! pbrt-v4's conservative widening of the far distance by `1 + 2γ(3)` (§6.8.2, "Robust
+//! Ray-Bounds Intersections"): a box the ray truly crosses is never rejected because of
+//! rounding in `(b − o)/d`.
+
+use super::Primitive;
+use crate::math::{gamma, Aabb, Vec3};
+use crate::ray::Ray;
+
+/// The most primitives a leaf holds. Small leaves favour expensive primitives (spheres,
+/// triangles in `f64`); pbrt-v4 allows up to 255 but splits as long as the SAH says so.
+pub const MAX_LEAF_SIZE: usize = 4;
+
+/// Nodes of this many primitives or fewer become leaves without consulting the SAH.
+/// For a pair the SAH's two answers cost about the same (two box tests and up to two
+/// primitive tests, or two primitive tests), and pairs halve the node count: that is
+/// what keeps a triangle mesh and its BVH under 64 bytes per triangle.
+pub const MIN_LEAF_SIZE: usize = 2;
+
+/// Depth below which the build stops trusting the SAH and splits at the object median
+/// instead. The median halves the count, so the tree is at most
+/// `SAH_DEPTH + 32` deep for any `N < 2³²` — this bounds [`MAX_DEPTH`].
+const SAH_DEPTH: u32 = 64;
+
+/// The deepest a leaf can lie (the root is at depth 0), whatever the input: the fixed
+/// traversal stack has this many entries, so no input can overflow it.
+pub const MAX_DEPTH: usize = SAH_DEPTH as usize + 32;
+
+/// The number of SAH bins (pbrt-v4 uses 12; 16 costs little more and finds slightly
+/// better splits).
+const BINS: usize = 16;
+
+/// Nodes with at least this many primitives build their two children in parallel (and
+/// bin in parallel); below it a single thread builds the whole subtree in place.
+const PARALLEL_MIN: usize = 8 * 1024;
+
+/// The SAH's cost of visiting a node, relative to one primitive test (pbrt-v4 §7.3.2
+/// uses ½).
+const TRAVERSAL_COST: f64 = 1.0;
+
+/// Marks an interior node in [`Node::meta`]; the low bits hold the split axis.
+const INTERIOR: u32 = 1 << 31;
+
+/// One node of the flattened hierarchy: 32 bytes.
+///
+/// An interior node's first child is the next node in the array (depth-first order) and
+/// `offset` is the index of its second child; a leaf's primitives are
+/// `indices[offset .. offset + meta]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct Node {
+    /// The lower corner, rounded down to `f32`.
+    pub min: [f32; 3],
+    /// The upper corner, rounded up to `f32`.
+    pub max: [f32; 3],
+    /// Second child (interior) or first primitive slot (leaf).
+    pub offset: u32,
+    /// `INTERIOR | axis` for an interior node, the primitive count for a leaf.
+    pub meta: u32,
+}
+
+impl Node {
+    /// Whether the node is a leaf.
+    #[inline(always)]
+    pub fn is_leaf(&self) -> bool {
+        self.meta & INTERIOR == 0
+    }
+
+    /// The split axis of an interior node (0, 1, 2 = x, y, z).
+    #[inline(always)]
+    pub fn axis(&self) -> usize {
+        (self.meta & 3) as usize
+    }
+
+    /// The node's box, widened back to `f64` (exactly).
+    pub fn bounds(&self) -> Aabb {
+        Aabb::new(
+            Vec3::new(self.min[0].into(), self.min[1].into(), self.min[2].into()),
+            Vec3::new(self.max[0].into(), self.max[1].into(), self.max[2].into()),
+        )
+    }
+}
+
+/// The largest `f32` not above `x` (NaN becomes −∞, so a bad box can only grow).
+#[inline]
+fn round_down(x: f64) -> f32 {
+    if x.is_nan() {
+        return f32::NEG_INFINITY;
+    }
+    // `as` rounds to nearest (and overflows to ±∞); step down once if that went up.
+    let f = x as f32;
+    if f64::from(f) > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+/// The smallest `f32` not below `x` (NaN becomes +∞).
+#[inline]
+fn round_up(x: f64) -> f32 {
+    if x.is_nan() {
+        return f32::INFINITY;
+    }
+    let f = x as f32;
+    if f64::from(f) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
+/// A ray prepared for many box tests: the reciprocal direction and its signs
+/// (pbrt-v4 §6.8.2).
+#[derive(Clone, Copy, Debug)]
+pub struct RayBox {
+    origin: [f64; 3],
+    inv_dir: [f64; 3],
+    /// Whether each direction component is negative (−0 counts, by its reciprocal −∞).
+    neg: [bool; 3],
+}
+
+impl RayBox {
+    /// Prepares `ray`. A zero direction component gives an infinite reciprocal; the slab
+    /// test below copes with the resulting ±∞ and NaN.
+    #[inline]
+    pub fn new(ray: &Ray) -> RayBox {
+        let o = ray.origin.to_array();
+        let d = ray.direction.to_array();
+        let inv_dir = [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]];
+        RayBox {
+            origin: o,
+            inv_dir,
+            neg: [inv_dir[0] < 0.0, inv_dir[1] < 0.0, inv_dir[2] < 0.0],
+        }
+    }
+
+    /// Whether the ray's segment `[t_min, t_max]` meets the node's closed box.
+    ///
+    /// For each axis the entry and exit distances come from the near and far planes
+    /// (chosen by the direction's sign, so no swap). When the origin lies on a slab
+    /// plane of an axis the direction is parallel to, `0 · ∞` is NaN: the comparisons
+    /// below are written so that a NaN leaves the interval unchanged, which treats the
+    /// ray as inside that slab — right for a closed box, and conservative. The far
+    /// distance is widened by `1 + 2γ(3)` to cover the rounding of `(b − o) · (1/d)`
+    /// (pbrt-v4 §6.8.2).
+    #[inline(always)]
+    pub fn hits(&self, node: &Node, t_min: f64, t_max: f64) -> bool {
+        let widen = 1.0 + 2.0 * gamma(3);
+        let mut t0 = t_min;
+        let mut t1 = t_max;
+        for a in 0..3 {
+            let (near, far) = if self.neg[a] {
+                (node.max[a], node.min[a])
+            } else {
+                (node.min[a], node.max[a])
+            };
+            let tn = (f64::from(near) - self.origin[a]) * self.inv_dir[a];
+            let tf = (f64::from(far) - self.origin[a]) * self.inv_dir[a] * widen;
+            if tn > t0 {
+                t0 = tn;
+            }
+            if tf < t1 {
+                t1 = tf;
+            }
+        }
+        t0 <= t1
+    }
+}
+
+/// A bounding volume hierarchy over `N` primitives, flattened into one node array.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Bvh {
+    /// The nodes, root first, each interior node followed by its first child.
+    nodes: Vec<Node>,
+    /// The primitives' indices (into the slice the BVH was built from) in leaf order.
+    indices: Vec<u32>,
+}
+
+/// A primitive as the build sees it: its box (rounded outward to `f32`), its centroid
+/// and its index in the caller's slice. 40 bytes, so a million fit in cache-friendly
+/// 40 MB.
+#[derive(Clone, Copy, Debug)]
+struct PrimRef {
+    min: [f32; 3],
+    max: [f32; 3],
+    centroid: [f32; 3],
+    index: u32,
+}
+
+/// An `f32` box during the build.
+#[derive(Clone, Copy, Debug)]
+struct Box32 {
+    min: [f32; 3],
+    max: [f32; 3],
+}
+
+impl Box32 {
+    const EMPTY: Box32 = Box32 {
+        min: [f32::INFINITY; 3],
+        max: [f32::NEG_INFINITY; 3],
+    };
+
+    #[inline(always)]
+    fn grow(&mut self, min: &[f32; 3], max: &[f32; 3]) {
+        for a in 0..3 {
+            self.min[a] = self.min[a].min(min[a]);
+            self.max[a] = self.max[a].max(max[a]);
+        }
+    }
+
+    #[inline]
+    fn union(mut self, o: &Box32) -> Box32 {
+        self.grow(&o.min, &o.max);
+        self
+    }
+
+    /// Half the surface area, in `f64` so that large boxes do not overflow (∞ or NaN
+    /// only for truly infinite boxes, which the split search then ignores).
+    fn half_area(&self) -> f64 {
+        let d: [f64; 3] =
+            std::array::from_fn(|a| (f64::from(self.max[a]) - f64::from(self.min[a])).max(0.0));
+        d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+    }
+}
+
+/// What the split search decided for a node.
+enum Split {
+    /// Make a leaf of all the node's primitives.
+    Leaf,
+    /// The first `mid` primitives (after partitioning) go to the first child.
+    At { mid: usize, axis: usize },
+}
+
+/// Per-node statistics gathered in one pass: the node box and the centroid box.
+#[derive(Clone, Copy)]
+struct Extent {
+    bounds: Box32,
+    centroids: Box32,
+}
+
+impl Extent {
+    const EMPTY: Extent = Extent {
+        bounds: Box32::EMPTY,
+        centroids: Box32::EMPTY,
+    };
+
+    fn of(refs: &[PrimRef]) -> Extent {
+        let mut e = Extent::EMPTY;
+        for r in refs {
+            e.bounds.grow(&r.min, &r.max);
+            e.centroids.grow(&r.centroid, &r.centroid);
+        }
+        e
+    }
+
+    fn merge(self, o: Extent) -> Extent {
+        Extent {
+            bounds: self.bounds.union(&o.bounds),
+            centroids: self.centroids.union(&o.centroids),
+        }
+    }
+
+    /// Both boxes, in parallel over chunks for large nodes. `min`/`max` are exact and
+    /// order-independent, so the result does not depend on the number of threads.
+    fn of_par(refs: &[PrimRef]) -> Extent {
+        use rayon::prelude::*;
+        if refs.len() < PARALLEL_MIN {
+            return Extent::of(refs);
+        }
+        refs.par_chunks(PARALLEL_MIN / 2)
+            .map(Extent::of)
+            .reduce(|| Extent::EMPTY, Extent::merge)
+    }
+}
+
+/// SAH bins along one axis: how many centroids fall in each and their boxes.
+#[derive(Clone, Copy)]
+struct Bins {
+    count: [u32; BINS],
+    bounds: [Box32; BINS],
+}
+
+impl Bins {
+    const EMPTY: Bins = Bins {
+        count: [0; BINS],
+        bounds: [Box32::EMPTY; BINS],
+    };
+
+    fn of(refs: &[PrimRef], binner: &Binner) -> Bins {
+        let mut b = Bins::EMPTY;
+        for r in refs {
+            let i = binner.bin(r);
+            b.count[i] += 1;
+            b.bounds[i].grow(&r.min, &r.max);
+        }
+        b
+    }
+
+    fn merge(mut self, o: Bins) -> Bins {
+        for i in 0..BINS {
+            self.count[i] += o.count[i];
+            self.bounds[i] = self.bounds[i].union(&o.bounds[i]);
+        }
+        self
+    }
+
+    /// Integer counts and exact `min`/`max`: independent of how the work was split.
+    fn of_par(refs: &[PrimRef], binner: &Binner) -> Bins {
+        use rayon::prelude::*;
+        if refs.len() < PARALLEL_MIN {
+            return Bins::of(refs, binner);
+        }
+        refs.par_chunks(PARALLEL_MIN / 2)
+            .map(|c| Bins::of(c, binner))
+            .reduce(|| Bins::EMPTY, Bins::merge)
+    }
+}
+
+/// Maps a centroid coordinate to its bin (pbrt-v4 §7.3.2's bucket formula).
+struct Binner {
+    axis: usize,
+    min: f64,
+    scale: f64,
+}
+
+impl Binner {
+    #[inline(always)]
+    fn bin(&self, r: &PrimRef) -> usize {
+        // `as usize` saturates (and maps NaN to 0), so the index is always in range.
+        (((f64::from(r.centroid[self.axis]) - self.min) * self.scale) as usize).min(BINS - 1)
+    }
+}
+
+/// Splits `refs` into halves at the object median along `axis` (by centroid, ties
+/// broken by index so the order does not depend on the input order's accidents).
+fn median_split(refs: &mut [PrimRef], axis: usize) -> Split {
+    let mid = refs.len() / 2;
+    refs.select_nth_unstable_by(mid, |a, b| {
+        a.centroid[axis]
+            .total_cmp(&b.centroid[axis])
+            .then(a.index.cmp(&b.index))
+    });
+    Split::At { mid, axis }
+}
+
+/// Chooses how to split a node (pbrt-v4 §7.3.2): the axis of largest centroid extent,
+/// [`BINS`] buckets, the cheapest of the `BINS − 1` bucket boundaries by the SAH, or a
+/// leaf when that is cheaper and small enough. Falls back to the median when the
+/// centroids cannot be binned (all equal, or spread over an infinite range) or past
+/// [`SAH_DEPTH`].
+fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
+    let n = refs.len();
+    if n <= MIN_LEAF_SIZE {
+        return Split::Leaf;
+    }
+    let c = &extent.centroids;
+    let spread: [f64; 3] =
+        std::array::from_fn(|a| f64::from(c.max[a]) - f64::from(c.min[a]));
+    let mut axis = 0;
+    for a in 1..3 {
+        if spread[a] > spread[axis] {
+            axis = a;
+        }
+    }
+    let scale = BINS as f64 / spread[axis];
+    if !(spread[axis] > 0.0 && scale.is_finite() && scale > 0.0) {
+        // Every centroid is the same point (or the spread is infinite): no plane
+        // separates them. Small sets make a leaf, larger ones halve by count so the
+        // depth stays logarithmic.
+        return if n <= MAX_LEAF_SIZE {
+            Split::Leaf
+        } else {
+            median_split(refs, axis)
+        };
+    }
+    if depth >= SAH_DEPTH {
+        return median_split(refs, axis);
+    }
+    let binner = Binner {
+        axis,
+        min: f64::from(c.min[axis]),
+        scale,
+    };
+    let bins = Bins::of_par(refs, &binner);
+
+    // Sweep from the right for the boxes and counts above each boundary.
+    let mut above_area = [0.0f64; BINS];
+    let mut above_count = [0u32; BINS];
+    let mut acc = Box32::EMPTY;
+    let mut cnt = 0;
+    for i in (1..BINS).rev() {
+        acc = acc.union(&bins.bounds[i]);
+        cnt += bins.count[i];
+        above_area[i] = acc.half_area();
+        above_count[i] = cnt;
+    }
+    let mut best = (f64::INFINITY, 0);
+    let mut acc = Box32::EMPTY;
+    let mut cnt = 0;
+    for i in 0..BINS - 1 {
+        acc = acc.union(&bins.bounds[i]);
+        cnt += bins.count[i];
+        let (ca, cb) = (cnt, above_count[i + 1]);
+        if ca == 0 || cb == 0 {
+            continue;
+        }
+        let cost = f64::from(ca) * acc.half_area() + f64::from(cb) * above_area[i + 1];
+        // `<` is false for NaN (infinite boxes): such boundaries are never chosen.
+        if cost < best.0 {
+            best = (cost, i);
+        }
+    }
+    let parent_area = extent.bounds.half_area();
+    let split_cost = TRAVERSAL_COST + best.0 / parent_area;
+    if n <= MAX_LEAF_SIZE && !(split_cost < n as f64) {
+        return Split::Leaf;
+    }
+    if !best.0.is_finite() || !(parent_area > 0.0) || !parent_area.is_finite() {
+        // The SAH is undefined here (degenerate or infinite boxes); split by count.
+        return median_split(refs, axis);
+    }
+    // Partition: bins 0..=best.1 to the front (Hoare, in place, deterministic).
+    let split_bin = best.1;
+    let (mut i, mut j) = (0, n);
+    while i < j {
+        if binner.bin(&refs[i]) <= split_bin {
+            i += 1;
+        } else {
+            j -= 1;
+            refs.swap(i, j);
+        }
+    }
+    if i == 0 || i == n {
+        // Cannot happen when the counts above were nonzero, but never make an empty
+        // child.
+        return median_split(refs, axis);
+    }
+    Split::At { mid: i, axis }
+}
+
+fn leaf(bounds: &Box32, first: usize, count: usize) -> Node {
+    Node {
+        min: bounds.min,
+        max: bounds.max,
+        offset: first as u32,
+        meta: count as u32,
+    }
+}
+
+fn interior(bounds: &Box32, second: usize, axis: usize) -> Node {
+    Node {
+        min: bounds.min,
+        max: bounds.max,
+        offset: second as u32,
+        meta: INTERIOR | axis as u32,
+    }
+}
+
+/// Builds the subtree of `refs` (which start at slot `base` of the final index array)
+/// depth-first into `out`, on the current thread.
+fn build_serial(refs: &mut [PrimRef], base: usize, depth: u32, out: &mut Vec<Node>) {
+    let extent = Extent::of(refs);
+    match choose_split(refs, &extent, depth) {
+        Split::Leaf => out.push(leaf(&extent.bounds, base, refs.len())),
+        Split::At { mid, axis } => {
+            let me = out.len();
+            out.push(interior(&extent.bounds, 0, axis));
+            let (a, b) = refs.split_at_mut(mid);
+            build_serial(a, base, depth + 1, out);
+            let second = out.len();
+            build_serial(b, base + mid, depth + 1, out);
+            out[me].offset = second as u32;
+        }
+    }
+}
+
+/// Builds the subtree of `refs` with the two children in parallel ([`rayon::join`]) while
+/// nodes are large. Each call returns its subtree as its own array, with child links
+/// relative to the array's start; the parent appends the two in a fixed order, so the
+/// result is the same for any number of threads.
+fn build_parallel(refs: &mut [PrimRef], base: usize, depth: u32) -> Vec<Node> {
+    let n = refs.len();
+    if n < PARALLEL_MIN {
+        let mut out = Vec::with_capacity(n);
+        build_serial(refs, base, depth, &mut out);
+        return out;
+    }
+    let extent = Extent::of_par(refs);
+    match choose_split(refs, &extent, depth) {
+        Split::Leaf => vec![leaf(&extent.bounds, base, n)],
+        Split::At { mid, axis } => {
+            let (a, b) = refs.split_at_mut(mid);
+            let (left, right) = rayon::join(
+                || build_parallel(a, base, depth + 1),
+                || build_parallel(b, base + mid, depth + 1),
+            );
+            let mut out = Vec::with_capacity(1 + left.len() + right.len());
+            out.push(interior(&extent.bounds, 1 + left.len(), axis));
+            append_shifted(&mut out, &left);
+            append_shifted(&mut out, &right);
+            out
+        }
+    }
+}
+
+/// Appends a subtree, moving its interior nodes' child links by where it now starts.
+fn append_shifted(out: &mut Vec<Node>, sub: &[Node]) {
+    let shift = out.len() as u32;
+    out.extend(sub.iter().map(|n| {
+        let mut n = *n;
+        if !n.is_leaf() {
+            n.offset += shift;
+        }
+        n
+    }));
+}
+
+impl Bvh {
+    /// Builds the hierarchy over `prims` with the binned SAH (pbrt-v4 §7.3).
+    ///
+    /// Work runs on the current rayon pool (call inside `ThreadPool::install` to choose
+    /// one; outside any pool rayon uses its global one). The result is identical for any
+    /// number of threads. Panics only if there are 2³² primitives or more.
+    pub fn build<P: Primitive + Sync>(prims: &[P]) -> Bvh {
+        use rayon::prelude::*;
+        assert!(u32::try_from(prims.len()).is_ok(), "too many primitives");
+        if prims.is_empty() {
+            return Bvh::default();
+        }
+        let mut refs: Vec<PrimRef> = prims
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let b = p.bounds();
+                let c = p.centroid();
+                // Clamped so that the centroid box is finite unless the input is wild;
+                // an unusable spread only makes the build split by count.
+                let cf = |x: f64| {
+                    if x.is_nan() {
+                        0.0
+                    } else {
+                        (x as f32).clamp(f32::MIN, f32::MAX)
+                    }
+                };
+                PrimRef {
+                    min: [round_down(b.min.x), round_down(b.min.y), round_down(b.min.z)],
+                    max: [round_up(b.max.x), round_up(b.max.y), round_up(b.max.z)],
+                    centroid: [cf(c.x), cf(c.y), cf(c.z)],
+                    index: i as u32,
+                }
+            })
+            .collect();
+        let mut nodes = build_parallel(&mut refs, 0, 0);
+        nodes.shrink_to_fit();
+        let indices = refs.iter().map(|r| r.index).collect();
+        Bvh { nodes, indices }
+    }
+
+    /// The flattened nodes, root first.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    /// The primitive indices in leaf order.
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+
+    /// The number of primitives.
+    pub fn len(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// Whether there are no primitives.
+    pub fn is_empty(&self) -> bool {
+        self.indices.is_empty()
+    }
+
+    /// The box around everything, or `None` when empty.
+    pub fn bounds(&self) -> Option<Aabb> {
+        self.nodes.first().map(Node::bounds)
+    }
+
+    /// Bytes of heap the hierarchy uses (nodes and indices), for memory reports.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.indices.capacity() * std::mem::size_of::<u32>()
+    }
+
+    /// The depth of the deepest leaf (0 for a lone root leaf or an empty hierarchy).
+    pub fn depth(&self) -> usize {
+        let mut deepest = 0;
+        let mut stack = vec![(0usize, 0usize)];
+        if self.nodes.is_empty() {
+            return 0;
+        }
+        while let Some((i, d)) = stack.pop() {
+            deepest = deepest.max(d);
+            let n = &self.nodes[i];
+            if !n.is_leaf() {
+                stack.push((i + 1, d + 1));
+                stack.push((n.offset as usize, d + 1));
+            }
+        }
+        deepest
+    }
+
+    /// The nearest hit along `ray` in `[t_min, t_max]`: `hit(prim, ray, t_max)` tests
+    /// primitive `prim` (an index into the slice the BVH was built from) and returns
+    /// its hit distance if it is below the current `t_max` (and at least `t_min`, which
+    /// the callback applies). Returns the winner's index and distance.
+    ///
+    /// Traversal is ordered: the child on the ray's near side of the split axis is
+    /// visited first, so `t_max` shrinks early and the far child is often culled
+    /// (pbrt-v4 §7.3.5). The stack is a fixed array; nothing is allocated.
+    #[inline]
+    pub fn nearest<F>(&self, ray: &Ray, t_min: f64, t_max: f64, mut hit: F) -> Option<(u32, f64)>
+    where
+        F: FnMut(u32, &Ray, f64) -> Option<f64>,
+    {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let rb = RayBox::new(ray);
+        let mut t_max = t_max;
+        let mut best = None;
+        let mut stack = [0u32; MAX_DEPTH + 1];
+        let mut sp = 0;
+        let mut at = 0usize;
+        loop {
+            let node = &self.nodes[at];
+            if rb.hits(node, t_min, t_max) {
+                if node.is_leaf() {
+                    let first = node.offset as usize;
+                    for &prim in &self.indices[first..first + node.meta as usize] {
+                        if let Some(t) = hit(prim, ray, t_max) {
+                            if t <= t_max {
+                                t_max = t;
+                                best = Some((prim, t));
+                            }
+                        }
+                    }
+                } else {
+                    // Near child first; the far one waits on the stack.
+                    let (near, far) = if rb.neg[node.axis()] {
+                        (node.offset as usize, at + 1)
+                    } else {
+                        (at + 1, node.offset as usize)
+                    };
+                    stack[sp] = far as u32;
+                    sp += 1;
+                    at = near;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                return best;
+            }
+            sp -= 1;
+            at = stack[sp] as usize;
+        }
+    }
+
+    /// Whether anything is hit in `[t_min, t_max]` (the shadow-ray query): stops at the
+    /// first primitive for which `hit(prim, ray, t_max)` is true.
+    #[inline]
+    pub fn any<F>(&self, ray: &Ray, t_min: f64, t_max: f64, mut hit: F) -> bool
+    where
+        F: FnMut(u32, &Ray, f64) -> bool,
+    {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let rb = RayBox::new(ray);
+        let mut stack = [0u32; MAX_DEPTH + 1];
+        let mut sp = 0;
+        let mut at = 0usize;
+        loop {
+            let node = &self.nodes[at];
+            if rb.hits(node, t_min, t_max) {
+                if node.is_leaf() {
+                    let first = node.offset as usize;
+                    for &prim in &self.indices[first..first + node.meta as usize] {
+                        if hit(prim, ray, t_max) {
+                            return true;
+                        }
+                    }
+                } else {
+                    stack[sp] = node.offset;
+                    sp += 1;
+                    at += 1;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            at = stack[sp] as usize;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn node_is_32_bytes() {
+        assert_eq!(std::mem::size_of::<Node>(), 32);
+    }
+
+    #[test]
+    fn rounding_is_outward() {
+        for x in [0.1, -0.1, 1e-300, -1e-300, 1e39, -1e39, 3.0, 1.0 / 3.0] {
+            assert!(f64::from(round_down(x)) <= x, "{x}");
+            assert!(f64::from(round_up(x)) >= x, "{x}");
+        }
+        // Exactly representable values stay.
+        assert_eq!(round_down(0.5), 0.5);
+        assert_eq!(round_up(0.5), 0.5);
+        // Tight: an inexact value is bracketed by adjacent f32s.
+        for x in [0.1, -0.1, 1.0 / 3.0, 1e-300] {
+            assert_eq!(round_down(x).next_up(), round_up(x), "{x}");
+        }
+    }
+
+    #[test]
+    fn slab_test_axis_parallel_ray_on_a_face() {
+        let node = Node {
+            min: [0.0; 3],
+            max: [1.0; 3],
+            offset: 0,
+            meta: 1,
+        };
+        // Origin on the x = 0 face, direction parallel to it: 0 · ∞ = NaN, still a hit.
+        let r = Ray::new(Vec3::new(0.0, 0.5, -1.0), Vec3::new(0.0, 0.0, 1.0));
+        assert!(RayBox::new(&r).hits(&node, 0.0, f64::INFINITY));
+        // Just outside the face, parallel: a miss.
+        let r = Ray::new(Vec3::new(-1e-9, 0.5, -1.0), Vec3::new(0.0, 0.0, 1.0));
+        assert!(!RayBox::new(&r).hits(&node, 0.0, f64::INFINITY));
+        // −0 components behave like +0.
+        let r = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::new(-0.0, -0.0, -1.0));
+        assert!(RayBox::new(&r).hits(&node, 0.0, f64::INFINITY));
+        // Segment ending before the box: a miss; starting inside: a hit.
+        assert!(!RayBox::new(&r).hits(&node, 0.0, 0.5));
+        assert!(RayBox::new(&r).hits(&node, 1.5, 1.6));
+    }
+}

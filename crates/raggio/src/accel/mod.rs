@@ -1,0 +1,38 @@
+//! Acceleration structures: finding the nearest of many primitives along a ray in
+//! logarithmic rather than linear time.
+//!
+//! [`Bvh`] is a bounding volume hierarchy over anything with a bounding box (pbrt-v4
+//! §7.3): it knows only boxes and centroids, and asks the caller, through a callback,
+//! to intersect the primitives of the leaves the ray reaches. Unbounded shapes (planes)
+//! stay outside it and are tested separately. [`Tlas`] puts instances — a transform
+//! and a shared [`Bvh`] — into a top-level hierarchy of its own (two-level BVH,
+//! pbrt-v4 §7.1.2 and §7.1.4).
+
+mod bvh;
+mod tlas;
+
+pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
+pub use tlas::{Affine, Instance, Tlas};
+
+use crate::math::{Aabb, Point3};
+
+/// Something a [`Bvh`] can be built over: it has a bounding box and a representative
+/// point, the centroid, that the SAH partitions by.
+pub trait Primitive {
+    /// A box enclosing the primitive. It must not be NaN; infinite coordinates are
+    /// allowed (the primitive is then always tested once the ray reaches its leaf).
+    fn bounds(&self) -> Aabb;
+
+    /// The point the build sorts the primitive by; the box centre by default.
+    #[inline]
+    fn centroid(&self) -> Point3 {
+        self.bounds().center()
+    }
+}
+
+impl Primitive for Aabb {
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        *self
+    }
+}
