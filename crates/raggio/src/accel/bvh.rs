@@ -239,8 +239,14 @@ impl Box32 {
 enum Split {
     /// Make a leaf of all the node's primitives.
     Leaf,
-    /// The first `mid` primitives (after partitioning) go to the first child.
-    At { mid: usize, axis: usize },
+    /// The first `mid` primitives (after partitioning) go to the first child. The SAH
+    /// also knows both children's extents from its bins, which saves each child a pass
+    /// over its primitives; the median split does not.
+    At {
+        mid: usize,
+        axis: usize,
+        children: Option<(Extent, Extent)>,
+    },
 }
 
 /// Per-node statistics gathered in one pass: the node box and the centroid box.
@@ -289,13 +295,13 @@ impl Extent {
 #[derive(Clone, Copy)]
 struct Bins {
     count: [u32; BINS],
-    bounds: [Box32; BINS],
+    extent: [Extent; BINS],
 }
 
 impl Bins {
     const EMPTY: Bins = Bins {
         count: [0; BINS],
-        bounds: [Box32::EMPTY; BINS],
+        extent: [Extent::EMPTY; BINS],
     };
 
     fn of(refs: &[PrimRef], binner: &Binner) -> Bins {
@@ -303,7 +309,8 @@ impl Bins {
         for r in refs {
             let i = binner.bin(r);
             b.count[i] += 1;
-            b.bounds[i].grow(&r.min, &r.max);
+            b.extent[i].bounds.grow(&r.min, &r.max);
+            b.extent[i].centroids.grow(&r.centroid, &r.centroid);
         }
         b
     }
@@ -311,7 +318,7 @@ impl Bins {
     fn merge(mut self, o: Bins) -> Bins {
         for i in 0..BINS {
             self.count[i] += o.count[i];
-            self.bounds[i] = self.bounds[i].union(&o.bounds[i]);
+            self.extent[i] = self.extent[i].merge(o.extent[i]);
         }
         self
     }
@@ -352,7 +359,11 @@ fn median_split(refs: &mut [PrimRef], axis: usize) -> Split {
             .total_cmp(&b.centroid[axis])
             .then(a.index.cmp(&b.index))
     });
-    Split::At { mid, axis }
+    Split::At {
+        mid,
+        axis,
+        children: None,
+    }
 }
 
 /// Chooses how to split a node (pbrt-v4 §7.3.2): the axis of largest centroid extent,
@@ -401,7 +412,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
     let mut acc = Box32::EMPTY;
     let mut cnt = 0;
     for i in (1..BINS).rev() {
-        acc = acc.union(&bins.bounds[i]);
+        acc = acc.union(&bins.extent[i].bounds);
         cnt += bins.count[i];
         above_area[i] = acc.half_area();
         above_count[i] = cnt;
@@ -410,7 +421,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
     let mut acc = Box32::EMPTY;
     let mut cnt = 0;
     for i in 0..BINS - 1 {
-        acc = acc.union(&bins.bounds[i]);
+        acc = acc.union(&bins.extent[i].bounds);
         cnt += bins.count[i];
         let (ca, cb) = (cnt, above_count[i + 1]);
         if ca == 0 || cb == 0 {
@@ -447,7 +458,19 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
         // child.
         return median_split(refs, axis);
     }
-    Split::At { mid: i, axis }
+    let (mut below, mut above) = (Extent::EMPTY, Extent::EMPTY);
+    for (k, e) in bins.extent.iter().enumerate() {
+        if k <= split_bin {
+            below = below.merge(*e);
+        } else {
+            above = above.merge(*e);
+        }
+    }
+    Split::At {
+        mid: i,
+        axis,
+        children: Some((below, above)),
+    }
 }
 
 fn leaf(bounds: &Box32, first: usize, count: usize) -> Node {
@@ -470,17 +493,28 @@ fn interior(bounds: &Box32, second: usize, axis: usize) -> Node {
 
 /// Builds the subtree of `refs` (which start at slot `base` of the final index array)
 /// depth-first into `out`, on the current thread.
-fn build_serial(refs: &mut [PrimRef], base: usize, depth: u32, out: &mut Vec<Node>) {
-    let extent = Extent::of(refs);
+fn build_serial(
+    refs: &mut [PrimRef],
+    extent: Option<Extent>,
+    base: usize,
+    depth: u32,
+    out: &mut Vec<Node>,
+) {
+    let extent = extent.unwrap_or_else(|| Extent::of(refs));
     match choose_split(refs, &extent, depth) {
         Split::Leaf => out.push(leaf(&extent.bounds, base, refs.len())),
-        Split::At { mid, axis } => {
+        Split::At {
+            mid,
+            axis,
+            children,
+        } => {
             let me = out.len();
             out.push(interior(&extent.bounds, 0, axis));
             let (a, b) = refs.split_at_mut(mid);
-            build_serial(a, base, depth + 1, out);
+            let (ea, eb) = children.unzip();
+            build_serial(a, ea, base, depth + 1, out);
             let second = out.len();
-            build_serial(b, base + mid, depth + 1, out);
+            build_serial(b, eb, base + mid, depth + 1, out);
             out[me].offset = second as u32;
         }
     }
@@ -490,21 +524,31 @@ fn build_serial(refs: &mut [PrimRef], base: usize, depth: u32, out: &mut Vec<Nod
 /// nodes are large. Each call returns its subtree as its own array, with child links
 /// relative to the array's start; the parent appends the two in a fixed order, so the
 /// result is the same for any number of threads.
-fn build_parallel(refs: &mut [PrimRef], base: usize, depth: u32) -> Vec<Node> {
+fn build_parallel(
+    refs: &mut [PrimRef],
+    extent: Option<Extent>,
+    base: usize,
+    depth: u32,
+) -> Vec<Node> {
     let n = refs.len();
     if n < PARALLEL_MIN {
         let mut out = Vec::with_capacity(n);
-        build_serial(refs, base, depth, &mut out);
+        build_serial(refs, extent, base, depth, &mut out);
         return out;
     }
-    let extent = Extent::of_par(refs);
+    let extent = extent.unwrap_or_else(|| Extent::of_par(refs));
     match choose_split(refs, &extent, depth) {
         Split::Leaf => vec![leaf(&extent.bounds, base, n)],
-        Split::At { mid, axis } => {
+        Split::At {
+            mid,
+            axis,
+            children,
+        } => {
             let (a, b) = refs.split_at_mut(mid);
+            let (ea, eb) = children.unzip();
             let (left, right) = rayon::join(
-                || build_parallel(a, base, depth + 1),
-                || build_parallel(b, base + mid, depth + 1),
+                || build_parallel(a, ea, base, depth + 1),
+                || build_parallel(b, eb, base + mid, depth + 1),
             );
             let mut out = Vec::with_capacity(1 + left.len() + right.len());
             out.push(interior(&extent.bounds, 1 + left.len(), axis));
@@ -562,7 +606,7 @@ impl Bvh {
                 }
             })
             .collect();
-        let mut nodes = build_parallel(&mut refs, 0, 0);
+        let mut nodes = build_parallel(&mut refs, None, 0, 0);
         nodes.shrink_to_fit();
         let indices = refs.iter().map(|r| r.index).collect();
         Bvh { nodes, indices }
