@@ -65,27 +65,38 @@ fn trace(
     hit: &impl Fn(usize, &Ray, f64) -> Option<f64>,
     runs: usize,
 ) -> (f64, f64, usize) {
+    let t = Instant::now();
     let hits = rays.iter().filter(|r| b.nearest(r, hit).is_some()).count();
+    // Enough repetitions for a timed run of ≳ 50 ms: the CPU clock is coarse.
+    let reps = (0.05 / t.elapsed().as_secs_f64()).ceil().clamp(1.0, 1e4) as usize;
     let (w, c) = time_both(runs, thread_cpu, || {
-        rays.iter()
-            .map(|r| b.nearest(r, hit).unwrap_or(0.0))
+        (0..reps)
+            .map(|_| {
+                rays.iter()
+                    .map(|r| b.nearest(r, hit).unwrap_or(0.0))
+                    .sum::<f64>()
+            })
             .sum::<f64>()
     });
-    let n = rays.len() as f64;
+    let n = (rays.len() * reps) as f64;
     (w * 1e9 / n, c * 1e9 / n, hits)
 }
 
 fn scaling(pool: &rayon::ThreadPool) {
     println!("## Time per primary ray against N (random spheres in [-1,1]^3, radius ~ N^-1/3)");
-    println!("256x256 orthographic rays, 1 thread, median of 5; build on 2 threads, median of 3.\n");
-    println!("| N | build ms | nodes | depth | ns/ray (wall) | ns/ray (CPU) | CPU ns/ray / log2(N+1) | brute ns/ray |");
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!(
+        "256x256 orthographic rays, 1 thread, median of 5; build on 2 threads, median of 3.\n"
+    );
+    println!("| N | build ms (wall) | build ms (CPU) | nodes | depth | ns/ray (wall) | ns/ray (CPU) | CPU ns/ray / log2(N+1) | brute ns/ray |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let rays = coherent_rays(256);
     for e in 0..=6 {
         let n = 10usize.pow(e);
         let spheres = random_spheres(n, 42 + u64::from(e));
         let boxes = sphere_boxes(&spheres);
-        let build_s = time(3, || pool.install(|| raggio::accel::Bvh::build(&boxes)));
+        let (build_s, build_cpu) = time_both(3, process_cpu, || {
+            pool.install(|| raggio::accel::Bvh::build(&boxes))
+        });
         let bvh = pool.install(|| raggio::accel::Bvh::build(&boxes));
         let depth = bvh.depth();
         let nodes = bvh.nodes().len();
@@ -107,8 +118,9 @@ fn scaling(pool: &rayon::ThreadPool) {
             "–".into()
         };
         println!(
-            "| {n} | {:.2} | {nodes} | {depth} | {ns:.0} | {cpu_ns:.0} | {:.1} | {brute} |",
+            "| {n} | {:.2} | {:.0} | {nodes} | {depth} | {ns:.0} | {cpu_ns:.0} | {:.1} | {brute} |",
             build_s * 1e3,
+            build_cpu * 1e3,
             cpu_ns / ((n + 1) as f64).log2()
         );
     }

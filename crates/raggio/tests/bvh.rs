@@ -90,7 +90,10 @@ fn check_structure(bvh: &Bvh, prims: &[Aabb]) {
             assert!((1..=MAX_LEAF_SIZE).contains(&count), "leaf of {count}");
             let first = n.offset as usize;
             for &p in &bvh.indices()[first..first + count] {
-                assert!(inside(&b, &prims[p as usize]), "leaf box misses primitive {p}");
+                assert!(
+                    inside(&b, &prims[p as usize]),
+                    "leaf box misses primitive {p}"
+                );
             }
         } else {
             assert!(inside(&b, &nodes[k + 1].bounds()));
@@ -231,7 +234,10 @@ fn identical_centroids_split_by_count() {
     }
     // From the common centre outwards, the smallest sphere is the nearest: t = r/|d|.
     let ray = Ray::new(Vec3::new(3.0, -2.0, 1.0), Vec3::new(0.0, 0.0, 1.0));
-    assert_eq!(bvh_nearest(&bvh, &spheres, &ray, f64::INFINITY), Some((0, 0.01)));
+    assert_eq!(
+        bvh_nearest(&bvh, &spheres, &ray, f64::INFINITY),
+        Some((0, 0.01))
+    );
 }
 
 #[test]
@@ -251,7 +257,10 @@ fn huge_and_tiny_boxes() {
     }
     // Aimed exactly at the tiny and the far tiny sphere.
     for target in [Vec3::new(1e-3, 2e-3, 3e-3), Vec3::new(1e20, 1e20, 1e20)] {
-        let ray = Ray::new(Vec3::new(-1.0, 0.5, 0.25), target - Vec3::new(-1.0, 0.5, 0.25));
+        let ray = Ray::new(
+            Vec3::new(-1.0, 0.5, 0.25),
+            target - Vec3::new(-1.0, 0.5, 0.25),
+        );
         agree(&bvh, &spheres, &ray, f64::INFINITY).unwrap();
     }
 }
@@ -296,7 +305,12 @@ fn depth_bounded_for_pathological_input() {
     check_structure(&bvh, &boxes);
     assert!(bvh.depth() <= MAX_DEPTH, "depth {}", bvh.depth());
     // Rays along the axis through all of them, from both ends and from within.
-    for (o, d) in [(-1.0, 1.0), (1e35, -1.0), (1.04f64.powi(1000), 1.0), (1.04f64.powi(1000), -1.0)] {
+    for (o, d) in [
+        (-1.0, 1.0),
+        (1e35, -1.0),
+        (1.04f64.powi(1000), 1.0),
+        (1.04f64.powi(1000), -1.0),
+    ] {
         let ray = Ray::new(Vec3::new(o, 0.0, 0.0), Vec3::new(d, 0.0, 0.0));
         agree(&bvh, &spheres, &ray, f64::INFINITY).unwrap();
     }

@@ -261,7 +261,9 @@ impl Which {
     ) -> Option<f64> {
         match self {
             Which::Raggio(b) => b
-                .nearest(ray, EPSILON, f64::INFINITY, |i, r, tm| hit(i as usize, r, tm))
+                .nearest(ray, EPSILON, f64::INFINITY, |i, r, tm| {
+                    hit(i as usize, r, tm)
+                })
                 .map(|(_, t)| t),
             Which::ObvhsBvh2(b) => {
                 let r = ob_ray(ray);

@@ -377,8 +377,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
         return Split::Leaf;
     }
     let c = &extent.centroids;
-    let spread: [f64; 3] =
-        std::array::from_fn(|a| f64::from(c.max[a]) - f64::from(c.min[a]));
+    let spread: [f64; 3] = std::array::from_fn(|a| f64::from(c.max[a]) - f64::from(c.min[a]));
     let mut axis = 0;
     for a in 1..3 {
         if spread[a] > spread[axis] {
@@ -599,7 +598,11 @@ impl Bvh {
                     }
                 };
                 PrimRef {
-                    min: [round_down(b.min.x), round_down(b.min.y), round_down(b.min.z)],
+                    min: [
+                        round_down(b.min.x),
+                        round_down(b.min.y),
+                        round_down(b.min.z),
+                    ],
                     max: [round_up(b.max.x), round_up(b.max.y), round_up(b.max.z)],
                     centroid: [cf(c.x), cf(c.y), cf(c.z)],
                     index: i as u32,

@@ -49,12 +49,12 @@ impl Affine {
     pub fn then_after(&self, o: &Affine) -> Affine {
         let mut r = [[0.0; 4]; 3];
         for (i, row) in r.iter_mut().enumerate() {
-            for j in 0..4 {
+            for (j, e) in row.iter_mut().enumerate() {
                 let mut s = if j == 3 { self.rows[i][3] } else { 0.0 };
                 for k in 0..3 {
                     s += self.rows[i][k] * o.rows[k][j];
                 }
-                row[j] = s;
+                *e = s;
             }
         }
         Affine { rows: r }
