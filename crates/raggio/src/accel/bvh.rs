@@ -157,6 +157,14 @@ impl RayBox {
     /// (pbrt-v4 §6.8.2).
     #[inline(always)]
     pub fn hits(&self, node: &Node, t_min: f64, t_max: f64) -> bool {
+        self.entry(node, t_min, t_max) <= t_max
+    }
+
+    /// The distance at which the segment `[t_min, t_max]` enters the node's box, or NaN
+    /// when it misses (the same test as [`RayBox::hits`]). NaN rather than +∞ so that a
+    /// miss fails `entry <= t_max` even when `t_max` is +∞.
+    #[inline(always)]
+    pub fn entry(&self, node: &Node, t_min: f64, t_max: f64) -> f64 {
         let widen = 1.0 + 2.0 * gamma(3);
         let mut t0 = t_min;
         let mut t1 = t_max;
@@ -175,7 +183,11 @@ impl RayBox {
                 t1 = tf;
             }
         }
-        t0 <= t1
+        if t0 <= t1 {
+            t0
+        } else {
+            f64::NAN
+        }
     }
 }
 
@@ -669,9 +681,11 @@ impl Bvh {
     /// its hit distance if it is below the current `t_max` (and at least `t_min`, which
     /// the callback applies). Returns the winner's index and distance.
     ///
-    /// Traversal is ordered: the child on the ray's near side of the split axis is
+    /// Traversal is ordered: of the two children the one the ray enters first is
     /// visited first, so `t_max` shrinks early and the far child is often culled
-    /// (pbrt-v4 §7.3.5). The stack is a fixed array; nothing is allocated.
+    /// (pbrt-v4 §7.3.5 orders by the split axis's sign; ordering by the boxes' entry
+    /// distances costs the same two box tests and orders random rays better). The stack
+    /// is a fixed array; nothing is allocated.
     #[inline]
     pub fn nearest<F>(&self, ray: &Ray, t_min: f64, t_max: f64, mut hit: F) -> Option<(u32, f64)>
     where
@@ -683,40 +697,59 @@ impl Bvh {
         let rb = RayBox::new(ray);
         let mut t_max = t_max;
         let mut best = None;
-        let mut stack = [0u32; MAX_DEPTH + 1];
+        if !(rb.entry(&self.nodes[0], t_min, t_max) <= t_max) {
+            return None;
+        }
+        // Entries are (node, entry distance): a popped node whose box the ray enters
+        // beyond the current nearest hit is skipped without being read.
+        let mut stack = [(0u32, 0.0f64); MAX_DEPTH + 1];
         let mut sp = 0;
         let mut at = 0usize;
         loop {
             let node = &self.nodes[at];
-            if rb.hits(node, t_min, t_max) {
-                if node.is_leaf() {
-                    let first = node.offset as usize;
-                    for &prim in &self.indices[first..first + node.meta as usize] {
-                        if let Some(t) = hit(prim, ray, t_max) {
-                            if t <= t_max {
-                                t_max = t;
-                                best = Some((prim, t));
-                            }
+            if node.is_leaf() {
+                let first = node.offset as usize;
+                for &prim in &self.indices[first..first + node.meta as usize] {
+                    if let Some(t) = hit(prim, ray, t_max) {
+                        if t <= t_max {
+                            t_max = t;
+                            best = Some((prim, t));
                         }
                     }
+                }
+            } else {
+                // Both children's boxes are tested here, and the nearer entered first
+                // (ordered by entry distance, which also serves random rays whose
+                // direction says little about which child is nearer).
+                let (a, b) = (at + 1, node.offset as usize);
+                let ta = rb.entry(&self.nodes[a], t_min, t_max);
+                let tb = rb.entry(&self.nodes[b], t_min, t_max);
+                // A miss (NaN) sorts last.
+                let (near, tn, far, tf) = if ta <= tb || tb.is_nan() {
+                    (a, ta, b, tb)
                 } else {
-                    // Near child first; the far one waits on the stack.
-                    let (near, far) = if rb.neg[node.axis()] {
-                        (node.offset as usize, at + 1)
-                    } else {
-                        (at + 1, node.offset as usize)
-                    };
-                    stack[sp] = far as u32;
-                    sp += 1;
+                    (b, tb, a, ta)
+                };
+                if tn <= t_max {
+                    if tf <= t_max {
+                        stack[sp] = (far as u32, tf);
+                        sp += 1;
+                    }
                     at = near;
                     continue;
                 }
             }
-            if sp == 0 {
-                return best;
+            loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                let (next, t) = stack[sp];
+                if t <= t_max {
+                    at = next as usize;
+                    break;
+                }
             }
-            sp -= 1;
-            at = stack[sp] as usize;
         }
     }
 
