@@ -828,6 +828,10 @@ mod tests {
         // Origin on the x = 0 face, direction parallel to it: 0 · ∞ = NaN, still a hit.
         let r = Ray::new(Vec3::new(0.0, 0.5, -1.0), Vec3::new(0.0, 0.0, 1.0));
         assert!(RayBox::new(&r).hits(&node, 0.0, f64::INFINITY));
+        // The same on the z = 0 face, with the NaN on the last axis tested.
+        let r = Ray::new(Vec3::new(-1.0, 0.5, 0.0), Vec3::new(1.0, 0.0, 0.0));
+        assert!(RayBox::new(&r).hits(&node, 0.0, f64::INFINITY));
+        assert_eq!(RayBox::new(&r).entry(&node, 0.0, f64::INFINITY), 1.0);
         // Just outside the face, parallel: a miss.
         let r = Ray::new(Vec3::new(-1e-9, 0.5, -1.0), Vec3::new(0.0, 0.0, 1.0));
         assert!(!RayBox::new(&r).hits(&node, 0.0, f64::INFINITY));
