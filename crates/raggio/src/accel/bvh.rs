@@ -3,11 +3,13 @@
 //!
 //! Memory: node bounds are stored as `f32`, rounded *outward* from the `f64` boxes, so a
 //! node is 24 bytes of bounds plus two `u32`s = 32 bytes, half of what `f64` bounds
-//! would take. With leaves of up to [`MAX_LEAF_SIZE`] primitives a build has fewer
-//! than `2N / leaf` nodes, so the hierarchy costs ≲ 16–32 bytes per primitive plus 4 for
-//! the index array, which keeps a triangle mesh (≈ 12–24 bytes per triangle of shared
-//! vertices and indices) under the 64-byte budget the project set. Outward rounding
-//! only ever enlarges a box, so it can cost a few extra box visits, never a miss.
+//! would take. With leaves of [`MIN_LEAF_SIZE`] to [`MAX_LEAF_SIZE`] primitives a
+//! build has about one node per primitive (1.05 measured on a 1.3 M-triangle mesh, 1.2
+//! on random spheres), so the hierarchy costs ≈ 34–39 bytes per primitive with the
+//! 4-byte index, which keeps a triangle mesh (24 bytes per triangle of shared `f64`
+//! vertices and `u32` indices) under the 64-byte budget the project set. Outward
+//! rounding only ever enlarges a box, so it can cost a few extra box visits, never a
+//! miss.
 //!
 //! The ray/box slab test runs in `f64` on the `f32` bounds (exactly representable), with
 //! pbrt-v4's conservative widening of the far distance by `1 + 2γ(3)` (§6.8.2, "Robust
