@@ -5,7 +5,7 @@
 
 #![allow(dead_code)]
 
-use raggio::accel::{Bvh, Primitive};
+use raggio::accel::Bvh;
 use raggio::geometry::{Shape, Sphere};
 use raggio::math::{Aabb, Vec3};
 use raggio::ray::{Ray, EPSILON};
@@ -347,12 +347,4 @@ pub fn sphere_hit(spheres: &[Sphere]) -> impl Fn(usize, &Ray, f64) -> Option<f64
 /// Boxes of spheres, via `Shape::bounds`.
 pub fn sphere_boxes(spheres: &[Sphere]) -> Vec<Aabb> {
     spheres.iter().map(|s| s.bounds().unwrap()).collect()
-}
-
-/// The BVH's primitive over sphere boxes (for direct use).
-pub struct BoxPrim(pub Aabb);
-impl Primitive for BoxPrim {
-    fn bounds(&self) -> Aabb {
-        self.0
-    }
 }
