@@ -2,8 +2,9 @@
 //! primitives, any-hit agrees with it, the build is deterministic and its depth bounded.
 
 use proptest::prelude::*;
-use raggio::accel::{Affine, Bvh, Instance, Primitive, Tlas, MAX_DEPTH, MAX_LEAF_SIZE};
+use raggio::accel::{Bvh, Instance, Primitive, Tlas, MAX_DEPTH, MAX_LEAF_SIZE};
 use raggio::geometry::{Shape, Sphere};
+use raggio::math::Transform;
 use raggio::math::{Aabb, Vec3};
 use raggio::ray::{Ray, EPSILON};
 
@@ -340,7 +341,9 @@ fn tlas_equals_brute_force_over_placed_spheres() {
     for k in 0..30 {
         let scale = 0.2 + lcg(&mut s);
         let shift = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 200.0 - Vec3::splat(100.0);
-        let xf = Affine::translate(shift).then_after(&Affine::scale(Vec3::splat(scale)));
+        let xf = Transform::scale(Vec3::splat(scale))
+            .unwrap()
+            .then(&Transform::translate(shift));
         // Every fifth instance names the empty BLAS: never hit.
         let blas = u32::from(k % 5 == 4);
         instances.push(Instance::new(blas, xf).unwrap());
@@ -384,17 +387,21 @@ fn tlas_equals_brute_force_over_placed_spheres() {
 }
 
 #[test]
-fn affine_inverse_round_trips() {
-    let xf = Affine {
-        rows: [
-            [2.0, 0.5, 0.0, 1.0],
-            [0.0, 1.0, -0.3, 2.0],
-            [0.1, 0.0, 3.0, -4.0],
+fn singular_instances_are_refused() {
+    // Two almost equal rows: |det| ≈ 1e-15 against row lengths ≈ 1.4.
+    let nearly_flat = Transform {
+        m: [
+            [1.0, 1.0, 0.0, 0.0],
+            [1.0, 1.0 + 1e-15, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
         ],
+        inv: Transform::IDENTITY.inv,
     };
-    let inv = xf.inverse().unwrap();
+    assert!(Instance::new(0, nearly_flat).is_none());
+    let ok = Transform::rotate(Vec3::new(1.0, 2.0, 3.0), 40.0).unwrap();
+    let inst = Instance::new(0, ok.then(&Transform::translate(Vec3::splat(5.0)))).unwrap();
     let p = Vec3::new(0.3, -7.0, 2.5);
-    let q = inv.point(xf.point(p));
+    let q = inst.transform.inverse_point(inst.transform.point(p));
     assert!((q - p).length() < 1e-12);
-    assert!(Affine::scale(Vec3::new(1.0, 0.0, 1.0)).inverse().is_none());
 }

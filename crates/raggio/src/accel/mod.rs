@@ -12,7 +12,7 @@ mod bvh;
 mod tlas;
 
 pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
-pub use tlas::{Affine, Instance, Tlas};
+pub use tlas::{Instance, Tlas};
 
 use crate::math::{Aabb, Point3};
 

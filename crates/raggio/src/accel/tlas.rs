@@ -7,168 +7,25 @@
 //! spaces and can be compared across instances directly (pbrt-v4 §7.1.4).
 
 use super::{Bvh, Primitive};
-use crate::math::{gamma, Aabb, Point3, Vec3};
+use crate::math::{Aabb, Transform, Vec3};
 use crate::ray::Ray;
-
-/// An affine map `p ↦ M p + t`, stored as the rows `[m₀ m₁ m₂ t]` of a 3×4 matrix.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Affine {
-    /// Rows of `[M | t]`.
-    pub rows: [[f64; 4]; 3],
-}
-
-impl Affine {
-    /// The identity.
-    pub const IDENTITY: Affine = Affine {
-        rows: [
-            [1.0, 0.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0, 0.0],
-            [0.0, 0.0, 1.0, 0.0],
-        ],
-    };
-
-    /// A translation by `v`.
-    pub fn translate(v: Vec3) -> Affine {
-        let mut a = Affine::IDENTITY;
-        for i in 0..3 {
-            a.rows[i][3] = v[i];
-        }
-        a
-    }
-
-    /// A scaling by `s` along each axis.
-    pub fn scale(s: Vec3) -> Affine {
-        let mut a = Affine::IDENTITY;
-        for i in 0..3 {
-            a.rows[i][i] = s[i];
-        }
-        a
-    }
-
-    /// `self ∘ o`: first `o`, then `self`.
-    pub fn then_after(&self, o: &Affine) -> Affine {
-        let mut r = [[0.0; 4]; 3];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, e) in row.iter_mut().enumerate() {
-                let mut s = if j == 3 { self.rows[i][3] } else { 0.0 };
-                for k in 0..3 {
-                    s += self.rows[i][k] * o.rows[k][j];
-                }
-                *e = s;
-            }
-        }
-        Affine { rows: r }
-    }
-
-    /// `M p + t`.
-    #[inline]
-    pub fn point(&self, p: Point3) -> Point3 {
-        let r = &self.rows;
-        Vec3::new(
-            r[0][0] * p.x + r[0][1] * p.y + r[0][2] * p.z + r[0][3],
-            r[1][0] * p.x + r[1][1] * p.y + r[1][2] * p.z + r[1][3],
-            r[2][0] * p.x + r[2][1] * p.y + r[2][2] * p.z + r[2][3],
-        )
-    }
-
-    /// `M v` (directions ignore the translation).
-    #[inline]
-    pub fn vector(&self, v: Vec3) -> Vec3 {
-        let r = &self.rows;
-        Vec3::new(
-            r[0][0] * v.x + r[0][1] * v.y + r[0][2] * v.z,
-            r[1][0] * v.x + r[1][1] * v.y + r[1][2] * v.z,
-            r[2][0] * v.x + r[2][1] * v.y + r[2][2] * v.z,
-        )
-    }
-
-    /// The inverse map, or `None` when `M` is singular or not finite.
-    ///
-    /// `M⁻¹ = adj(M) / det M` (cofactors), and the translation becomes `−M⁻¹ t`.
-    pub fn inverse(&self) -> Option<Affine> {
-        let m = &self.rows;
-        let c = |i: usize, j: usize| {
-            // Cofactor of entry (j, i) gives entry (i, j) of the adjugate.
-            let (r0, r1) = ((j + 1) % 3, (j + 2) % 3);
-            let (c0, c1) = ((i + 1) % 3, (i + 2) % 3);
-            m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
-        };
-        let det = m[0][0] * c(0, 0) + m[0][1] * c(1, 0) + m[0][2] * c(2, 0);
-        if !(det.abs() > 0.0) || !det.is_finite() {
-            return None;
-        }
-        let mut r = [[0.0; 4]; 3];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, e) in row.iter_mut().take(3).enumerate() {
-                *e = c(i, j) / det;
-            }
-        }
-        let t = Vec3::new(m[0][3], m[1][3], m[2][3]);
-        let mut inv = Affine { rows: r };
-        let it = inv.vector(t);
-        for i in 0..3 {
-            inv.rows[i][3] = -it[i];
-        }
-        if inv.rows.iter().flatten().all(|x| x.is_finite()) {
-            Some(inv)
-        } else {
-            None
-        }
-    }
-
-    /// A box enclosing the image of `b`: the eight transformed corners, widened by the
-    /// rounding bound `γ(3)` of each coordinate's three products and sums (pbrt-v4
-    /// §6.8.1), so the box stays conservative.
-    pub fn bounds(&self, b: &Aabb) -> Aabb {
-        let mut out: Option<Aabb> = None;
-        for k in 0..8 {
-            let corner = Vec3::new(
-                if k & 1 == 0 { b.min.x } else { b.max.x },
-                if k & 2 == 0 { b.min.y } else { b.max.y },
-                if k & 4 == 0 { b.min.z } else { b.max.z },
-            );
-            let p = self.point(corner);
-            let r = &self.rows;
-            let err = Vec3::new(
-                (r[0][0] * corner.x).abs()
-                    + (r[0][1] * corner.y).abs()
-                    + (r[0][2] * corner.z).abs()
-                    + r[0][3].abs(),
-                (r[1][0] * corner.x).abs()
-                    + (r[1][1] * corner.y).abs()
-                    + (r[1][2] * corner.z).abs()
-                    + r[1][3].abs(),
-                (r[2][0] * corner.x).abs()
-                    + (r[2][1] * corner.y).abs()
-                    + (r[2][2] * corner.z).abs()
-                    + r[2][3].abs(),
-            ) * gamma(4);
-            let cb = Aabb::new(p - err, p + err);
-            out = Some(out.map_or(cb, |o| o.union(&cb)));
-        }
-        out.expect("eight corners")
-    }
-}
 
 /// One placement of a shared bottom-level hierarchy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Instance {
     /// Which BLAS (index into the slice given to [`Tlas::build`]).
     pub blas: u32,
-    /// Object to world.
-    pub to_world: Affine,
-    /// World to object, precomputed.
-    pub to_object: Affine,
+    /// Object to world (with its inverse, world to object).
+    pub transform: Transform,
 }
 
 impl Instance {
-    /// Places BLAS `blas` with `to_world`; `None` when the transform is not invertible.
-    pub fn new(blas: u32, to_world: Affine) -> Option<Instance> {
-        Some(Instance {
-            blas,
-            to_world,
-            to_object: to_world.inverse()?,
-        })
+    /// Places BLAS `blas` with `transform` (object to world); `None` when the transform
+    /// is singular or so ill-conditioned that its inverse would amplify rounding.
+    pub fn new(blas: u32, transform: Transform) -> Option<Instance> {
+        transform
+            .is_well_conditioned()
+            .then_some(Instance { blas, transform })
     }
 }
 
@@ -198,7 +55,7 @@ impl Tlas {
             .map(|inst| {
                 let b = blases.get(inst.blas as usize).and_then(Bvh::bounds);
                 Placed(match b {
-                    Some(b) => inst.to_world.bounds(&b),
+                    Some(b) => inst.transform.aabb(&b),
                     // An empty box (min > max) that no ray enters.
                     None => Aabb::new(Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)),
                 })
@@ -239,8 +96,8 @@ impl Tlas {
             let inst = &self.instances[i as usize];
             let blas = blases.get(inst.blas as usize)?;
             let local = Ray::new(
-                inst.to_object.point(ray.origin),
-                inst.to_object.vector(ray.direction),
+                inst.transform.inverse_point(ray.origin),
+                inst.transform.inverse_vector(ray.direction),
             );
             let (prim, t) = blas.nearest(&local, t_min, t_max, |p, r, tm| hit(i, p, r, tm))?;
             best_prim = prim;
@@ -262,8 +119,8 @@ impl Tlas {
                 return false;
             };
             let local = Ray::new(
-                inst.to_object.point(ray.origin),
-                inst.to_object.vector(ray.direction),
+                inst.transform.inverse_point(ray.origin),
+                inst.transform.inverse_vector(ray.direction),
             );
             blas.any(&local, t_min, t_max, |p, r, tm| hit(i, p, r, tm))
         })
