@@ -65,21 +65,57 @@ impl World {
     }
 
     /// The `t` and object index of the nearest hit, without its surface data.
+    ///
+    /// The seed's spheres and planes are tested in a first pass whose loop contains no
+    /// call, so the ray stays in registers (a call anywhere in the loop, even on a path
+    /// never taken, made the compiler spill the ray around it: +45% time on the flat
+    /// seed scene, at an equal instruction count); the other shapes in a second pass,
+    /// only when the first met one. Either way the smallest `t` wins and, on an exact
+    /// tie, the object that comes first.
     #[inline(always)]
     pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize)> {
         let mut best_t = t_max;
-        let mut best = None;
+        let mut best = usize::MAX;
+        let mut others = false;
         for (i, object) in self.objects.iter().enumerate() {
             // Passing the best t so far prunes farther roots; `<` keeps the earlier
             // object on an exact tie.
-            if let Some(t) = object.geometry.hit_t(ray, self.epsilon, best_t) {
-                if t < best_t || best.is_none() {
+            let hit = match &object.geometry {
+                Geometry::Sphere(s) => s.hit_t(ray, self.epsilon, best_t),
+                Geometry::Plane(p) => p.hit_t(ray, self.epsilon, best_t),
+                _ => {
+                    others = true;
+                    None
+                }
+            };
+            if let Some(t) = hit {
+                if t < best_t || best == usize::MAX {
                     best_t = t;
-                    best = Some(i);
+                    best = i;
                 }
             }
         }
-        best.map(|i| (best_t, i))
+        if others {
+            self.nearest_other(ray, &mut best_t, &mut best);
+        }
+        (best != usize::MAX).then_some((best_t, best))
+    }
+
+    /// The second pass of [`World::nearest_t`]: the shapes other than spheres and planes.
+    #[inline(never)]
+    fn nearest_other(&self, ray: &Ray, best_t: &mut f64, best: &mut usize) {
+        for (i, object) in self.objects.iter().enumerate() {
+            if matches!(object.geometry, Geometry::Sphere(_) | Geometry::Plane(_)) {
+                continue;
+            }
+            if let Some(t) = object.geometry.hit_t(ray, self.epsilon, *best_t) {
+                // An earlier object wins an exact tie, whichever pass found it.
+                if t < *best_t || *best == usize::MAX || (t == *best_t && i < *best) {
+                    *best_t = t;
+                    *best = i;
+                }
+            }
+        }
     }
 
     /// The full hit record of object `object` at parameter `t` of `ray`.
@@ -95,11 +131,33 @@ impl World {
     }
 
     /// Whether anything blocks `ray` within `[epsilon, t_max]`: the shadow-ray query,
-    /// which stops at the first blocker instead of looking for the nearest.
+    /// which stops at the first blocker instead of looking for the nearest. Spheres and
+    /// planes first, in a call-free loop, as in [`World::nearest_t`].
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+        let mut others = false;
+        for object in &self.objects {
+            let blocked = match &object.geometry {
+                Geometry::Sphere(s) => s.occludes(ray, self.epsilon, t_max),
+                Geometry::Plane(p) => p.occludes(ray, self.epsilon, t_max),
+                _ => {
+                    others = true;
+                    false
+                }
+            };
+            if blocked {
+                return true;
+            }
+        }
+        others && self.occluded_other(ray, t_max)
+    }
+
+    /// The second pass of [`World::occluded`].
+    #[inline(never)]
+    fn occluded_other(&self, ray: &Ray, t_max: f64) -> bool {
         self.objects
             .iter()
+            .filter(|o| !matches!(o.geometry, Geometry::Sphere(_) | Geometry::Plane(_)))
             .any(|o| o.geometry.occludes(ray, self.epsilon, t_max))
     }
 
@@ -209,6 +267,35 @@ mod tests {
                 .unwrap()
                 .object,
             0
+        );
+    }
+
+    #[test]
+    fn exact_tie_across_the_two_passes_keeps_the_first_object() {
+        use crate::geometry::Rectangle;
+        // A rectangle (second pass) before a plane (first pass), both at z = 0.
+        let rect = Rectangle::new(
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+        )
+        .unwrap();
+        let a = Geometry::Rectangle(Box::new(rect));
+        let b = Geometry::Plane(Plane::new(Vec3::ZERO, Vec3::Z).unwrap());
+        let ray = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -1.0));
+        assert_eq!(
+            world_of(vec![a.clone(), b.clone()]).nearest_t(&ray, f64::INFINITY),
+            Some((1.0, 0))
+        );
+        assert_eq!(
+            world_of(vec![b, a.clone()]).nearest_t(&ray, f64::INFINITY),
+            Some((1.0, 0))
+        );
+        // The second pass still finds a nearer shape behind a farther first-pass one.
+        let far = Geometry::Plane(Plane::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z).unwrap());
+        assert_eq!(
+            world_of(vec![far, a]).nearest_t(&ray, f64::INFINITY),
+            Some((1.0, 1))
         );
     }
 
