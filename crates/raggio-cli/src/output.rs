@@ -56,6 +56,16 @@ impl Target {
             .tempfile_in(&self.dir)
             .map_err(fail)?;
         tmp.write_all(bytes).map_err(fail)?;
+        // Temporary files are private (0600); an image should get the permissions of the
+        // file it replaces, or the usual 0644 when it is new.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode =
+                std::fs::metadata(&self.path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
+            std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(mode))
+                .map_err(fail)?;
+        }
         tmp.as_file().sync_all().map_err(fail)?;
         tmp.persist(&self.path).map_err(|e| fail(e.error))?;
         Ok(())

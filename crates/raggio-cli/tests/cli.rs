@@ -582,3 +582,24 @@ fn overwriting_an_output_replaces_it_and_leaves_no_temporary_file() {
     assert_ne!(first, second);
     assert_eq!(listing(dir.path()), ["out.pfm"]);
 }
+
+/// A new image is readable by everyone (0644), not private like the temporary file it
+/// was written as; a replaced image keeps the permissions it had.
+#[cfg(unix)]
+#[test]
+fn outputs_get_ordinary_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tmp();
+    let out = dir.path().join("new.png");
+    render_ok(&seed_scene("single-sphere.toml"), &out, &["--quiet"]);
+    assert_eq!(
+        std::fs::metadata(&out).unwrap().permissions().mode() & 0o777,
+        0o644
+    );
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o600)).unwrap();
+    render_ok(&seed_scene("single-sphere.toml"), &out, &["--quiet"]);
+    assert_eq!(
+        std::fs::metadata(&out).unwrap().permissions().mode() & 0o777,
+        0o600
+    );
+}
