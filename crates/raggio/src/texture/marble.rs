@@ -2,7 +2,7 @@
 //! SIGGRAPH 1985, §"marble").
 
 use super::fractal::Fractal;
-use super::space::{mix, TextureSpace};
+use super::space::{mix, unit, TextureSpace};
 use crate::color::Color;
 use crate::hit::SurfacePoint;
 use crate::math::Point3;
@@ -29,12 +29,7 @@ impl Marble {
     pub fn value(&self, p: Point3) -> f64 {
         let phase = p.x + self.amplitude * self.fractal.turbulence(p) / self.fractal.weight();
         let t = 0.5 * (1.0 + (std::f64::consts::TAU * phase).sin());
-        // A non-finite point gives NaN; map it to a colour rather than propagating it.
-        if t >= 0.0 {
-            t.min(1.0)
-        } else {
-            0.0
-        }
+        unit(t)
     }
 
     /// The colour at a surface point.

@@ -2,7 +2,7 @@
 //! (RTFGU §31.3–31.5's noise-based textures).
 
 use super::fractal::Fractal;
-use super::space::{mix, TextureSpace};
+use super::space::{mix, unit, TextureSpace};
 use crate::color::Color;
 use crate::hit::SurfacePoint;
 use crate::math::Point3;
@@ -41,13 +41,7 @@ impl NoiseTexture {
             NoisePattern::Fbm => 0.5 * (self.fractal.fbm(p) / w + 1.0),
             NoisePattern::Turbulence => self.fractal.turbulence(p) / w,
         };
-        // Clamping also maps a NaN (gain 0 with one octave cannot give one, but a
-        // NaN point can) to a colour rather than propagating it.
-        if t >= 0.0 {
-            t.min(1.0)
-        } else {
-            0.0
-        }
+        unit(t)
     }
 
     /// The colour at a surface point.

@@ -40,6 +40,17 @@ impl TextureSpace {
     }
 }
 
+/// `t` clamped to `[0, 1]`, with NaN (from a non-finite point) mapped to 0, so that a
+/// blend factor always gives a colour instead of propagating NaN.
+#[inline]
+pub(crate) fn unit(t: f64) -> f64 {
+    if t >= 0.0 {
+        t.min(1.0)
+    } else {
+        0.0
+    }
+}
+
 /// Linear interpolation `a + t (b − a)` between two colours, `t ∈ [0, 1]`.
 #[inline]
 pub(crate) fn mix(a: crate::color::Color, b: crate::color::Color, t: f64) -> crate::color::Color {
