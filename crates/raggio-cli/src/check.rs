@@ -129,7 +129,7 @@ fn summary(path: &Path, scene: &Scene) -> String {
         .iter()
         .filter_map(|&(one, many)| {
             let n = w
-                .objects
+                .objects()
                 .iter()
                 .filter(|o| o.geometry.name() == one)
                 .count();
@@ -137,14 +137,18 @@ fn summary(path: &Path, scene: &Scene) -> String {
         })
         .collect();
     let instances = w
-        .objects
+        .objects()
         .iter()
         .filter(|o| matches!(o.geometry, Geometry::Instance(_)))
         .count();
     if instances > 0 {
         parts.push(format!("{instances} transformed"));
     }
-    out += &format!("  objects     {} ({})\n", w.objects.len(), parts.join(", "));
+    out += &format!(
+        "  objects     {} ({})\n",
+        w.objects().len(),
+        parts.join(", ")
+    );
     let parts: Vec<String> = Material::NAMES
         .iter()
         .filter_map(|&kind| {

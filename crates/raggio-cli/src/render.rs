@@ -45,7 +45,15 @@ pub struct RenderArgs {
 
 pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     let target = Target::new(&args.output)?;
-    let mut scene = Scene::load(&args.scene).map_err(|e| Failure(e.to_string()))?;
+    // Loading builds the acceleration structures in parallel: on as many threads as
+    // the render will use.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads as usize)
+        .build()
+        .map_err(|e| Failure(format!("--threads: {e}")))?;
+    let mut scene = pool
+        .install(|| Scene::load(&args.scene))
+        .map_err(|e| Failure(e.to_string()))?;
     if args.width.is_some() || args.height.is_some() {
         let flag = if args.width.is_some() {
             "--width"

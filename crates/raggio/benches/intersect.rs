@@ -16,13 +16,8 @@ fn seed_world() -> World {
             color: Color::new(r, g, b).into(),
         })
     };
-    World {
-        materials: vec![
-            flat(1.0, 0.0, 0.0),
-            flat(1.0, 1.0, 0.0),
-            flat(0.0, 0.3, 0.0),
-        ],
-        objects: vec![
+    World::new(
+        vec![
             Object {
                 geometry: Geometry::Sphere(Sphere::new(Vec3::new(0.0, -25.0, 0.0), 80.0)),
                 material: 0,
@@ -38,8 +33,12 @@ fn seed_world() -> World {
                 material: 2,
             },
         ],
-        ..World::default()
-    }
+        vec![
+            flat(1.0, 0.0, 0.0),
+            flat(1.0, 1.0, 0.0),
+            flat(0.0, 0.3, 0.0),
+        ],
+    )
 }
 
 /// Orthographic rays over the 200×200 window, one per pixel centre.

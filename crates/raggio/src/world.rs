@@ -1,11 +1,13 @@
-//! The world: objects with their materials, lights and the background (seed §1, §6).
+//! The world: objects with their materials, lights and the background (seed §1, §6),
+//! and the index that finds the nearest of them along a ray.
 
+use crate::accel::{Bvh, Primitive};
 use crate::color::Color;
-use crate::geometry::{Geometry, Shape};
+use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
 use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
-use crate::math::{Point3, Vec3};
+use crate::math::{Aabb, Point3, Vec3};
 use crate::ray::{Ray, RayKind, RayStats, EPSILON};
 
 /// One object of the scene: a shape and the index of its material.
@@ -18,10 +20,16 @@ pub struct Object {
 }
 
 /// Everything that is rendered: objects, materials, lights and the background colour.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// The objects are set with [`World::set_objects`], which also builds the index the
+/// nearest-hit search uses; they are read with [`World::objects`].
+#[derive(Clone, Debug)]
 pub struct World {
-    /// The objects, tested in this order (the first wins an exact tie).
-    pub objects: Vec<Object>,
+    /// The objects, in scene order (the first wins an exact tie). The scene loader
+    /// pushes to it directly and calls [`World::reindex`] when done.
+    pub(crate) objects: Vec<Object>,
+    /// How rays find the objects; derived from `objects`.
+    index: Index,
     /// The materials the objects refer to.
     pub materials: Vec<Material>,
     /// The lights other than ambient ones.
@@ -43,6 +51,7 @@ impl Default for World {
     fn default() -> World {
         World {
             objects: Vec::new(),
+            index: Index::default(),
             materials: Vec::new(),
             lights: Vec::new(),
             ambient: Color::BLACK,
@@ -54,77 +63,224 @@ impl Default for World {
     }
 }
 
+/// Two worlds are equal when they render the same: the index is derived from the
+/// objects and not compared.
+impl PartialEq for World {
+    fn eq(&self, other: &World) -> bool {
+        self.objects == other.objects
+            && self.materials == other.materials
+            && self.lights == other.lights
+            && self.ambient == other.ambient
+            && self.background == other.background
+            && self.environment == other.environment
+            && self.ambient_occlusion == other.ambient_occlusion
+            && self.epsilon.to_bits() == other.epsilon.to_bits()
+    }
+}
+
+/// Up to this many bounded objects are tested one after the other; more go into a
+/// BVH. Below it a tree's box tests cost more than they save: the seed's scenes have
+/// three objects, and a sphere test is about as dear as a box test.
+pub const LINEAR_MAX: usize = 8;
+
+/// How the nearest-hit search reaches the objects (built by [`World::set_objects`]).
+///
+/// Spheres and planes, the seed's shapes, are copied into arrays of their own and
+/// tested in loops without a call, so the ray stays in registers (a call anywhere in
+/// the loop, even on a path never taken, made the compiler spill the ray around it:
+/// +45% time on the flat seed scene); every other shape goes through
+/// [`Geometry::hit_part`] out of line. Unbounded objects (planes) are always tested
+/// one by one; bounded ones too while there are at most [`LINEAR_MAX`] of them, and
+/// otherwise through a BVH over their boxes (pbrt-v4 §7.3). A mesh or an instance is
+/// one object of that BVH with its own hierarchy inside, shared between instances:
+/// the two-level scheme of pbrt-v4 §7.1.4.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Index {
+    /// Spheres tested one by one, with their object indices, in object order.
+    spheres: Vec<(Sphere, u32)>,
+    /// Planes, with their object indices, in object order.
+    planes: Vec<(Plane, u32)>,
+    /// Other objects tested one by one (unbounded ones, and bounded ones in the linear
+    /// case), in object order.
+    others: Vec<u32>,
+    /// The hierarchy over the bounded objects when there are more than [`LINEAR_MAX`];
+    /// empty otherwise. Its primitive `k` is object `bvh_objects[k]`.
+    bvh: Bvh,
+    /// The object index of each BVH primitive.
+    bvh_objects: Vec<u32>,
+}
+
+/// A bounded object as a BVH primitive.
+struct Boxed(Aabb);
+
+impl Primitive for Boxed {
+    fn bounds(&self) -> Aabb {
+        self.0
+    }
+}
+
+impl Index {
+    /// Sorts the objects into the arrays above. The BVH is built on the current rayon
+    /// pool (call inside `ThreadPool::install` to choose the threads).
+    fn build(objects: &[Object]) -> Index {
+        let mut index = Index::default();
+        let bounds: Vec<Option<Aabb>> = objects.iter().map(|o| o.geometry.bounds()).collect();
+        let bounded = bounds.iter().filter(|b| b.is_some()).count();
+        let linear = bounded <= LINEAR_MAX;
+        let mut boxes = Vec::new();
+        for (i, (o, b)) in objects.iter().zip(&bounds).enumerate() {
+            let i = i as u32;
+            match (&o.geometry, b) {
+                (Geometry::Plane(p), _) => index.planes.push((*p, i)),
+                (_, Some(b)) if !linear => {
+                    boxes.push(Boxed(*b));
+                    index.bvh_objects.push(i);
+                }
+                (Geometry::Sphere(s), _) => index.spheres.push((*s, i)),
+                _ => index.others.push(i),
+            }
+        }
+        if !boxes.is_empty() {
+            index.bvh = Bvh::build(&boxes);
+        }
+        index
+    }
+}
+
+/// The running nearest hit: distance, object and part. `object == u32::MAX` until a hit.
+#[derive(Clone, Copy)]
+struct Best {
+    t: f64,
+    object: u32,
+    part: u32,
+}
+
+impl Best {
+    /// Takes the hit at `t` of `object` if it is nearer, or as near and earlier in the
+    /// scene (an exact tie goes to the first object, whichever structure found it).
+    #[inline(always)]
+    fn offer(&mut self, t: f64, object: u32, part: u32) -> bool {
+        if t < self.t || (t == self.t && object < self.object) {
+            *self = Best { t, object, part };
+            true
+        } else {
+            false
+        }
+    }
+}
+
 impl World {
+    /// A world with these objects and materials and everything else at its default.
+    pub fn new(objects: Vec<Object>, materials: Vec<Material>) -> World {
+        let mut world = World {
+            materials,
+            ..World::default()
+        };
+        world.set_objects(objects);
+        world
+    }
+
+    /// The objects, in scene order.
+    #[inline]
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// Replaces the objects and rebuilds the index over them (a BVH when there are more
+    /// than [`LINEAR_MAX`] bounded objects, built on the current rayon pool).
+    ///
+    /// # Panics
+    /// If there are more than `u32::MAX − 1` objects.
+    pub fn set_objects(&mut self, objects: Vec<Object>) {
+        assert!(objects.len() < u32::MAX as usize, "too many objects");
+        self.index = Index::build(&objects);
+        self.objects = objects;
+    }
+
+    /// Rebuilds the index after `objects` changed in place.
+    pub(crate) fn reindex(&mut self) {
+        assert!(self.objects.len() < u32::MAX as usize, "too many objects");
+        self.index = Index::build(&self.objects);
+    }
+
+    /// Appends one object and rebuilds the index: for adding a few objects to a built
+    /// world; many are better set at once with [`World::set_objects`].
+    pub fn push_object(&mut self, object: Object) {
+        let mut objects = std::mem::take(&mut self.objects);
+        objects.push(object);
+        self.set_objects(objects);
+    }
+
     /// The nearest hit of `ray` among **all** objects with `t` in `[epsilon, t_max]`
     /// (seed §1, step 3): every object is tested and the smallest `t` wins; the hit
     /// point and normal are computed for the winner only.
     #[inline]
     pub fn nearest_hit(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
-        let (t, object) = self.nearest_t(ray, t_max)?;
-        Some(self.hit_at(ray, t, object))
+        let (t, object, part) = self.nearest_t(ray, t_max)?;
+        Some(self.hit_at(ray, t, object, part))
     }
 
-    /// The `t` and object index of the nearest hit, without its surface data.
-    ///
-    /// The seed's spheres and planes are tested in a first pass whose loop contains no
-    /// call, so the ray stays in registers (a call anywhere in the loop, even on a path
-    /// never taken, made the compiler spill the ray around it: +45% time on the flat
-    /// seed scene, at an equal instruction count); the other shapes in a second pass,
-    /// only when the first met one. Either way the smallest `t` wins and, on an exact
-    /// tie, the object that comes first.
+    /// The `t`, object index and part (a mesh's triangle, else 0) of the nearest hit,
+    /// without its surface data. The smallest `t` wins and, on an exact tie, the object
+    /// that comes first in the scene.
     #[inline(always)]
-    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize)> {
-        let mut best_t = t_max;
-        let mut best = usize::MAX;
-        let mut others = false;
-        for (i, object) in self.objects.iter().enumerate() {
-            // Passing the best t so far prunes farther roots; `<` keeps the earlier
-            // object on an exact tie.
-            let hit = match &object.geometry {
-                Geometry::Sphere(s) => s.hit_t(ray, self.epsilon, best_t),
-                Geometry::Plane(p) => p.hit_t(ray, self.epsilon, best_t),
-                _ => {
-                    others = true;
-                    None
-                }
-            };
-            if let Some(t) = hit {
-                if t < best_t || best == usize::MAX {
-                    best_t = t;
-                    best = i;
-                }
+    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize, u32)> {
+        let eps = self.epsilon;
+        let ix = &self.index;
+        let mut best = Best {
+            t: t_max,
+            object: u32::MAX,
+            part: 0,
+        };
+        // Passing the best t so far prunes farther roots.
+        for (s, i) in &ix.spheres {
+            if let Some(t) = s.hit_t(ray, eps, best.t) {
+                best.offer(t, *i, 0);
             }
         }
-        if others {
-            self.nearest_other(ray, &mut best_t, &mut best);
+        for (p, i) in &ix.planes {
+            if let Some(t) = p.hit_t(ray, eps, best.t) {
+                best.offer(t, *i, 0);
+            }
         }
-        (best != usize::MAX).then_some((best_t, best))
+        if !ix.others.is_empty() || !ix.bvh_objects.is_empty() {
+            self.nearest_rest(ray, &mut best);
+        }
+        (best.object != u32::MAX).then_some((best.t, best.object as usize, best.part))
     }
 
-    /// The second pass of [`World::nearest_t`]: the shapes other than spheres and planes.
+    /// The rest of [`World::nearest_t`]: the other shapes, and the BVH.
     #[inline(never)]
-    fn nearest_other(&self, ray: &Ray, best_t: &mut f64, best: &mut usize) {
-        for (i, object) in self.objects.iter().enumerate() {
-            if matches!(object.geometry, Geometry::Sphere(_) | Geometry::Plane(_)) {
-                continue;
-            }
-            if let Some(t) = object.geometry.hit_t(ray, self.epsilon, *best_t) {
-                // An earlier object wins an exact tie, whichever pass found it.
-                if t < *best_t || *best == usize::MAX || (t == *best_t && i < *best) {
-                    *best_t = t;
-                    *best = i;
-                }
+    fn nearest_rest(&self, ray: &Ray, best: &mut Best) {
+        let eps = self.epsilon;
+        let ix = &self.index;
+        for &i in &ix.others {
+            if let Some((t, part)) = self.objects[i as usize].geometry.hit_part(ray, eps, best.t) {
+                best.offer(t, i, part);
             }
         }
+        if ix.bvh_objects.is_empty() {
+            return;
+        }
+        ix.bvh.nearest(ray, eps, best.t, |k, ray, t_max| {
+            let i = ix.bvh_objects[k as usize];
+            let (t, part) = match &self.objects[i as usize].geometry {
+                Geometry::Sphere(s) => (s.hit_t(ray, eps, t_max)?, 0),
+                g => g.hit_part(ray, eps, t_max)?,
+            };
+            // The BVH keeps a hit at `t <= t_max`; `offer` decides ties by object.
+            best.offer(t, i, part).then_some(t)
+        });
     }
 
-    /// The full hit record of object `object` at parameter `t` of `ray`.
+    /// The full hit record of object `object` at parameter `t` of `ray`, on the part
+    /// (triangle) [`World::nearest_t`] reported.
     #[inline]
-    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize) -> Hit {
+    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
         let o = &self.objects[object];
         Hit {
             t,
-            surface: o.geometry.surface_at(ray, t),
+            surface: o.geometry.surface_at_part(ray, t, part),
             object,
             material: o.material,
         }
@@ -132,33 +288,39 @@ impl World {
 
     /// Whether anything blocks `ray` within `[epsilon, t_max]`: the shadow-ray query,
     /// which stops at the first blocker instead of looking for the nearest. Spheres and
-    /// planes first, in a call-free loop, as in [`World::nearest_t`].
+    /// planes first, in call-free loops, as in [`World::nearest_t`].
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
-        let mut others = false;
-        for object in &self.objects {
-            let blocked = match &object.geometry {
-                Geometry::Sphere(s) => s.occludes(ray, self.epsilon, t_max),
-                Geometry::Plane(p) => p.occludes(ray, self.epsilon, t_max),
-                _ => {
-                    others = true;
-                    false
-                }
-            };
-            if blocked {
+        let eps = self.epsilon;
+        let ix = &self.index;
+        for (s, _) in &ix.spheres {
+            if s.occludes(ray, eps, t_max) {
                 return true;
             }
         }
-        others && self.occluded_other(ray, t_max)
+        for (p, _) in &ix.planes {
+            if p.occludes(ray, eps, t_max) {
+                return true;
+            }
+        }
+        (!ix.others.is_empty() || !ix.bvh_objects.is_empty()) && self.occluded_rest(ray, t_max)
     }
 
-    /// The second pass of [`World::occluded`].
+    /// The rest of [`World::occluded`].
     #[inline(never)]
-    fn occluded_other(&self, ray: &Ray, t_max: f64) -> bool {
-        self.objects
+    fn occluded_rest(&self, ray: &Ray, t_max: f64) -> bool {
+        let eps = self.epsilon;
+        let ix = &self.index;
+        ix.others
             .iter()
-            .filter(|o| !matches!(o.geometry, Geometry::Sphere(_) | Geometry::Plane(_)))
-            .any(|o| o.geometry.occludes(ray, self.epsilon, t_max))
+            .any(|&i| self.objects[i as usize].geometry.occludes(ray, eps, t_max))
+            || (!ix.bvh_objects.is_empty()
+                && ix.bvh.any(ray, eps, t_max, |k, ray, t_max| {
+                    match &self.objects[ix.bvh_objects[k as usize] as usize].geometry {
+                        Geometry::Sphere(s) => s.occludes(ray, eps, t_max),
+                        g => g.occludes(ray, eps, t_max),
+                    }
+                }))
     }
 
     /// Whether the light at `target` (at distance `t_max` along the unit direction `wi`,
@@ -228,19 +390,18 @@ mod tests {
     use crate::material::{Flat, Material};
 
     fn world_of(geoms: Vec<Geometry>) -> World {
-        World {
-            materials: vec![Material::Flat(Flat {
-                color: Color::WHITE.into(),
-            })],
-            objects: geoms
+        World::new(
+            geoms
                 .into_iter()
                 .map(|geometry| Object {
                     geometry,
                     material: 0,
                 })
                 .collect(),
-            ..World::default()
-        }
+            vec![Material::Flat(Flat {
+                color: Color::WHITE.into(),
+            })],
+        )
     }
 
     #[test]
@@ -285,17 +446,17 @@ mod tests {
         let ray = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -1.0));
         assert_eq!(
             world_of(vec![a.clone(), b.clone()]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 0))
+            Some((1.0, 0, 0))
         );
         assert_eq!(
             world_of(vec![b, a.clone()]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 0))
+            Some((1.0, 0, 0))
         );
         // The second pass still finds a nearer shape behind a farther first-pass one.
         let far = Geometry::Plane(Plane::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z).unwrap());
         assert_eq!(
             world_of(vec![far, a]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 1))
+            Some((1.0, 1, 0))
         );
     }
 

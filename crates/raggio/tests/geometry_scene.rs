@@ -58,7 +58,7 @@ material = "m"
     .unwrap();
     let kinds: Vec<&str> = s
         .world
-        .objects
+        .objects()
         .iter()
         .map(|o| match o.geometry {
             Geometry::Triangle(_) => "triangle",
@@ -87,7 +87,7 @@ transform = [{ scale = [2, 1, 1] }, { translate = [3, 0, 0] }]
 "#,
     )
     .unwrap();
-    let g = &s.world.objects[0].geometry;
+    let g = &s.world.objects()[0].geometry;
     let b = g.bounds().unwrap();
     assert!(
         (b.min.x - 1.0).abs() < 1e-12 && (b.max.x - 5.0).abs() < 1e-12,
@@ -107,7 +107,7 @@ transform = [{ rotate_z = 90 }, { translate = [0, 1, 0] }, { rotate = { axis = [
 "#,
     )
     .unwrap();
-    let b = s.world.objects[0].geometry.bounds().unwrap();
+    let b = s.world.objects()[0].geometry.bounds().unwrap();
     assert!(
         (b.max.y - 3.0).abs() < 1e-12 && (b.min.y - 1.0).abs() < 1e-12,
         "{b:?}"
@@ -131,17 +131,17 @@ objects = [
     )
     .unwrap();
     let w = &s.world;
-    assert_eq!(w.objects.len(), 3);
+    assert_eq!(w.objects().len(), 3);
     // The first and third inherit the group's inline material; the second has its own.
-    assert_eq!(w.objects[0].material, w.objects[2].material);
-    assert_eq!(w.objects[1].material, 0);
-    let centre = |i: usize| w.objects[i].geometry.bounds().unwrap().center();
+    assert_eq!(w.objects()[0].material, w.objects()[2].material);
+    assert_eq!(w.objects()[1].material, 0);
+    let centre = |i: usize| w.objects()[i].geometry.bounds().unwrap().center();
     assert!((centre(0) - Vec3::new(10.0, 0.0, 0.0)).length() < 1e-12);
     // Own transform first, then the group's: (0,0,0) → (0,5,0) → (10,5,0).
     assert!((centre(1) - Vec3::new(10.0, 5.0, 0.0)).length() < 1e-12);
     // Nested: centre (1,0,0) ×2 → (2,0,0), then +10 → (12,0,0), radius 2.
     assert!((centre(2) - Vec3::new(12.0, 0.0, 0.0)).length() < 1e-12);
-    let d = w.objects[2].geometry.bounds().unwrap().diagonal();
+    let d = w.objects()[2].geometry.bounds().unwrap().diagonal();
     assert!((d.x - 4.0).abs() < 1e-12);
 }
 
@@ -164,15 +164,16 @@ transform = [{ rotate_x = 90 }, { translate = [2, 0, 0] }]
 "#,
     )
     .unwrap();
-    let (Geometry::Instance(a), Geometry::Instance(b)) =
-        (&s.world.objects[0].geometry, &s.world.objects[1].geometry)
-    else {
+    let (Geometry::Instance(a), Geometry::Instance(b)) = (
+        &s.world.objects()[0].geometry,
+        &s.world.objects()[1].geometry,
+    ) else {
         panic!("instances expected");
     };
     assert!(Arc::ptr_eq(&a.shape, &b.shape));
     // The second ring faces the viewer (axis along z): its hole at x = 2 lets a ray pass,
     // its tube at x = 3 does not.
-    let g = &s.world.objects[1].geometry;
+    let g = &s.world.objects()[1].geometry;
     assert!(g.hit_t(&down_z(2.0, 0.0), EPSILON, f64::INFINITY).is_none());
     assert!(g.hit_t(&down_z(3.0, 0.0), EPSILON, f64::INFINITY).is_some());
 }
@@ -251,7 +252,12 @@ material = "m"
 "#,
     )
     .unwrap();
-    let names: Vec<&str> = s.world.objects.iter().map(|o| o.geometry.name()).collect();
+    let names: Vec<&str> = s
+        .world
+        .objects()
+        .iter()
+        .map(|o| o.geometry.name())
+        .collect();
     assert_eq!(names, ["torus", "box"]);
     // Every name the summary reports is a `type` the loader knows.
     for (one, _) in Geometry::NAMES {

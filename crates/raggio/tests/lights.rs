@@ -349,7 +349,7 @@ fn book_scenes_load_with_their_lights() {
         .filter(|l| matches!(l, Light::Area(_)));
     assert_eq!(areas.count(), 3);
     // Each area light adds its visible, emissive shape as an object.
-    assert_eq!(area.world.objects.len(), 4 + 3);
+    assert_eq!(area.world.objects().len(), 4 + 3);
     let env = Scene::load(&dir.join("lights-environment.toml")).unwrap();
     assert!(env.world.environment.as_ref().unwrap().image.is_some());
     let ao = Scene::load(&dir.join("lights-ambient-occlusion.toml")).unwrap();

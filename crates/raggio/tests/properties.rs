@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use raggio::color::Color;
-use raggio::geometry::{Geometry, Plane, Shape, Sphere};
+use raggio::geometry::{AaBox, Geometry, Plane, Shape, Sphere, Triangle};
 use raggio::material::{Flat, Material};
 use raggio::math::Vec3;
 use raggio::ray::{Ray, EPSILON};
@@ -29,6 +29,21 @@ fn geometry() -> impl Strategy<Value = Geometry> {
     prop_oneof![
         sphere().prop_map(Geometry::Sphere),
         plane().prop_map(Geometry::Plane)
+    ]
+}
+
+/// Any shape the world indexes differently: spheres and planes (arrays of their own),
+/// boxes and triangles (the out-of-line path, or the BVH beyond `LINEAR_MAX`).
+fn mixed_geometry() -> impl Strategy<Value = Geometry> {
+    prop_oneof![
+        4 => sphere().prop_map(Geometry::Sphere),
+        1 => plane().prop_map(Geometry::Plane),
+        2 => (vec3(1e3), vec3(3e2)).prop_filter_map("non-degenerate box", |(a, e)| {
+            AaBox::new(a, a + e.abs()).map(Geometry::AaBox)
+        }),
+        2 => (vec3(1e3), vec3(3e2), vec3(3e2)).prop_filter_map("non-degenerate triangle", |(a, e1, e2)| {
+            Triangle::new(a, a + e1, a + e2).map(Geometry::Triangle)
+        }),
     ]
 }
 
@@ -101,12 +116,43 @@ proptest! {
         ray in ray_towards(Vec3::ZERO, 500.0),
         t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
     ) {
-        let world = World {
-            materials: vec![Material::Flat(Flat { color: Color::WHITE.into() })],
-            objects: geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
-            ..World::default()
-        };
+        let world = World::new(
+            geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
+            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
+        );
         // Independently: each object's own nearest root, then the first smallest.
+        let mut best: Option<(f64, usize)> = None;
+        for (i, g) in geoms.iter().enumerate() {
+            if let Some(t) = g.hit_t(&ray, EPSILON, t_max) {
+                if best.is_none_or(|(bt, _)| t < bt) {
+                    best = Some((t, i));
+                }
+            }
+        }
+        let got = world.nearest_hit(&ray, t_max).map(|h| (h.t, h.object));
+        prop_assert_eq!(got, best);
+        prop_assert_eq!(world.occluded(&ray, t_max), best.is_some());
+    }
+
+    /// Across the linear and the BVH index (up to 40 objects, `LINEAR_MAX` is 8), with
+    /// copies of earlier objects to force exact ties, which the earlier object wins.
+    #[test]
+    fn nearest_hit_is_the_minimum_over_any_number_of_objects(
+        mut geoms in prop::collection::vec(mixed_geometry(), 0..40),
+        copies in prop::collection::vec(any::<prop::sample::Index>(), 0..4),
+        ray in ray_towards(Vec3::ZERO, 800.0),
+        t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
+    ) {
+        if !geoms.is_empty() {
+            for c in &copies {
+                let g = geoms[c.index(geoms.len())].clone();
+                geoms.push(g);
+            }
+        }
+        let world = World::new(
+            geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
+            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
+        );
         let mut best: Option<(f64, usize)> = None;
         for (i, g) in geoms.iter().enumerate() {
             if let Some(t) = g.hit_t(&ray, EPSILON, t_max) {

@@ -68,7 +68,7 @@ fn sphere_scene(center: [f64; 3], tex: &str) -> String {
 }
 
 fn texture(scene: &Scene) -> &Texture {
-    match &scene.world.materials[scene.world.objects[0].material] {
+    match &scene.world.materials[scene.world.objects()[0].material] {
         Material::Matte(m) => &m.color,
         Material::Flat(m) => &m.color,
         #[allow(unreachable_patterns)]
@@ -78,7 +78,7 @@ fn texture(scene: &Scene) -> &Texture {
 
 /// The colour of the first object of `scene` where a ray from `p + n` along `−n` hits it.
 fn colour_at(scene: &Scene, p: Vec3, n: Vec3) -> Color {
-    let o = &scene.world.objects[0];
+    let o = &scene.world.objects()[0];
     let ray = Ray::new(p + n * 0.5, -n);
     let (_, surface) = o.geometry.intersect(&ray, 1e-9, 10.0).expect("hit");
     texture(scene).eval(&surface)

@@ -125,6 +125,19 @@ impl Geometry {
 }
 
 impl Geometry {
+    /// [`Shape::hit_t`] with the part of the shape that was hit: a mesh's triangle, 0
+    /// for shapes of one piece. [`Geometry::surface_at_part`] takes it back.
+    #[inline]
+    pub fn hit_part(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
+        self.hit_t(ray, t_min, t_max).map(|t| (t, 0))
+    }
+
+    /// [`Shape::surface_at`] on the part [`Geometry::hit_part`] reported.
+    #[inline]
+    pub fn surface_at_part(&self, ray: &Ray, t: f64, _part: u32) -> SurfacePoint {
+        self.surface_at(ray, t)
+    }
+
     /// [`Shape::hit_t`] for every shape but the sphere and the plane.
     #[inline(never)]
     fn hit_t_other(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {

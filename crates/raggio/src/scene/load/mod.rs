@@ -50,11 +50,9 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         None => Integrator::RayCast,
     };
 
-    let mut world = World {
-        background: top.color("background")?.unwrap_or(Color::BLACK),
-        epsilon: top.positive("epsilon")?.unwrap_or(EPSILON),
-        ..World::default()
-    };
+    let mut world = World::default();
+    world.background = top.color("background")?.unwrap_or(Color::BLACK);
+    world.epsilon = top.positive("epsilon")?.unwrap_or(EPSILON);
 
     // Named materials first, so objects can refer to them in any order.
     let mut names: Vec<&str> = Vec::new();
@@ -102,6 +100,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         object::object(&mut ctx, &format!("objects[{i}]"), o)?;
     }
 
+    world.reindex();
     Ok(Scene {
         image,
         camera,
