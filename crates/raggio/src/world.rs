@@ -274,13 +274,15 @@ impl World {
     }
 
     /// The full hit record of object `object` at parameter `t` of `ray`, on the part
-    /// (triangle) [`World::nearest_t`] reported.
+    /// (triangle) [`World::nearest_t`] reported. The surface's (u, v) are computed only
+    /// when the object's material reads them ([`Material::uses_uv`]).
     #[inline]
     pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
         let o = &self.objects[object];
+        let uv = self.materials.get(o.material).is_none_or(Material::uses_uv);
         Hit {
             t,
-            surface: o.geometry.surface_at_part(ray, t, part),
+            surface: o.geometry.surface_for(ray, t, part, uv),
             object,
             material: o.material,
         }

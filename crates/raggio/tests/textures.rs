@@ -77,11 +77,12 @@ fn texture(scene: &Scene) -> &Texture {
 }
 
 /// The colour of the first object of `scene` where a ray from `p + n` along `−n` hits it.
+/// Through the world's nearest-hit search, which computes (u, v) only for materials
+/// that read them.
 fn colour_at(scene: &Scene, p: Vec3, n: Vec3) -> Color {
-    let o = &scene.world.objects()[0];
     let ray = Ray::new(p + n * 0.5, -n);
-    let (_, surface) = o.geometry.intersect(&ray, 1e-9, 10.0).expect("hit");
-    texture(scene).eval(&surface)
+    let hit = scene.world.nearest_hit(&ray, 10.0).expect("hit");
+    texture(scene).eval(&hit.surface)
 }
 
 fn close(a: Color, b: [f32; 3], tol: f64) -> bool {

@@ -138,6 +138,16 @@ impl Geometry {
         self.surface_at(ray, t)
     }
 
+    /// [`Geometry::surface_at_part`], leaving out the (u, v) parameters where they are
+    /// dear to compute (a sphere's) when `uv` is false; they are then NaN.
+    #[inline]
+    pub fn surface_for(&self, ray: &Ray, t: f64, part: u32, uv: bool) -> SurfacePoint {
+        match self {
+            Geometry::Sphere(s) => s.surface_point(ray, t, uv),
+            g => g.surface_at_part(ray, t, part),
+        }
+    }
+
     /// [`Shape::hit_t`] for every shape but the sphere and the plane.
     #[inline(never)]
     fn hit_t_other(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {

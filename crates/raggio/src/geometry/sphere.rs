@@ -77,6 +77,16 @@ impl Shape for Sphere {
 
     #[inline]
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
+        self.surface_point(ray, t, true)
+    }
+}
+
+impl Sphere {
+    /// [`Shape::surface_at`], with the (u, v) parameters only when `uv` is set: their
+    /// `atan2` and `acos` were a tenth of the lit seed scene's time, and only the `uv`
+    /// texture mapping reads them. Without, `uv` is NaN, so a reader would show.
+    #[inline(always)]
+    pub fn surface_point(&self, ray: &Ray, t: f64, uv: bool) -> SurfacePoint {
         // The seed's normal (o − c + t d) / r.
         let offset = (ray.origin - self.center) + ray.direction * t;
         let normal = offset / self.radius;
@@ -93,13 +103,19 @@ impl Shape for Sphere {
         let error = (projected.abs() * gamma(5)) + (self.center.abs() + projected.abs()) * gamma(1);
         // Spherical (u, v): u from the azimuth about +y, v from the polar angle
         // (RTFGU §29.5, with v = 0 at the south pole).
-        let u = 0.5 + normal.x.atan2(normal.z) * (0.5 / std::f64::consts::PI);
-        let v = 1.0 - normal.y.clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
+        let uv = if uv {
+            [
+                0.5 + normal.x.atan2(normal.z) * (0.5 / std::f64::consts::PI),
+                1.0 - normal.y.clamp(-1.0, 1.0).acos() / std::f64::consts::PI,
+            ]
+        } else {
+            [f64::NAN; 2]
+        };
         SurfacePoint {
             point,
             normal,
             error,
-            uv: [u, v],
+            uv,
             local: point,
         }
     }

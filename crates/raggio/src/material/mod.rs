@@ -74,6 +74,22 @@ impl Shade for Material {
 }
 
 impl Material {
+    /// Whether shading reads the surface's (u, v) parameters, which the nearest-hit
+    /// search then computes (see [`crate::world::World::hit_at`]).
+    pub fn uses_uv(&self) -> bool {
+        let phong = |p: &Phong| p.color.uses_uv() || p.cs.uses_uv();
+        match self {
+            Material::Flat(m) => m.color.uses_uv(),
+            Material::Matte(m) => m.color.uses_uv(),
+            Material::Phong(m) => phong(m),
+            Material::Reflective(m) => phong(&m.phong) || m.cr.uses_uv(),
+            Material::GlossyReflector(m) => phong(&m.phong) || m.cr.uses_uv(),
+            Material::Transparent(m) => phong(&m.phong) || m.cr.uses_uv(),
+            Material::Dielectric(m) => phong(&m.phong),
+            Material::Emissive(m) => m.color.uses_uv(),
+        }
+    }
+
     /// The `type` names of the materials in scene files, in the enum's order.
     pub const NAMES: &'static [&'static str] = &[
         "flat",
@@ -125,5 +141,68 @@ mod tests {
         let mut names = Material::NAMES.to_vec();
         names.dedup();
         assert_eq!(names.len(), 8);
+    }
+
+    #[test]
+    fn uses_uv_sees_a_uv_image_in_any_texture_slot() {
+        use crate::texture::mapping::Mapping;
+        use crate::texture::{ImageMap, ImageTexture, Texture, TextureSpace};
+        use std::sync::Arc;
+        let image = |mapping| {
+            Texture::Image(ImageTexture {
+                image: Arc::new(ImageMap::from_texels(1, 1, vec![[1.0; 3]]).unwrap()),
+                mapping,
+                space: TextureSpace::default(),
+            })
+        };
+        let plain = Texture::Constant(Color::WHITE);
+        let phong = |color: Texture, cs: Texture| Phong {
+            color,
+            ka: 0.0,
+            kd: 1.0,
+            ks: 0.0,
+            exp: 1.0,
+            cs,
+        };
+        let all = |color: Texture, cs: Texture, cr: Texture| {
+            vec![
+                Material::Flat(Flat {
+                    color: color.clone(),
+                }),
+                Material::Matte(Matte {
+                    color: color.clone(),
+                    ka: 0.0,
+                    kd: 1.0,
+                }),
+                Material::Phong(phong(color.clone(), cs.clone())),
+                Material::Reflective(Reflective {
+                    phong: phong(color.clone(), cs.clone()),
+                    kr: 1.0,
+                    cr: cr.clone(),
+                }),
+                Material::Emissive(Emissive {
+                    color,
+                    intensity: 1.0,
+                }),
+            ]
+        };
+        // Nothing reads (u, v): constants and the point-based spherical mapping.
+        let spherical = image(Mapping::Spherical);
+        for m in all(plain.clone(), spherical.clone(), spherical.clone()) {
+            assert!(!m.uses_uv(), "{}", m.name());
+        }
+        // A uv image in the colour slot is seen by every material; in cs and cr by
+        // those that have them.
+        let uv = image(Mapping::Uv);
+        for m in all(uv.clone(), plain.clone(), plain.clone()) {
+            assert!(m.uses_uv(), "{}", m.name());
+        }
+        assert!(Material::Phong(phong(plain.clone(), uv.clone())).uses_uv());
+        assert!(Material::Reflective(Reflective {
+            phong: phong(plain.clone(), plain),
+            kr: 1.0,
+            cr: uv,
+        })
+        .uses_uv());
     }
 }

@@ -57,6 +57,13 @@ pub enum Texture {
 }
 
 impl Texture {
+    /// Whether evaluating the texture reads the surface's (u, v) parameters (only an
+    /// image with the `uv` mapping does; the others work from the point).
+    #[inline]
+    pub fn uses_uv(&self) -> bool {
+        matches!(self, Texture::Image(i) if i.mapping == mapping::Mapping::Uv)
+    }
+
     /// The colour when it is the same everywhere, so callers can skip the evaluation.
     #[inline]
     pub fn constant(&self) -> Option<Color> {
