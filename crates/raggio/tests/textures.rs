@@ -5,7 +5,6 @@
 
 use raggio::color::Color;
 use raggio::film::{Film, ImageFormat};
-use raggio::geometry::Shape;
 use raggio::material::Material;
 use raggio::math::Vec3;
 use raggio::ray::Ray;
