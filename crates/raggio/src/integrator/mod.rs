@@ -142,7 +142,17 @@ impl Tracer<'_> {
     /// The ambient radiance `La` at `surface` with the viewer-facing normal `n`: the
     /// world's constant ambient, plus, with an ambient occluder, its radiance weighted
     /// by the fraction of cosine-distributed rays that escape (RTFGU §17.4).
+    #[inline]
     pub fn ambient(&mut self, surface: &SurfacePoint, n: Vec3) -> Color {
+        match &self.world.ambient_occlusion {
+            None => self.world.ambient,
+            Some(_) => self.occluded_ambient(surface, n),
+        }
+    }
+
+    /// [`Tracer::ambient`] with an ambient occluder, out of line.
+    #[inline(never)]
+    fn occluded_ambient(&mut self, surface: &SurfacePoint, n: Vec3) -> Color {
         let world = self.world;
         let Some(ao) = &world.ambient_occlusion else {
             return world.ambient;

@@ -75,8 +75,20 @@ impl Texture {
 }
 
 impl Evaluate for Texture {
-    #[inline]
+    /// A constant is answered inline (it is most materials' colour); the rest out of
+    /// line, so that their code stays out of the shading loops.
+    #[inline(always)]
     fn eval(&self, surface: &SurfacePoint) -> Color {
+        match self {
+            Texture::Constant(c) => *c,
+            varying => varying.eval_varying(surface),
+        }
+    }
+}
+
+impl Texture {
+    #[inline(never)]
+    fn eval_varying(&self, surface: &SurfacePoint) -> Color {
         match self {
             Texture::Constant(c) => *c,
             Texture::Checker3d(t) => t.eval(surface),
