@@ -104,10 +104,21 @@ struct Index {
     /// case), in object order.
     others: Vec<u32>,
     /// The hierarchy over the bounded objects when there are more than [`LINEAR_MAX`];
-    /// empty otherwise. Its primitive `k` is object `bvh_objects[k]`.
+    /// empty otherwise. Its primitive `k` is `bvh_prims[k]`.
     bvh: Bvh,
-    /// The object index of each BVH primitive.
-    bvh_objects: Vec<u32>,
+    /// The BVH's primitives in leaf order, spheres copied in (a leaf's spheres are then
+    /// adjacent in memory, and a million-sphere scene reads 40 bytes per sphere test
+    /// instead of a whole `Object`).
+    bvh_prims: Vec<BvhPrim>,
+}
+
+/// A primitive of the world's BVH.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BvhPrim {
+    /// A sphere, with its object index.
+    Sphere(Sphere, u32),
+    /// Any other object, by index.
+    Other(u32),
 }
 
 /// A bounded object as a BVH primitive.
@@ -128,13 +139,17 @@ impl Index {
         let bounded = bounds.iter().filter(|b| b.is_some()).count();
         let linear = bounded <= LINEAR_MAX;
         let mut boxes = Vec::new();
+        let mut prims = Vec::new();
         for (i, (o, b)) in objects.iter().zip(&bounds).enumerate() {
             let i = i as u32;
             match (&o.geometry, b) {
                 (Geometry::Plane(p), _) => index.planes.push((*p, i)),
-                (_, Some(b)) if !linear => {
+                (g, Some(b)) if !linear => {
                     boxes.push(Boxed(*b));
-                    index.bvh_objects.push(i);
+                    prims.push(match g {
+                        Geometry::Sphere(s) => BvhPrim::Sphere(*s, i),
+                        _ => BvhPrim::Other(i),
+                    });
                 }
                 (Geometry::Sphere(s), _) => index.spheres.push((*s, i)),
                 _ => index.others.push(i),
@@ -142,6 +157,8 @@ impl Index {
         }
         if !boxes.is_empty() {
             index.bvh = Bvh::build(&boxes);
+            let order = index.bvh.renumber_in_leaf_order();
+            index.bvh_prims = order.iter().map(|&k| prims[k as usize]).collect();
         }
         index
     }
@@ -243,7 +260,7 @@ impl World {
                 best.offer(t, *i, 0);
             }
         }
-        if !ix.others.is_empty() || !ix.bvh_objects.is_empty() {
+        if !ix.others.is_empty() || !ix.bvh_prims.is_empty() {
             self.nearest_rest(ray, &mut best);
         }
         (best.object != u32::MAX).then_some((best.t, best.object as usize, best.part))
@@ -259,14 +276,18 @@ impl World {
                 best.offer(t, i, part);
             }
         }
-        if ix.bvh_objects.is_empty() {
+        if ix.bvh_prims.is_empty() {
             return;
         }
         ix.bvh.nearest(ray, eps, best.t, |k, ray, t_max| {
-            let i = ix.bvh_objects[k as usize];
-            let (t, part) = match &self.objects[i as usize].geometry {
-                Geometry::Sphere(s) => (s.hit_t(ray, eps, t_max)?, 0),
-                g => g.hit_part(ray, eps, t_max)?,
+            let (t, i, part) = match ix.bvh_prims[k as usize] {
+                BvhPrim::Sphere(s, i) => (s.hit_t(ray, eps, t_max)?, i, 0),
+                BvhPrim::Other(i) => {
+                    let (t, part) = self.objects[i as usize]
+                        .geometry
+                        .hit_part(ray, eps, t_max)?;
+                    (t, i, part)
+                }
             };
             // The BVH keeps a hit at `t <= t_max`; `offer` decides ties by object.
             best.offer(t, i, part).then_some(t)
@@ -305,7 +326,7 @@ impl World {
                 return true;
             }
         }
-        (!ix.others.is_empty() || !ix.bvh_objects.is_empty()) && self.occluded_rest(ray, t_max)
+        (!ix.others.is_empty() || !ix.bvh_prims.is_empty()) && self.occluded_rest(ray, t_max)
     }
 
     /// The rest of [`World::occluded`].
@@ -316,11 +337,13 @@ impl World {
         ix.others
             .iter()
             .any(|&i| self.objects[i as usize].geometry.occludes(ray, eps, t_max))
-            || (!ix.bvh_objects.is_empty()
+            || (!ix.bvh_prims.is_empty()
                 && ix.bvh.any(ray, eps, t_max, |k, ray, t_max| {
-                    match &self.objects[ix.bvh_objects[k as usize] as usize].geometry {
-                        Geometry::Sphere(s) => s.occludes(ray, eps, t_max),
-                        g => g.occludes(ray, eps, t_max),
+                    match ix.bvh_prims[k as usize] {
+                        BvhPrim::Sphere(s, _) => s.occludes(ray, eps, t_max),
+                        BvhPrim::Other(i) => {
+                            self.objects[i as usize].geometry.occludes(ray, eps, t_max)
+                        }
                     }
                 }))
     }
