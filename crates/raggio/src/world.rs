@@ -60,11 +60,12 @@ impl World {
     /// point and normal are computed for the winner only.
     #[inline]
     pub fn nearest_hit(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
-        let (t, object) = self.nearest_t(ray, t_max)?;
-        Some(self.hit_at(ray, t, object))
+        let (t, object, part) = self.nearest_t(ray, t_max)?;
+        Some(self.hit_at(ray, t, object, part))
     }
 
-    /// The `t` and object index of the nearest hit, without its surface data.
+    /// The `t`, object index and part (the triangle of a mesh, see
+    /// [`Geometry::hit_part`]) of the nearest hit, without its surface data.
     ///
     /// The seed's spheres and planes are tested in a first pass whose loop contains no
     /// call, so the ray stays in registers (a call anywhere in the loop, even on a path
@@ -73,7 +74,7 @@ impl World {
     /// only when the first met one. Either way the smallest `t` wins and, on an exact
     /// tie, the object that comes first.
     #[inline(always)]
-    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize)> {
+    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize, u32)> {
         let mut best_t = t_max;
         let mut best = usize::MAX;
         let mut others = false;
@@ -95,36 +96,39 @@ impl World {
                 }
             }
         }
+        let mut part = 0;
         if others {
-            self.nearest_other(ray, &mut best_t, &mut best);
+            self.nearest_other(ray, &mut best_t, &mut best, &mut part);
         }
-        (best != usize::MAX).then_some((best_t, best))
+        (best != usize::MAX).then_some((best_t, best, part))
     }
 
     /// The second pass of [`World::nearest_t`]: the shapes other than spheres and planes.
     #[inline(never)]
-    fn nearest_other(&self, ray: &Ray, best_t: &mut f64, best: &mut usize) {
+    fn nearest_other(&self, ray: &Ray, best_t: &mut f64, best: &mut usize, part: &mut u32) {
         for (i, object) in self.objects.iter().enumerate() {
             if matches!(object.geometry, Geometry::Sphere(_) | Geometry::Plane(_)) {
                 continue;
             }
-            if let Some(t) = object.geometry.hit_t(ray, self.epsilon, *best_t) {
+            if let Some((t, p)) = object.geometry.hit_part(ray, self.epsilon, *best_t) {
                 // An earlier object wins an exact tie, whichever pass found it.
                 if t < *best_t || *best == usize::MAX || (t == *best_t && i < *best) {
                     *best_t = t;
                     *best = i;
+                    *part = p;
                 }
             }
         }
     }
 
-    /// The full hit record of object `object` at parameter `t` of `ray`.
+    /// The full hit record of part `part` of object `object` at parameter `t` of `ray`
+    /// (as [`World::nearest_t`] returned them).
     #[inline]
-    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize) -> Hit {
+    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
         let o = &self.objects[object];
         Hit {
             t,
-            surface: o.geometry.surface_at(ray, t),
+            surface: o.geometry.surface_at_part(ray, t, part),
             object,
             material: o.material,
         }
@@ -285,17 +289,17 @@ mod tests {
         let ray = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -1.0));
         assert_eq!(
             world_of(vec![a.clone(), b.clone()]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 0))
+            Some((1.0, 0, 0))
         );
         assert_eq!(
             world_of(vec![b, a.clone()]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 0))
+            Some((1.0, 0, 0))
         );
         // The second pass still finds a nearer shape behind a farther first-pass one.
         let far = Geometry::Plane(Plane::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z).unwrap());
         assert_eq!(
             world_of(vec![far, a]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 1))
+            Some((1.0, 1, 0))
         );
     }
 

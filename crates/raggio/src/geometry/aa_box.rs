@@ -105,6 +105,7 @@ impl Shape for AaBox {
         SurfacePoint {
             point,
             normal: n.into(),
+            shading_normal: n.into(),
             error,
             uv,
             local: point,

@@ -72,6 +72,7 @@ impl Shape for Annulus {
         SurfacePoint {
             point,
             normal: self.normal,
+            shading_normal: self.normal,
             error,
             uv: [u, v],
             local: point,

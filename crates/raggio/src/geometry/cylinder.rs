@@ -120,6 +120,7 @@ impl Shape for Cylinder {
             return SurfacePoint {
                 point,
                 normal: Vec3::new(0.0, ny, 0.0),
+                shading_normal: Vec3::new(0.0, ny, 0.0),
                 error: Vec3::new(ray_error.x, 0.0, ray_error.z),
                 uv: [u, v],
                 local: point,
@@ -137,6 +138,7 @@ impl Shape for Cylinder {
         SurfacePoint {
             point,
             normal: Vec3::new(x / self.radius, 0.0, z / self.radius),
+            shading_normal: Vec3::new(x / self.radius, 0.0, z / self.radius),
             error,
             uv: [u, v],
             local: point,

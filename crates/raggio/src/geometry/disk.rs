@@ -91,6 +91,7 @@ impl Shape for Disk {
         SurfacePoint {
             point,
             normal: self.normal,
+            shading_normal: self.normal,
             error,
             uv: [u, v],
             local: point,

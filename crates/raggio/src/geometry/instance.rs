@@ -54,6 +54,48 @@ impl Instance {
     }
 }
 
+impl Instance {
+    /// [`Geometry::hit_part`] through the transform: the part of the placed shape.
+    #[inline]
+    pub fn hit_part(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
+        let (r, dt) = self.object_ray(ray);
+        self.shape
+            .hit_part(&r, t_min, t_max - dt)
+            .map(|(t, part)| (t + dt, part))
+    }
+
+    /// [`Geometry::surface_at_part`] through the transform.
+    pub fn surface_at_part(&self, ray: &Ray, t: f64, part: u32) -> SurfacePoint {
+        let (r, dt) = self.object_ray(ray);
+        let s = self.shape.surface_at_part(&r, t - dt, part);
+        self.to_world(s)
+    }
+
+    /// An object-space surface point carried to world space.
+    fn to_world(&self, s: SurfacePoint) -> SurfacePoint {
+        // The object-space point and its error bound, carried to world space together
+        // (pbrt-v4 §6.8.4): the world point then lies within the bound of the true
+        // transformed surface, which is what the shadow-ray offset needs.
+        let (point, error) = self.transform.point_with_error(s.point, s.error);
+        // Normals by the inverse transpose (RTFGU §21.2.2), renormalised.
+        let n = self.transform.normal(s.normal);
+        let normal = n.try_normalize().unwrap_or(s.normal);
+        let shading_normal = self
+            .transform
+            .normal(s.shading_normal)
+            .try_normalize()
+            .unwrap_or(normal);
+        SurfacePoint {
+            point,
+            normal,
+            shading_normal,
+            error,
+            uv: s.uv,
+            local: s.local,
+        }
+    }
+}
+
 impl Shape for Instance {
     fn bounds(&self) -> Option<Aabb> {
         self.shape.bounds().map(|b| self.transform.aabb(&b))
@@ -75,20 +117,6 @@ impl Shape for Instance {
 
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
         let (r, dt) = self.object_ray(ray);
-        let s = self.shape.surface_at(&r, t - dt);
-        // The object-space point and its error bound, carried to world space together
-        // (pbrt-v4 §6.8.4): the world point then lies within the bound of the true
-        // transformed surface, which is what the shadow-ray offset needs.
-        let (point, error) = self.transform.point_with_error(s.point, s.error);
-        // Normals by the inverse transpose (RTFGU §21.2.2), renormalised.
-        let n = self.transform.normal(s.normal);
-        let normal = n.try_normalize().unwrap_or(s.normal);
-        SurfacePoint {
-            point,
-            normal,
-            error,
-            uv: s.uv,
-            local: s.local,
-        }
+        self.to_world(self.shape.surface_at(&r, t - dt))
     }
 }

@@ -16,6 +16,8 @@ mod annulus;
 mod cylinder;
 mod instance;
 mod torus;
+// Triangle meshes (issue 4).
+mod mesh;
 mod triangle;
 
 pub use disk::Disk;
@@ -27,12 +29,14 @@ pub use aa_box::AaBox;
 pub use annulus::Annulus;
 pub use cylinder::Cylinder;
 pub use instance::Instance;
+pub use mesh::Mesh;
 pub use torus::Torus;
 pub use triangle::Triangle;
 
 use crate::hit::SurfacePoint;
 use crate::math::Aabb;
 use crate::ray::Ray;
+use std::sync::Arc;
 
 /// A surface that rays can hit.
 pub trait Shape: Send + Sync {
@@ -90,6 +94,9 @@ pub enum Geometry {
     /// A shared shape under an affine transform; boxed, as its two matrices would
     /// otherwise make every `Geometry` (and the seed's sphere loop) five times larger.
     Instance(Box<Instance>),
+    /// A triangle mesh with its hierarchy, shared by every object that uses the same
+    /// mesh (issue 4).
+    Mesh(Arc<Mesh>),
 }
 
 impl Geometry {
@@ -105,6 +112,7 @@ impl Geometry {
         ("annulus", "annuli"),
         ("cylinder", "cylinders"),
         ("torus", "tori"),
+        ("mesh", "meshes"),
     ];
 
     /// The scene-file type name of the shape; for an instance, that of the shape placed.
@@ -120,6 +128,30 @@ impl Geometry {
             Geometry::Cylinder(_) => "cylinder",
             Geometry::Torus(_) => "torus",
             Geometry::Instance(i) => i.shape.name(),
+            Geometry::Mesh(_) => "mesh",
+        }
+    }
+
+    /// The nearest hit in `[t_min, t_max]` and which part of the shape was hit: the
+    /// triangle of a mesh (also through an instance), 0 for every other shape. The part
+    /// is what [`Geometry::surface_at_part`] needs to find the surface again.
+    #[inline]
+    pub fn hit_part(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
+        match self {
+            Geometry::Mesh(m) => m.nearest(ray, t_min, t_max),
+            Geometry::Instance(i) => i.hit_part(ray, t_min, t_max),
+            other => other.hit_t(ray, t_min, t_max).map(|t| (t, 0)),
+        }
+    }
+
+    /// The surface at parameter `t` of `ray` on part `part` (from
+    /// [`Geometry::hit_part`]); shapes of one part ignore it.
+    #[inline]
+    pub fn surface_at_part(&self, ray: &Ray, t: f64, part: u32) -> SurfacePoint {
+        match self {
+            Geometry::Mesh(m) => m.surface_on(ray, t, part),
+            Geometry::Instance(i) => i.surface_at_part(ray, t, part),
+            other => other.surface_at(ray, t),
         }
     }
 }
@@ -139,6 +171,7 @@ impl Geometry {
             Geometry::Cylinder(g) => g.hit_t(ray, t_min, t_max),
             Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
             Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Mesh(g) => g.hit_t(ray, t_min, t_max),
         }
     }
 }
@@ -156,6 +189,7 @@ impl Shape for Geometry {
             Geometry::Cylinder(g) => g.bounds(),
             Geometry::Torus(g) => g.bounds(),
             Geometry::Instance(g) => g.bounds(),
+            Geometry::Mesh(g) => g.bounds(),
         }
     }
 
@@ -172,6 +206,16 @@ impl Shape for Geometry {
     }
 
     #[inline]
+    fn occludes(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        // A mesh stops at its first blocking triangle instead of searching the nearest.
+        match self {
+            Geometry::Mesh(m) => m.any(ray, t_min, t_max),
+            Geometry::Instance(i) => i.occludes(ray, t_min, t_max),
+            other => other.hit_t(ray, t_min, t_max).is_some(),
+        }
+    }
+
+    #[inline]
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
         match self {
             Geometry::Sphere(s) => s.surface_at(ray, t),
@@ -184,6 +228,7 @@ impl Shape for Geometry {
             Geometry::Cylinder(g) => g.surface_at(ray, t),
             Geometry::Torus(g) => g.surface_at(ray, t),
             Geometry::Instance(g) => g.surface_at(ray, t),
+            Geometry::Mesh(g) => g.surface_at(ray, t),
         }
     }
 }

@@ -52,6 +52,7 @@ impl Shape for Plane {
         SurfacePoint {
             point,
             normal: self.normal,
+            shading_normal: self.normal,
             error,
             uv: [0.0, 0.0],
             local: point,

@@ -119,6 +119,7 @@ impl Shape for Rectangle {
         SurfacePoint {
             point,
             normal: self.normal,
+            shading_normal: self.normal,
             error,
             uv: [u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)],
             local: point,

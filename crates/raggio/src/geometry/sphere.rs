@@ -98,6 +98,7 @@ impl Shape for Sphere {
         SurfacePoint {
             point,
             normal,
+            shading_normal: normal,
             error,
             uv: [u, v],
             local: point,

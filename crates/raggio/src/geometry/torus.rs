@@ -101,6 +101,7 @@ impl Shape for Torus {
         SurfacePoint {
             point,
             normal,
+            shading_normal: normal,
             error,
             uv: [u, v],
             local: point,

@@ -84,6 +84,7 @@ impl Shape for Triangle {
         SurfacePoint {
             point,
             normal: self.normal,
+            shading_normal: self.normal,
             error,
             uv: [b1, b2],
             local: point,

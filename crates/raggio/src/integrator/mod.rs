@@ -174,7 +174,7 @@ impl Tracer<'_> {
     #[inline(always)]
     fn radiance_and_distance(&mut self, ray: &Ray) -> (Color, f64) {
         let world = self.world;
-        let Some((t, object)) = world.nearest_t(ray, f64::INFINITY) else {
+        let Some((t, object, part)) = world.nearest_t(ray, f64::INFINITY) else {
             return (world.miss(ray), f64::INFINITY);
         };
         let material = &world.materials[world.objects[object].material];
@@ -182,7 +182,7 @@ impl Tracer<'_> {
         if let Some(color) = material.unlit() {
             return (color, t);
         }
-        let hit = world.hit_at(ray, t, object);
+        let hit = world.hit_at(ray, t, object, part);
         (material.shade(&hit, ray, self), t)
     }
 }

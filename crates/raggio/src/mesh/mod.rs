@@ -324,6 +324,7 @@ impl TriangleMesh {
             surface: SurfacePoint {
                 point,
                 normal,
+                shading_normal,
                 error,
                 uv,
                 local: point,

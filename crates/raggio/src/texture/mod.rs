@@ -107,6 +107,7 @@ mod tests {
         SurfacePoint {
             point: p,
             normal: Vec3::Y,
+            shading_normal: Vec3::Y,
             error: Vec3::ZERO,
             uv: [0.0, 0.0],
             local: p,
