@@ -6,6 +6,7 @@ mod image;
 mod integrator;
 mod light;
 mod material;
+mod mesh;
 mod object;
 mod texture;
 mod transform;

@@ -1,16 +1,18 @@
 //! `[[objects]]`: shapes, the material each one uses, their transforms, compound groups
 //! and instances of named `[shapes]`.
 
+use super::mesh::{self, MeshCache};
 use super::{material::material, transform::transform, type_of, Result};
 use crate::geometry::{
     AaBox, Annulus, Cylinder, Disk, Geometry, Instance, Plane, Rectangle, Sphere, Torus, Triangle,
 };
-use crate::material::Material;
+use crate::material::{Material, Matte};
 use crate::math::Transform;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{join, suggest, Fields};
 use crate::scene::Source;
 use crate::world::Object;
+use std::cell::RefCell;
 use std::sync::Arc;
 
 const SHAPES: &[&str] = &[
@@ -23,6 +25,7 @@ const SHAPES: &[&str] = &[
     "annulus",
     "cylinder",
     "torus",
+    "mesh",
 ];
 
 /// The named shapes of `[shapes]`, each shared by every object that instances it.
@@ -30,6 +33,8 @@ const SHAPES: &[&str] = &[
 pub(super) struct Shapes {
     names: Vec<String>,
     shapes: Vec<Arc<Geometry>>,
+    /// The meshes loaded so far, shared by named shapes and objects alike.
+    meshes: RefCell<MeshCache>,
 }
 
 /// Reads `[shapes]`: a table of named shape tables (with an optional `transform`).
@@ -51,7 +56,23 @@ pub(super) fn shapes(file: &Source, top: &Fields, node: &Node) -> Result<Shapes>
         let mut allowed = keys(&kind).to_vec();
         allowed.push("transform");
         let f = Fields::new(file, &path, n, &allowed)?;
-        let g = place(shape(&f, &kind, n)?, transform(file, &f)?);
+        let g = if kind == "mesh" {
+            let mut parts = mesh::parts(&f, n, &mut out.meshes.borrow_mut())?;
+            if parts.len() != 1 {
+                return Err(f.error(
+                    "file",
+                    f.get("file").unwrap_or(n),
+                    format!(
+                        "a named shape must be one mesh, but this OBJ file has {} material groups: use it as an object",
+                        parts.len()
+                    ),
+                ));
+            }
+            Geometry::Mesh(parts.remove(0).mesh)
+        } else {
+            shape(&f, &kind, n)?
+        };
+        let g = place(g, transform(file, &f)?);
         out.names.push(name.clone());
         out.shapes.push(Arc::new(g));
     }
@@ -155,10 +176,61 @@ fn object_in(
     allowed.extend(["name", "material", "transform"]);
     let f = Fields::new(file, path, node, &allowed)?;
     f.str("name")?;
+    if kind == "mesh" {
+        return mesh_object(ctx, &f, path, node, parent, inherited);
+    }
     let g = shape(&f, &kind, node)?;
     let geometry = place(g, compose(transform(file, &f)?, parent));
     let material = material_of(ctx, &f, path, node, inherited)?;
     ctx.out.push(Object { geometry, material });
+    Ok(())
+}
+
+/// A mesh object: one object per part (OBJ material group). Without a `material` of
+/// its own, a group with an MTL `Kd` colour becomes a matte object of that colour.
+fn mesh_object(
+    ctx: &mut Ctx,
+    f: &Fields,
+    path: &str,
+    node: &Node,
+    parent: Option<&Transform>,
+    inherited: Option<usize>,
+) -> Result<()> {
+    let parts = mesh::parts(f, node, &mut ctx.shapes.meshes.borrow_mut())?;
+    let t = compose(transform(ctx.file, f)?, parent);
+    let own = match f.get("material") {
+        Some(_) => Some(material_of(ctx, f, path, node, inherited)?),
+        None => None,
+    };
+    for p in parts {
+        let material = match (own, p.diffuse) {
+            (Some(m), _) => m,
+            (None, Some(kd)) => {
+                ctx.materials.push(Material::Matte(Matte {
+                    color: kd.into(),
+                    ka: 0.0,
+                    kd: 1.0,
+                }));
+                ctx.materials.len() - 1
+            }
+            (None, None) => match inherited {
+                Some(m) => m,
+                None => {
+                    let what = match &p.material {
+                        Some(name) => format!("the OBJ material \"{name}\" has no `Kd` colour"),
+                        None => "the mesh has no MTL colour".to_owned(),
+                    };
+                    return Err(f.error(
+                        "material",
+                        node,
+                        format!("missing key: {what}, so this object needs `material`"),
+                    ));
+                }
+            },
+        };
+        let geometry = place(Geometry::Mesh(p.mesh), t);
+        ctx.out.push(Object { geometry, material });
+    }
     Ok(())
 }
 
@@ -189,6 +261,7 @@ fn keys(kind: &str) -> &'static [&'static str] {
         "box" => &["type", "min", "max"],
         "annulus" => &["type", "center", "normal", "inner_radius", "outer_radius"],
         "cylinder" => &["type", "y0", "y1", "radius", "closed"],
+        "mesh" => mesh::KEYS,
         _ => &["type", "swept_radius", "tube_radius"],
     }
 }

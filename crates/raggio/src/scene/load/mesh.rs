@@ -1,0 +1,204 @@
+//! `type = "mesh"` objects: triangle meshes from PLY or OBJ (+MTL) files, or generated
+//! (`icosphere`, `grid`). Every mesh is built once per scene and shared by all the
+//! objects (and instances) that name the same source.
+
+use super::Result;
+use crate::color::Color;
+use crate::geometry::Mesh;
+use crate::mesh::grid::grid;
+use crate::mesh::icosphere::icosphere;
+use crate::mesh::obj::load_obj;
+use crate::mesh::ply::load_ply;
+use crate::mesh::{MeshError, TriangleMesh};
+use crate::scene::node::{Node, Value};
+use crate::scene::reader::Fields;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The keys of a mesh object (besides `name`, `material` and `transform`).
+pub(super) const KEYS: &[&str] = &["type", "file", "icosphere", "grid", "smooth"];
+
+/// The deepest icosphere a scene may ask for: level 10 has 20 971 520 triangles
+/// (≈ 1.3 GB with its hierarchy); deeper levels would not fit this machine's memory.
+pub(super) const MAX_ICOSPHERE: i64 = 10;
+
+/// The most grid cells a scene may ask for (2²⁴, 33.5M triangles).
+const MAX_GRID_CELLS: i64 = 1 << 24;
+
+/// Where a mesh comes from, the key of the per-scene cache.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum Key {
+    File(PathBuf),
+    Icosphere(u32),
+    Grid(u32, u32),
+}
+
+/// One part of a loaded mesh: an OBJ material group, or the whole of any other mesh.
+#[derive(Clone, Debug)]
+pub(super) struct Part {
+    /// The shape (smooth), shared by every object using it.
+    pub(super) mesh: Arc<Mesh>,
+    /// The group's MTL diffuse colour `Kd`, when it has one.
+    pub(super) diffuse: Option<Color>,
+    /// The group's MTL material name, for messages.
+    pub(super) material: Option<String>,
+}
+
+/// The meshes a scene has loaded, by source.
+#[derive(Default, Debug)]
+pub(super) struct MeshCache {
+    loaded: HashMap<Key, Vec<Part>>,
+    /// The flat (`smooth = false`) variants, sharing the smooth ones' hierarchies.
+    flat: HashMap<(Key, usize), Arc<Mesh>>,
+}
+
+/// Reads the source keys of a mesh object and returns its parts, loading (or reusing)
+/// the mesh. `smooth = false` gives parts that shade with the geometric normal.
+pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Vec<Part>> {
+    let at = |key: &str| f.get(key).unwrap_or(node);
+    let given: Vec<&str> = ["file", "icosphere", "grid"]
+        .into_iter()
+        .filter(|k| f.get(k).is_some())
+        .collect();
+    let source = match given.as_slice() {
+        [one] => *one,
+        [] => {
+            return Err(f.error(
+                "file",
+                node,
+                "missing key: a mesh needs one of `file`, `icosphere` or `grid`",
+            ))
+        }
+        [_, second, ..] => {
+            return Err(f.error(
+                second,
+                at(second),
+                format!(
+                    "give exactly one of `file`, `icosphere` or `grid`, not {}",
+                    given
+                        .iter()
+                        .map(|k| format!("`{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(" and ")
+                ),
+            ))
+        }
+    };
+    let smooth = f.bool("smooth")?.unwrap_or(true);
+    let key = match source {
+        "file" => {
+            let name = f.required("file", f.str("file")?)?;
+            Key::File(f.file.resolve(name))
+        }
+        "icosphere" => {
+            let level = f.required("icosphere", f.int_in("icosphere", 0, MAX_ICOSPHERE)?)?;
+            Key::Icosphere(level as u32)
+        }
+        _ => grid_size(f, at("grid"))?,
+    };
+    if !cache.loaded.contains_key(&key) {
+        let loaded = load(&key).map_err(|m| f.error(source, at(source), m))?;
+        cache.loaded.insert(key.clone(), loaded);
+    }
+    let parts = &cache.loaded[&key];
+    if smooth {
+        return Ok(parts.clone());
+    }
+    Ok(parts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Part {
+            mesh: cache
+                .flat
+                .entry((key.clone(), i))
+                .or_insert_with(|| Arc::new(p.mesh.with_smooth(false)))
+                .clone(),
+            ..p.clone()
+        })
+        .collect())
+}
+
+/// `grid = [nx, ny]`: two positive integers.
+fn grid_size(f: &Fields, node: &Node) -> Result<Key> {
+    let bad = || {
+        f.error(
+            "grid",
+            node,
+            format!("expected an array of 2 positive integers `[nx, ny]` with nx·ny at most {MAX_GRID_CELLS}"),
+        )
+    };
+    let Value::Array(items) = &node.value else {
+        return Err(bad());
+    };
+    let [a, b] = items.as_slice() else {
+        return Err(bad());
+    };
+    match (&a.value, &b.value) {
+        (Value::Integer(nx), Value::Integer(ny))
+            if *nx >= 1 && *ny >= 1 && nx.saturating_mul(*ny) <= MAX_GRID_CELLS =>
+        {
+            Ok(Key::Grid(*nx as u32, *ny as u32))
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// Loads or generates the mesh `key` names, as parts with their hierarchies built.
+fn load(key: &Key) -> std::result::Result<Vec<Part>, String> {
+    let whole = |m: std::result::Result<TriangleMesh, MeshError>| -> std::result::Result<Vec<Part>, String> {
+        let m = m.map_err(|e| e.to_string())?;
+        Ok(vec![part(m, None, None)])
+    };
+    match key {
+        Key::Icosphere(level) => whole(icosphere(*level)),
+        Key::Grid(nx, ny) => whole(grid(*nx, *ny)),
+        Key::File(path) => {
+            let shown = path.display();
+            let ext = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            let parts = match ext.as_deref() {
+                Some("ply") => {
+                    let (m, _) = load_ply(path).map_err(|e| format!("{shown}: {e}"))?;
+                    vec![part(m, None, None)]
+                }
+                Some("obj") => {
+                    let s = load_obj(path).map_err(|e| format!("{shown}: {e}"))?;
+                    s.groups
+                        .into_iter()
+                        .filter(|g| g.mesh.triangle_count() > 0)
+                        .map(|g| {
+                            part(
+                                g.mesh,
+                                g.diffuse.map(|d| Color::new(d[0], d[1], d[2])),
+                                g.material,
+                            )
+                        })
+                        .collect()
+                }
+                _ => {
+                    return Err(format!(
+                        "{shown}: unknown mesh format: expected a .ply or .obj file"
+                    ))
+                }
+            };
+            if parts
+                .iter()
+                .all(|p| p.mesh.triangles().triangle_count() == 0)
+            {
+                return Err(format!("{shown}: the mesh has no triangles"));
+            }
+            Ok(parts)
+        }
+    }
+}
+
+fn part(m: TriangleMesh, diffuse: Option<Color>, material: Option<String>) -> Part {
+    Part {
+        mesh: Arc::new(Mesh::new(Arc::new(m), true)),
+        diffuse,
+        material,
+    }
+}
