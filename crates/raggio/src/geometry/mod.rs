@@ -16,7 +16,8 @@ mod annulus;
 mod cylinder;
 mod instance;
 mod torus;
-// Triangle meshes (issue 4).
+// Triangle meshes and NFF (issue 4).
+mod cone;
 mod mesh;
 mod triangle;
 
@@ -27,6 +28,7 @@ pub use sphere::Sphere;
 // Shapes and instancing (RTFGU ch. 19–21).
 pub use aa_box::AaBox;
 pub use annulus::Annulus;
+pub use cone::Cone;
 pub use cylinder::Cylinder;
 pub use instance::Instance;
 pub use mesh::Mesh;
@@ -97,6 +99,8 @@ pub enum Geometry {
     /// A triangle mesh with its hierarchy, shared by every object that uses the same
     /// mesh (issue 4).
     Mesh(Arc<Mesh>),
+    /// An open truncated cone about y (NFF's `c`).
+    Cone(Cone),
 }
 
 impl Geometry {
@@ -113,6 +117,7 @@ impl Geometry {
         ("cylinder", "cylinders"),
         ("torus", "tori"),
         ("mesh", "meshes"),
+        ("cone", "cones"),
     ];
 
     /// The scene-file type name of the shape; for an instance, that of the shape placed.
@@ -129,6 +134,7 @@ impl Geometry {
             Geometry::Torus(_) => "torus",
             Geometry::Instance(i) => i.shape.name(),
             Geometry::Mesh(_) => "mesh",
+            Geometry::Cone(_) => "cone",
         }
     }
 
@@ -172,6 +178,7 @@ impl Geometry {
             Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
             Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
             Geometry::Mesh(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Cone(g) => g.hit_t(ray, t_min, t_max),
         }
     }
 }
@@ -190,6 +197,7 @@ impl Shape for Geometry {
             Geometry::Torus(g) => g.bounds(),
             Geometry::Instance(g) => g.bounds(),
             Geometry::Mesh(g) => g.bounds(),
+            Geometry::Cone(g) => g.bounds(),
         }
     }
 
@@ -229,6 +237,7 @@ impl Shape for Geometry {
             Geometry::Torus(g) => g.surface_at(ray, t),
             Geometry::Instance(g) => g.surface_at(ray, t),
             Geometry::Mesh(g) => g.surface_at(ray, t),
+            Geometry::Cone(g) => g.surface_at(ray, t),
         }
     }
 }

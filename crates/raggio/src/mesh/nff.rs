@@ -70,6 +70,8 @@ pub struct NffView {
     pub hither: f64,
     /// Image width and height in pixels.
     pub resolution: [u32; 2],
+    /// The line and column of the `v` keyword, for messages about the view.
+    pub at_keyword: (usize, usize),
 }
 
 /// A positional light `l`.
@@ -96,6 +98,8 @@ pub struct NffFill {
     pub t: f64,
     /// The index of refraction.
     pub ior: f64,
+    /// The line and column of the `f` keyword, for messages about the fill.
+    pub at_keyword: (usize, usize),
 }
 
 /// The shapes of NFF.
@@ -140,6 +144,8 @@ pub struct NffObject {
     pub fill: Option<usize>,
     /// The line of the object's keyword.
     pub line: usize,
+    /// The column of the object's keyword.
+    pub column: usize,
     /// The shape.
     pub shape: NffShape,
 }
@@ -283,6 +289,7 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
             scene.objects.push(NffObject {
                 fill,
                 line: t.line,
+                column: t.column,
                 shape,
             })
         };
@@ -316,6 +323,7 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                     angle,
                     hither,
                     resolution: [w, h],
+                    at_keyword: (t.line, t.column),
                 });
             }
             "b" => scene.background = Some(tk.vec3("a background colour component")?),
@@ -337,6 +345,7 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                     shine: tk.number("Shine")?,
                     t: tk.number("T (transmittance)")?,
                     ior: tk.number("the index of refraction")?,
+                    at_keyword: (t.line, t.column),
                 });
             }
             "s" => {

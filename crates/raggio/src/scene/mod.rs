@@ -6,11 +6,13 @@
 mod error;
 mod json;
 mod load;
+mod nff;
 mod node;
 mod reader;
 mod toml;
 
 pub use error::{Pos, SceneError};
+pub use nff::NFF_MAX_DEPTH;
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Encoding, MAX_PIXELS};
@@ -88,13 +90,18 @@ pub enum Syntax {
     Toml,
     /// JSON with the same schema (`.json`).
     Json,
+    /// A whole scene in Haines' Neutral File Format (`.nff`), imported (see
+    /// `docs/scene-format.md`, *NFF import*).
+    Nff,
 }
 
 impl Syntax {
-    /// The syntax a file's extension implies: `.json` is JSON, anything else TOML.
+    /// The syntax a file's extension implies: `.json` is JSON, `.nff` NFF, anything
+    /// else TOML.
     pub fn from_path(path: &Path) -> Syntax {
         match path.extension().and_then(|e| e.to_str()) {
             Some(e) if e.eq_ignore_ascii_case("json") => Syntax::Json,
+            Some(e) if e.eq_ignore_ascii_case("nff") => Syntax::Nff,
             _ => Syntax::Toml,
         }
     }
@@ -142,6 +149,7 @@ impl Scene {
         let root = match syntax {
             Syntax::Toml => toml::parse(text, source)?,
             Syntax::Json => json::parse(text, source)?,
+            Syntax::Nff => return nff::scene(text, source),
         };
         load::scene(&root, source)
     }
