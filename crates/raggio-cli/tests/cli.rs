@@ -603,3 +603,57 @@ fn outputs_get_ordinary_permissions() {
         0o600
     );
 }
+
+/// The width and height in a PNG's IHDR chunk.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn nff_scenes_render_and_check_by_their_extension() {
+    let scene = repo().join("scenes/nff/tiny.nff");
+    let dir = tmp();
+    let out = dir.path().join("tiny.png");
+    // 400×300 in the file; --width keeps the window, so the height follows: 40×30.
+    let run = render_ok(&scene, &out, &["--width", "40", "-q"]);
+    assert!(run.stderr.is_empty(), "{}", run.describe());
+    let bytes = std::fs::read(&out).unwrap();
+    assert!(bytes.starts_with(PNG_MAGIC));
+    assert_eq!(png_size(&bytes), (40, 30));
+    let run = raggio(&["check".as_ref(), scene.as_os_str()]);
+    assert_eq!(run.code, Some(0), "{}", run.describe());
+    // The documented mapping: a pinhole camera, 8 spheres, a cone, a cylinder and two
+    // polygon meshes (the floor, the smooth dome), three equal lights of π/√3 without
+    // falloff, the background colour.
+    let third = std::f64::consts::PI / 3f64.sqrt();
+    for want in [
+        "400×300 pixels of 1".to_owned(),
+        "camera      pinhole".to_owned(),
+        "8 spheres, 1 cylinder, 2 meshes, 1 cone".to_owned(),
+        format!("colour (1, 1, 1) × {third}, no falloff, shadows"),
+        format!("colour (0.9, 0.85, 0.7) × {third}, no falloff"),
+        "background  (0.078, 0.361, 0.753)".to_owned(),
+        "ambient     (0, 0, 0)".to_owned(),
+    ] {
+        assert!(
+            run.stdout.contains(&want),
+            "no {want:?}: {}",
+            run.describe()
+        );
+    }
+}
+
+#[test]
+fn mesh_scenes_render_and_check() {
+    let dir = tmp();
+    for name in ["icospheres", "files", "instances"] {
+        let scene = repo().join(format!("scenes/mesh/{name}.toml"));
+        let out = dir.path().join(format!("{name}.png"));
+        render_ok(&scene, &out, &["--width", "40", "--samples", "1", "-q"]);
+        assert_eq!(png_size(&std::fs::read(&out).unwrap()), (40, 30));
+        let run = raggio(&["check".as_ref(), scene.as_os_str()]);
+        assert_eq!(run.code, Some(0), "{}", run.describe());
+        assert!(run.stdout.contains("meshes"), "{}", run.describe());
+    }
+}

@@ -86,10 +86,11 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
         }
     };
     let smooth = f.bool("smooth")?.unwrap_or(true);
+    let mut written = "";
     let key = match source {
         "file" => {
-            let name = f.required("file", f.str("file")?)?;
-            Key::File(f.file.resolve(name))
+            written = f.required("file", f.str("file")?)?;
+            Key::File(f.file.resolve(written))
         }
         "icosphere" => {
             let level = f.required("icosphere", f.int_in("icosphere", 0, MAX_ICOSPHERE)?)?;
@@ -98,7 +99,7 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
         _ => grid_size(f, at("grid"))?,
     };
     if !cache.loaded.contains_key(&key) {
-        let loaded = load(&key).map_err(|m| f.error(source, at(source), m))?;
+        let loaded = load(&key, written).map_err(|m| f.error(source, at(source), m))?;
         cache.loaded.insert(key.clone(), loaded);
     }
     let parts = &cache.loaded[&key];
@@ -144,8 +145,9 @@ fn grid_size(f: &Fields, node: &Node) -> Result<Key> {
     }
 }
 
-/// Loads or generates the mesh `key` names, as parts with their hierarchies built.
-fn load(key: &Key) -> std::result::Result<Vec<Part>, String> {
+/// Loads or generates the mesh `key` names, as parts with their hierarchies built;
+/// `written` is the file name as the scene gives it, for messages.
+fn load(key: &Key, written: &str) -> std::result::Result<Vec<Part>, String> {
     let whole = |m: std::result::Result<TriangleMesh, MeshError>| -> std::result::Result<Vec<Part>, String> {
         let m = m.map_err(|e| e.to_string())?;
         Ok(vec![part(m, None, None)])
@@ -154,18 +156,30 @@ fn load(key: &Key) -> std::result::Result<Vec<Part>, String> {
         Key::Icosphere(level) => whole(icosphere(*level)),
         Key::Grid(nx, ny) => whole(grid(*nx, *ny)),
         Key::File(path) => {
-            let shown = path.display();
+            let shown = written;
+            // The readers' messages (ply-rs's span several lines) on one line, with the
+            // file named once (as the scene writes it; "cannot open" names the path
+            // it tried).
+            let with_file = |e: MeshError| {
+                let msg = e.to_string();
+                let msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
+                if msg.starts_with("cannot open") {
+                    msg
+                } else {
+                    format!("{shown}: {msg}")
+                }
+            };
             let ext = path
                 .extension()
                 .and_then(|e| e.to_str())
                 .map(str::to_ascii_lowercase);
             let parts = match ext.as_deref() {
                 Some("ply") => {
-                    let (m, _) = load_ply(path).map_err(|e| format!("{shown}: {e}"))?;
+                    let (m, _) = load_ply(path).map_err(with_file)?;
                     vec![part(m, None, None)]
                 }
                 Some("obj") => {
-                    let s = load_obj(path).map_err(|e| format!("{shown}: {e}"))?;
+                    let s = load_obj(path).map_err(with_file)?;
                     s.groups
                         .into_iter()
                         .filter(|g| g.mesh.triangle_count() > 0)
