@@ -8,9 +8,9 @@
 //! Other elements and properties are ignored.
 
 use super::{fan, MeshError, MeshReport, TriangleMesh};
-use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{DefaultElement, Property};
-use std::io::Read;
+use ply_rs_bw::parser::{Parser, Reader};
+use ply_rs_bw::ply::{BeginList, DefaultElement, PropertyAccess, PropertyAccessResult};
+use std::io::{BufReader, Read};
 use std::path::Path;
 
 /// Reads the PLY file at `path`.
@@ -20,77 +20,269 @@ pub fn load_ply(path: &Path) -> Result<(TriangleMesh, MeshReport), MeshError> {
     read_ply(&mut f)
 }
 
-/// Reads a PLY mesh from `source`.
-pub fn read_ply<R: Read>(source: &mut R) -> Result<(TriangleMesh, MeshReport), MeshError> {
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(source)
-        .map_err(|e| MeshError {
-            line: e.line(),
-            message: format!("invalid PLY: {e}"),
-        })?;
-    let vertices = ply
-        .payload
-        .get("vertex")
-        .ok_or_else(|| MeshError::new("PLY file has no `vertex` element"))?;
-    let uv_names = [
-        ("u", "v"),
-        ("s", "t"),
-        ("texture_u", "texture_v"),
-        ("texture_s", "texture_t"),
-    ];
-    let first = vertices.first();
-    let has = |k: &str| first.is_some_and(|v| v.contains_key(k));
-    let with_normals = has("nx") && has("ny") && has("nz");
-    let uv_keys = uv_names.iter().find(|(a, b)| has(a) && has(b));
-    let mut positions = Vec::with_capacity(vertices.len());
-    let mut normals = Vec::new();
-    let mut uvs = Vec::new();
-    for (i, v) in vertices.iter().enumerate() {
-        let get = |k: &str| -> Result<f32, MeshError> {
-            v.get(k)
-                .and_then(scalar)
-                .ok_or_else(|| MeshError::new(format!("vertex {i}: no numeric property `{k}`")))
-        };
-        positions.push([get("x")?, get("y")?, get("z")?]);
-        if with_normals {
-            normals.push([get("nx")?, get("ny")?, get("nz")?]);
-        }
-        if let Some((a, b)) = uv_keys {
-            uvs.push([get(a)?, get(b)?]);
-        }
-    }
-    let mut indices = Vec::new();
-    let mut short = 0;
-    if let Some(faces) = ply.payload.get("face") {
-        for (f, face) in faces.iter().enumerate() {
-            let list = face
-                .get("vertex_indices")
-                .or_else(|| face.get("vertex_index"))
-                .ok_or_else(|| MeshError::new(format!("face {f}: no `vertex_indices` list")))?;
-            let poly = list.to_u32_list().ok_or_else(|| {
-                MeshError::new(format!(
-                    "face {f}: `vertex_indices` is not a list of non-negative integers"
-                ))
-            })?;
-            if poly.len() < 3 {
-                short += 1;
-            }
-            fan(&poly, &mut indices);
-        }
-    }
-    let (mesh, mut report) = TriangleMesh::new(
-        positions,
-        with_normals.then_some(normals),
-        uv_keys.map(|_| uvs),
-        indices,
-    )?;
-    report.degenerate += short;
-    Ok((mesh, report))
+/// The uv property pairs recognised, in order of preference.
+const UV_NAMES: [(&str, &str); 4] = [
+    ("u", "v"),
+    ("s", "t"),
+    ("texture_u", "texture_v"),
+    ("texture_s", "texture_t"),
+];
+
+/// One vertex as read: the crate's typed-element interface fills fixed fields, so a
+/// 1.3M-triangle binary file reads without a hash map per vertex (the crate's
+/// `DefaultElement`, which took 2.9 s in release for the benchmark's mesh).
+#[derive(Clone, Copy, Debug, Default)]
+struct Vertex {
+    /// x y z nx ny nz, then the eight uv names of [`UV_NAMES`] in order.
+    values: [f32; 14],
 }
 
-/// A scalar property as f32 (PLY's usual vertex precision; doubles are rounded).
-fn scalar(p: &Property) -> Option<f32> {
-    p.to_f32_lossy()
+/// The slot in [`Vertex::values`] of a property.
+fn slot(name: &str) -> Option<usize> {
+    match name {
+        "x" => Some(0),
+        "y" => Some(1),
+        "z" => Some(2),
+        "nx" => Some(3),
+        "ny" => Some(4),
+        "nz" => Some(5),
+        _ => UV_NAMES.iter().enumerate().find_map(|(i, (u, v))| {
+            if name == *u {
+                Some(6 + 2 * i)
+            } else if name == *v {
+                Some(7 + 2 * i)
+            } else {
+                None
+            }
+        }),
+    }
+}
+
+impl Vertex {
+    #[inline]
+    fn set(&mut self, name: &str, x: f32) -> PropertyAccessResult {
+        match slot(name) {
+            Some(i) => {
+                self.values[i] = x;
+                PropertyAccessResult::Set
+            }
+            None => PropertyAccessResult::Ignored,
+        }
+    }
+}
+
+impl PropertyAccess for Vertex {
+    fn new() -> Self {
+        Vertex::default()
+    }
+    fn set_char(&mut self, n: &str, x: i8) -> PropertyAccessResult {
+        self.set(n, f32::from(x))
+    }
+    fn set_uchar(&mut self, n: &str, x: u8) -> PropertyAccessResult {
+        self.set(n, f32::from(x))
+    }
+    fn set_short(&mut self, n: &str, x: i16) -> PropertyAccessResult {
+        self.set(n, f32::from(x))
+    }
+    fn set_ushort(&mut self, n: &str, x: u16) -> PropertyAccessResult {
+        self.set(n, f32::from(x))
+    }
+    fn set_int(&mut self, n: &str, x: i32) -> PropertyAccessResult {
+        self.set(n, x as f32)
+    }
+    fn set_uint(&mut self, n: &str, x: u32) -> PropertyAccessResult {
+        self.set(n, x as f32)
+    }
+    fn set_float(&mut self, n: &str, x: f32) -> PropertyAccessResult {
+        self.set(n, x)
+    }
+    /// Doubles are rounded to f32, the mesh's storage precision.
+    fn set_double(&mut self, n: &str, x: f64) -> PropertyAccessResult {
+        self.set(n, x as f32)
+    }
+}
+
+/// One face as read: its vertex index list.
+#[derive(Clone, Debug, Default)]
+struct Face {
+    indices: Vec<u32>,
+    /// Signed index lists, checked for negatives afterwards.
+    signed: Vec<i32>,
+    /// Whether an index list was found, and whether it had a non-integer type.
+    found: bool,
+    bad: bool,
+}
+
+fn is_index_list(name: &str) -> bool {
+    name == "vertex_indices" || name == "vertex_index"
+}
+
+impl Face {
+    fn set_list<T: Copy>(&mut self, name: &str, v: &[T], to: impl Fn(T) -> Option<u32>) {
+        if is_index_list(name) {
+            self.found = true;
+            self.indices.clear();
+            for &x in v {
+                match to(x) {
+                    Some(i) => self.indices.push(i),
+                    None => self.bad = true,
+                }
+            }
+        }
+    }
+}
+
+impl PropertyAccess for Face {
+    fn new() -> Self {
+        Face::default()
+    }
+    fn begin_list_uint(&mut self, name: &str, _len: usize) -> BeginList<'_, u32> {
+        if is_index_list(name) {
+            self.found = true;
+            BeginList::Fill(&mut self.indices)
+        } else {
+            BeginList::UseSetter
+        }
+    }
+    fn begin_list_int(&mut self, name: &str, _len: usize) -> BeginList<'_, i32> {
+        if is_index_list(name) {
+            self.found = true;
+            BeginList::Fill(&mut self.signed)
+        } else {
+            BeginList::UseSetter
+        }
+    }
+    fn set_list_uchar(&mut self, n: &str, v: Vec<u8>) -> PropertyAccessResult {
+        self.set_list(n, &v, |x| Some(u32::from(x)));
+        PropertyAccessResult::Set
+    }
+    fn set_list_ushort(&mut self, n: &str, v: Vec<u16>) -> PropertyAccessResult {
+        self.set_list(n, &v, |x| Some(u32::from(x)));
+        PropertyAccessResult::Set
+    }
+    fn set_list_char(&mut self, n: &str, v: Vec<i8>) -> PropertyAccessResult {
+        self.set_list(n, &v, |x| u32::try_from(x).ok());
+        PropertyAccessResult::Set
+    }
+    fn set_list_short(&mut self, n: &str, v: Vec<i16>) -> PropertyAccessResult {
+        self.set_list(n, &v, |x| u32::try_from(x).ok());
+        PropertyAccessResult::Set
+    }
+    fn set_list_float(&mut self, n: &str, _: Vec<f32>) -> PropertyAccessResult {
+        self.bad |= is_index_list(n);
+        PropertyAccessResult::Set
+    }
+    fn set_list_double(&mut self, n: &str, _: Vec<f64>) -> PropertyAccessResult {
+        self.bad |= is_index_list(n);
+        PropertyAccessResult::Set
+    }
+}
+
+fn invalid(e: ply_rs_bw::parser::ParseError) -> MeshError {
+    MeshError {
+        line: e.line(),
+        message: format!("invalid PLY: {e}"),
+    }
+}
+
+/// Reads a PLY mesh from `source`.
+pub fn read_ply<R: Read>(source: &mut R) -> Result<(TriangleMesh, MeshReport), MeshError> {
+    let mut reader = Reader::new(BufReader::with_capacity(1 << 16, source));
+    let header = Parser::<DefaultElement>::new()
+        .read_header(&mut reader)
+        .map_err(invalid)?;
+    let vertex_def = header
+        .elements
+        .get("vertex")
+        .ok_or_else(|| MeshError::new("PLY file has no `vertex` element"))?;
+    let has = |k: &str| vertex_def.properties.contains_key(k);
+    for k in ["x", "y", "z"] {
+        if !has(k) {
+            return Err(MeshError::new(format!(
+                "the `vertex` element has no property `{k}`"
+            )));
+        }
+    }
+    let with_normals = has("nx") && has("ny") && has("nz");
+    let uv = UV_NAMES.iter().position(|(a, b)| has(a) && has(b));
+    let mut vertices: Vec<Vertex> = Vec::new();
+    let mut faces: Vec<Face> = Vec::new();
+    for (name, def) in &header.elements {
+        match name.as_str() {
+            "vertex" => {
+                vertices = Parser::<Vertex>::new()
+                    .read_payload_for_element(&mut reader, def, &header)
+                    .map_err(invalid)?
+            }
+            "face" => {
+                faces = Parser::<Face>::new()
+                    .read_payload_for_element(&mut reader, def, &header)
+                    .map_err(invalid)?
+            }
+            _ => {
+                Parser::<DefaultElement>::new()
+                    .read_payload_for_element(&mut reader, def, &header)
+                    .map_err(invalid)?;
+            }
+        }
+    }
+    let positions = vertices
+        .iter()
+        .map(|v| [v.values[0], v.values[1], v.values[2]])
+        .collect();
+    let normals = with_normals.then(|| {
+        vertices
+            .iter()
+            .map(|v| [v.values[3], v.values[4], v.values[5]])
+            .collect()
+    });
+    let uvs = uv.map(|k| {
+        let (u, v) = (6 + 2 * k, 7 + 2 * k);
+        vertices
+            .iter()
+            .map(|x| [x.values[u], x.values[v]])
+            .collect()
+    });
+    drop(vertices);
+    let mut indices = Vec::with_capacity(faces.len());
+    let mut short = 0;
+    let mut signed = Vec::new();
+    for (f, face) in faces.iter().enumerate() {
+        if !face.found {
+            return Err(MeshError::new(format!(
+                "face {f}: no `vertex_indices` list"
+            )));
+        }
+        let poly: &[u32] = if face.signed.is_empty() {
+            &face.indices
+        } else {
+            signed.clear();
+            for &i in &face.signed {
+                match u32::try_from(i) {
+                    Ok(i) => signed.push(i),
+                    Err(_) => {
+                        return Err(MeshError::new(format!(
+                            "face {f}: `vertex_indices` is not a list of non-negative integers"
+                        )))
+                    }
+                }
+            }
+            &signed
+        };
+        if face.bad {
+            return Err(MeshError::new(format!(
+                "face {f}: `vertex_indices` is not a list of non-negative integers"
+            )));
+        }
+        if poly.len() < 3 {
+            short += 1;
+        }
+        fan(poly, &mut indices);
+    }
+    drop(faces);
+    let (mesh, mut report) = TriangleMesh::new(positions, normals, uvs, indices)?;
+    report.degenerate += short;
+    Ok((mesh, report))
 }
 
 #[cfg(test)]
