@@ -12,8 +12,8 @@ use std::process::ExitCode;
 
 /// raggio, a ray tracer that is correct to the last ulp.
 ///
-/// Scenes are TOML files (or JSON with the same schema, by the `.json` extension); the
-/// format is documented in docs/scene-format.md.
+/// Scenes are TOML files (or JSON with the same schema, by the `.json` extension, or
+/// NFF scenes by `.nff`); the format is documented in docs/scene-format.md.
 #[derive(Parser, Debug)]
 #[command(
     name = "raggio",
@@ -36,7 +36,7 @@ enum Command {
     Render(render::RenderArgs),
     /// Validate a scene and print a one-screen summary of it.
     Check {
-        /// The scene file (.toml, or .json).
+        /// The scene file (.toml, .json, or .nff for an NFF scene).
         scene: PathBuf,
     },
 }

@@ -16,7 +16,7 @@ const MAX_THREADS: u32 = 1024;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// The scene file (.toml, or .json).
+    /// The scene file (.toml, .json, or .nff for an NFF scene).
     scene: PathBuf,
     /// The image to write: .png (8-bit sRGB), .pfm or .exr (linear float).
     #[arg(short, long, value_name = "OUT")]
