@@ -64,6 +64,9 @@ impl Hit {
 
     /// The outward shading normal (the geometric one except on smooth meshes): the
     /// normal materials shade with.
+    // Deliberately not `surface.normal`: materials shade with the shading normal, and
+    // keep calling `normal()` for it (the geometric one is `geometric_normal`).
+    #[allow(clippy::misnamed_getters)]
     #[inline]
     pub fn normal(&self) -> Vec3 {
         self.surface.shading_normal

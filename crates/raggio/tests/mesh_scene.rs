@@ -97,9 +97,8 @@ fn a_ply_mesh_is_hit_where_its_triangles_are_and_interpolates_uv() {
         let in_tri = x >= 2.0 && y >= 2.0 && x + y <= 5.0;
         // Stay off the boundaries, where either answer is right.
         let margin = |a: f64| a.abs() > 1e-6;
-        if !(margin(x.abs() - 1.0) && margin(y.abs() - 1.0))
-            || !(margin(x - 2.0) && margin(y - 2.0) && margin(x + y - 5.0))
-        {
+        let clear = [x.abs() - 1.0, y.abs() - 1.0, x - 2.0, y - 2.0, x + y - 5.0];
+        if !clear.into_iter().all(margin) {
             continue;
         }
         let hit = w.nearest_hit(&down(x, y), f64::INFINITY);
@@ -160,6 +159,26 @@ property float y\nproperty float z\nelement face 1\nproperty list uchar int vert
         .world
         .nearest_hit(&down(2.1, 2.0), f64::INFINITY)
         .is_none());
+    // The same file twice, named two ways and once moved: loaded once, one mesh and hierarchy shared.
+    let s = scene_in(
+        dir.path(),
+        &with_objects(
+            "[[objects]]\ntype = \"mesh\"\nfile = \"t.ply\"\nmaterial = \"m\"\n\
+             [[objects]]\ntype = \"mesh\"\nfile = \"./t.ply\"\nmaterial = \"m\"\n\
+             transform = [{ translate = [10, 0, 0] }]\n",
+        ),
+    );
+    let o = &s.world.objects;
+    assert!(Arc::ptr_eq(
+        mesh_of(&o[0].geometry),
+        mesh_of(&o[1].geometry)
+    ));
+    // The moved copy is hit where its triangle moved to.
+    let h = s
+        .world
+        .nearest_hit(&down(11.0, 2.0), f64::INFINITY)
+        .unwrap();
+    assert_eq!((h.object, h.t), (1, 5.0));
 }
 
 #[test]

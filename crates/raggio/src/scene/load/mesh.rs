@@ -90,7 +90,10 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
     let key = match source {
         "file" => {
             written = f.required("file", f.str("file")?)?;
-            Key::File(f.file.resolve(written))
+            // Canonical, so that `a.ply` and `./a.ply` are one source (a file that
+            // cannot be resolved keeps its path, and fails to open below).
+            let path = f.file.resolve(written);
+            Key::File(std::fs::canonicalize(&path).unwrap_or(path))
         }
         "icosphere" => {
             let level = f.required("icosphere", f.int_in("icosphere", 0, MAX_ICOSPHERE)?)?;
