@@ -557,3 +557,24 @@ fn an_nff_sphere_is_rendered_where_the_view_puts_it() {
     }
     assert!(inside > 200);
 }
+
+#[test]
+fn a_cone_from_the_scene_file_is_hit_at_the_radius_of_its_height() {
+    let s = scene(&with_objects(
+        "[[objects]]\ntype = \"cone\"\ny0 = 0\ny1 = 2\nbottom_radius = 1\ntop_radius = 0\n\
+         material = \"m\"\n",
+    ));
+    // r(y) = 1 − y/2: at y = 1 the radius is ½, so from z = 5 along −z, t = 4.5.
+    let h = s
+        .world
+        .nearest_hit(&Ray::new(Vec3::new(0.0, 1.0, 5.0), -Vec3::Z), f64::INFINITY)
+        .unwrap();
+    assert!((h.t - 4.5).abs() < 1e-15, "{}", h.t);
+    // The slope is −½: the normal (0, ½·½, ½)/|…| = (0, 1, 2)/√5 on the +z side.
+    assert!((h.normal() - Vec3::new(0.0, 1.0, 2.0).normalize()).length() < 1e-15);
+    // Above the apex: nothing.
+    assert!(s
+        .world
+        .nearest_hit(&Ray::new(Vec3::new(0.0, 2.5, 5.0), -Vec3::Z), f64::INFINITY)
+        .is_none());
+}

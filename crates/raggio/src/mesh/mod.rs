@@ -1,11 +1,10 @@
 //! Triangle meshes: shared vertex arrays, watertight intersection, procedural meshes and
 //! the PLY, OBJ (+MTL) and NFF loaders.
 //!
-//! This module stands alone for now: nothing in [`crate::geometry`] or the scene loader
-//! uses it yet. The intended hook-up (left to the integration) is a
-//! `Geometry::Mesh(Arc<MeshBvh>)` variant whose BVH leaves hold triangle indices, built
-//! from [`TriangleMesh::triangle_bounds`] and [`TriangleMesh::centroid`], traversed with
-//! one [`RayTri`] per ray, and whose winner's surface is [`TriangleMesh::surface_at`].
+//! The scene uses it through [`crate::geometry::Mesh`] (`Geometry::Mesh`): a
+//! [`TriangleMesh`] with its BVH over the triangles, traversed with one [`RayTri`] per
+//! ray, the winner's surface from [`TriangleMesh::surface_at`]; the scene file's
+//! `type = "mesh"` objects and the NFF import (`crate::scene`) build them.
 //!
 //! # Memory
 //!

@@ -14,24 +14,12 @@
 //! Every error names its line and column; the parser never panics and never allocates
 //! from a count in the file before the data is there.
 //!
-//! # Proposed mapping onto raggio (left to the integration)
+//! # Mapping onto raggio
 //!
-//! * `v` → a pinhole camera (RTFGU ch. 9): eye = `from`, look-at = `at`, up = `up`,
-//!   view-plane `hres × vres` = `resolution`, pixel size 1 and view distance
-//!   `d = (vres / 2) / tan(angle / 2)` (NFF's `angle` is the full vertical field of view
-//!   in degrees); `hither` → the scene's minimum ray parameter (`epsilon`) if it is
-//!   larger.
-//! * `b` → `World::background`; NFF has no ambient light, so `ambient = 0`.
-//! * `l` → point lights of colour `(r, g, b)` (white when omitted), radiance scaled
-//!   `1/√(number of lights)` as `nff.txt` recommends for a balanced image.
-//! * `f` → a Phong material (RTFGU ch. 15): `cd = (r, g, b)`, `kd = Kd`, `ks = Ks`,
-//!   `exp = Shine`; with `Ks > 0` also perfect mirror reflection `kr = Ks` (Whitted, as
-//!   SPD intends), and with `T > 0` a transparent material (RTFGU ch. 27) with
-//!   `kt = T`, `ior = index_of_refraction`.
-//! * `s` → sphere; `c` → an open cone or cylinder (RTFGU ch. 19, instanced and
-//!   transformed onto the base–apex axis); `p` → a [`TriangleMesh`] (fan of the
-//!   polygon), `pp` → a mesh with vertex normals (smooth shading).
-//!   [`NffScene::polygon_mesh`] builds the mesh for one fill.
+//! `raggio render scene.nff` imports a whole scene: the mapping (camera, lights,
+//! fills to materials, shapes) is in `crate::scene`'s NFF module and documented in
+//! `docs/scene-format.md`, *NFF import*. [`NffScene::polygon_mesh`] is not what the
+//! import uses (it keeps polygons and patches of a fill apart, so patches stay smooth).
 
 use super::{fan, MeshError, MeshReport, TriangleMesh};
 use std::fmt;

@@ -4,7 +4,8 @@
 use super::mesh::{self, MeshCache};
 use super::{material::material, transform::transform, type_of, Result};
 use crate::geometry::{
-    AaBox, Annulus, Cylinder, Disk, Geometry, Instance, Plane, Rectangle, Sphere, Torus, Triangle,
+    AaBox, Annulus, Cone, Cylinder, Disk, Geometry, Instance, Plane, Rectangle, Sphere, Torus,
+    Triangle,
 };
 use crate::material::{Material, Matte};
 use crate::math::Transform;
@@ -26,6 +27,7 @@ const SHAPES: &[&str] = &[
     "cylinder",
     "torus",
     "mesh",
+    "cone",
 ];
 
 /// The named shapes of `[shapes]`, each shared by every object that instances it.
@@ -262,6 +264,7 @@ fn keys(kind: &str) -> &'static [&'static str] {
         "annulus" => &["type", "center", "normal", "inner_radius", "outer_radius"],
         "cylinder" => &["type", "y0", "y1", "radius", "closed"],
         "mesh" => mesh::KEYS,
+        "cone" => &["type", "y0", "y1", "bottom_radius", "top_radius"],
         _ => &["type", "swept_radius", "tube_radius"],
     }
 }
@@ -342,6 +345,29 @@ fn shape(f: &Fields, kind: &str, node: &Node) -> Result<Geometry> {
                         "y1",
                         at("y1"),
                         format!("`y1` ({y1}) must be greater than `y0` ({y0})"),
+                    ))
+                }
+            }
+        }
+        "cone" => {
+            let y0 = f.f64("y0")?.unwrap_or(0.0);
+            let y1 = f.f64("y1")?.unwrap_or(1.0);
+            let r0 = f.non_negative("bottom_radius")?.unwrap_or(1.0);
+            let r1 = f.non_negative("top_radius")?.unwrap_or(0.0);
+            match Cone::new(y0, y1, r0, r1) {
+                Some(c) => Geometry::Cone(c),
+                None if y0 >= y1 => {
+                    return Err(f.error(
+                        "y1",
+                        at("y1"),
+                        format!("`y1` ({y1}) must be greater than `y0` ({y0})"),
+                    ))
+                }
+                None => {
+                    return Err(f.error(
+                        "top_radius",
+                        at("top_radius"),
+                        "`bottom_radius` and `top_radius` must not both be 0",
                     ))
                 }
             }
