@@ -69,6 +69,8 @@ pub struct NffLight {
     pub position: [f64; 3],
     /// Its colour, when given.
     pub color: Option<[f64; 3]>,
+    /// The line and column of the `l` keyword, for messages about the light.
+    pub at_keyword: (usize, usize),
 }
 
 /// A fill `f`: colour and shading parameters for the objects that follow.
@@ -145,6 +147,8 @@ pub struct NffScene {
     pub view: Option<NffView>,
     /// The background colour, if given.
     pub background: Option<[f64; 3]>,
+    /// The line and column of the (last) `b` keyword.
+    pub background_at: (usize, usize),
     /// The lights.
     pub lights: Vec<NffLight>,
     /// The fills, in file order.
@@ -314,7 +318,10 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                     at_keyword: (t.line, t.column),
                 });
             }
-            "b" => scene.background = Some(tk.vec3("a background colour component")?),
+            "b" => {
+                scene.background = Some(tk.vec3("a background colour component")?);
+                scene.background_at = (t.line, t.column);
+            }
             "l" => {
                 let position = tk.vec3("a light position coordinate")?;
                 let color = if tk.number_follows() {
@@ -322,7 +329,11 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                 } else {
                     None
                 };
-                scene.lights.push(NffLight { position, color });
+                scene.lights.push(NffLight {
+                    position,
+                    color,
+                    at_keyword: (t.line, t.column),
+                });
             }
             "f" => {
                 let color = tk.vec3("a fill colour component")?;

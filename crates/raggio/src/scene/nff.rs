@@ -76,7 +76,7 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
     if let Some(bad) = nff.background.filter(|b| b.iter().any(|&c| c < 0.0)) {
         return Err(error(
             file,
-            (1, 1),
+            nff.background_at,
             format!("the background colour {bad:?} has a negative channel"),
         ));
     }
@@ -90,7 +90,11 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
     for l in &nff.lights {
         let color = l.color.map_or(Color::WHITE, Color::from);
         if l.color.is_some_and(|c| c.iter().any(|&x| x < 0.0)) {
-            return Err(error(file, (1, 1), "a light colour has a negative channel"));
+            return Err(error(
+                file,
+                l.at_keyword,
+                "the light colour has a negative channel",
+            ));
         }
         world.lights.push(Light::Point(PointLight {
             position: v3(l.position),
