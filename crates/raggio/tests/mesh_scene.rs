@@ -87,7 +87,7 @@ fn a_ply_mesh_is_hit_where_its_triangles_are_and_interpolates_uv() {
         &with_objects("[[objects]]\ntype = \"mesh\"\nfile = \"m.ply\"\nmaterial = \"m\"\n"),
     );
     let w = &s.world;
-    assert_eq!(w.objects.len(), 1);
+    assert_eq!(w.objects().len(), 1);
     // Over the quad: t = 5 − 0.5; over the triangle: t = 5 + 1; elsewhere: nothing.
     let mut rng = Pcg32::new(7, 1);
     for _ in 0..500 {
@@ -168,7 +168,7 @@ property float y\nproperty float z\nelement face 1\nproperty list uchar int vert
              transform = [{ translate = [10, 0, 0] }]\n",
         ),
     );
-    let o = &s.world.objects;
+    let o = s.world.objects();
     assert!(Arc::ptr_eq(
         mesh_of(&o[0].geometry),
         mesh_of(&o[1].geometry)
@@ -198,7 +198,7 @@ g near\nusemtl red\nf 1 2 3 4\ng far\nusemtl blue\nf 5 6 7 8\n";
         "[image]\nwidth = 2\nheight = 2\n[[objects]]\ntype = \"mesh\"\nfile = \"two.obj\"\n",
     );
     let w = &s.world;
-    assert_eq!(w.objects.len(), 2);
+    assert_eq!(w.objects().len(), 2);
     let h = w.nearest_hit(&down(0.5, 0.5), f64::INFINITY).unwrap();
     assert_eq!(h.t, 4.0);
     assert_eq!(
@@ -217,7 +217,7 @@ g near\nusemtl red\nf 1 2 3 4\ng far\nusemtl blue\nf 5 6 7 8\n";
         dir.path(),
         &with_objects("[[objects]]\ntype = \"mesh\"\nfile = \"two.obj\"\nmaterial = \"m\"\n"),
     );
-    assert!(s.world.objects.iter().all(|o| o.material == 0));
+    assert!(s.world.objects().iter().all(|o| o.material == 0));
 }
 
 fn mesh_of(g: &Geometry) -> &Arc<Mesh> {
@@ -357,7 +357,7 @@ fn an_instanced_mesh_equals_the_mesh_transformed_and_shares_its_blas() {
          [[objects]]\ntype = \"mesh\"\nicosphere = 2\nmaterial = \"m\"\ntransform = [{ translate = [0, 50, 0] }]\n\
          [[objects]]\ntype = \"mesh\"\nicosphere = 2\nsmooth = false\nmaterial = \"m\"\ntransform = [{ translate = [0, -50, 0] }]\n",
     ));
-    let objs = &s.world.objects;
+    let objs = s.world.objects();
     // One mesh, one BLAS, for the two instances of the named shape, the two objects
     // naming the same source, and its flat variant.
     let first = mesh_of(&objs[0].geometry);
@@ -487,12 +487,12 @@ fn an_nff_scene_maps_to_the_documented_camera_lights_and_materials() {
         other => panic!("{other:?}"),
     }
     // Objects: three spheres, two cones (one a cylinder), the polygon as a mesh.
-    let names: Vec<&str> = w.objects.iter().map(|o| o.geometry.name()).collect();
+    let names: Vec<&str> = w.objects().iter().map(|o| o.geometry.name()).collect();
     assert_eq!(
         names,
         ["sphere", "sphere", "sphere", "cone", "cylinder", "mesh"]
     );
-    match &w.objects[2].geometry {
+    match &w.objects()[2].geometry {
         Geometry::Sphere(sp) => assert_eq!(sp.radius, 0.5),
         other => panic!("{other:?}"),
     }

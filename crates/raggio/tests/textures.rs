@@ -5,7 +5,6 @@
 
 use raggio::color::Color;
 use raggio::film::{Film, ImageFormat};
-use raggio::geometry::Shape;
 use raggio::material::Material;
 use raggio::math::Vec3;
 use raggio::ray::Ray;
@@ -68,7 +67,7 @@ fn sphere_scene(center: [f64; 3], tex: &str) -> String {
 }
 
 fn texture(scene: &Scene) -> &Texture {
-    match &scene.world.materials[scene.world.objects[0].material] {
+    match &scene.world.materials[scene.world.objects()[0].material] {
         Material::Matte(m) => &m.color,
         Material::Flat(m) => &m.color,
         #[allow(unreachable_patterns)]
@@ -77,11 +76,12 @@ fn texture(scene: &Scene) -> &Texture {
 }
 
 /// The colour of the first object of `scene` where a ray from `p + n` along `−n` hits it.
+/// Through the world's nearest-hit search, which computes (u, v) only for materials
+/// that read them.
 fn colour_at(scene: &Scene, p: Vec3, n: Vec3) -> Color {
-    let o = &scene.world.objects[0];
     let ray = Ray::new(p + n * 0.5, -n);
-    let (_, surface) = o.geometry.intersect(&ray, 1e-9, 10.0).expect("hit");
-    texture(scene).eval(&surface)
+    let hit = scene.world.nearest_hit(&ray, 10.0).expect("hit");
+    texture(scene).eval(&hit.surface)
 }
 
 fn close(a: Color, b: [f32; 3], tol: f64) -> bool {

@@ -69,10 +69,8 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
         filter: Filter::default(),
     };
 
-    let mut world = World {
-        background: nff.background.map_or(Color::BLACK, |b| b.into()),
-        ..World::default()
-    };
+    let mut world = World::default();
+    world.background = nff.background.map_or(Color::BLACK, |b| b.into());
     if let Some(bad) = nff.background.filter(|b| b.iter().any(|&c| c < 0.0)) {
         return Err(error(
             file,
@@ -144,6 +142,7 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
         world.objects.push(Object { geometry, material });
     }
     polygons(nff, file, &mut world)?;
+    world.reindex();
 
     Ok(Scene {
         image,

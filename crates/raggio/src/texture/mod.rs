@@ -57,6 +57,13 @@ pub enum Texture {
 }
 
 impl Texture {
+    /// Whether evaluating the texture reads the surface's (u, v) parameters (only an
+    /// image with the `uv` mapping does; the others work from the point).
+    #[inline]
+    pub fn uses_uv(&self) -> bool {
+        matches!(self, Texture::Image(i) if i.mapping == mapping::Mapping::Uv)
+    }
+
     /// The colour when it is the same everywhere, so callers can skip the evaluation.
     #[inline]
     pub fn constant(&self) -> Option<Color> {
@@ -68,8 +75,20 @@ impl Texture {
 }
 
 impl Evaluate for Texture {
-    #[inline]
+    /// A constant is answered inline (it is most materials' colour); the rest out of
+    /// line, so that their code stays out of the shading loops.
+    #[inline(always)]
     fn eval(&self, surface: &SurfacePoint) -> Color {
+        match self {
+            Texture::Constant(c) => *c,
+            varying => varying.eval_varying(surface),
+        }
+    }
+}
+
+impl Texture {
+    #[inline(never)]
+    fn eval_varying(&self, surface: &SurfacePoint) -> Color {
         match self {
             Texture::Constant(c) => *c,
             Texture::Checker3d(t) => t.eval(surface),
