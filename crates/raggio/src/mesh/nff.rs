@@ -14,24 +14,12 @@
 //! Every error names its line and column; the parser never panics and never allocates
 //! from a count in the file before the data is there.
 //!
-//! # Proposed mapping onto raggio (left to the integration)
+//! # Mapping onto raggio
 //!
-//! * `v` → a pinhole camera (RTFGU ch. 9): eye = `from`, look-at = `at`, up = `up`,
-//!   view-plane `hres × vres` = `resolution`, pixel size 1 and view distance
-//!   `d = (vres / 2) / tan(angle / 2)` (NFF's `angle` is the full vertical field of view
-//!   in degrees); `hither` → the scene's minimum ray parameter (`epsilon`) if it is
-//!   larger.
-//! * `b` → `World::background`; NFF has no ambient light, so `ambient = 0`.
-//! * `l` → point lights of colour `(r, g, b)` (white when omitted), radiance scaled
-//!   `1/√(number of lights)` as `nff.txt` recommends for a balanced image.
-//! * `f` → a Phong material (RTFGU ch. 15): `cd = (r, g, b)`, `kd = Kd`, `ks = Ks`,
-//!   `exp = Shine`; with `Ks > 0` also perfect mirror reflection `kr = Ks` (Whitted, as
-//!   SPD intends), and with `T > 0` a transparent material (RTFGU ch. 27) with
-//!   `kt = T`, `ior = index_of_refraction`.
-//! * `s` → sphere; `c` → an open cone or cylinder (RTFGU ch. 19, instanced and
-//!   transformed onto the base–apex axis); `p` → a [`TriangleMesh`] (fan of the
-//!   polygon), `pp` → a mesh with vertex normals (smooth shading).
-//!   [`NffScene::polygon_mesh`] builds the mesh for one fill.
+//! `raggio render scene.nff` imports a whole scene: the mapping (camera, lights,
+//! fills to materials, shapes) is in `crate::scene`'s NFF module and documented in
+//! `docs/scene-format.md`, *NFF import*. [`NffScene::polygon_mesh`] is not what the
+//! import uses (it keeps polygons and patches of a fill apart, so patches stay smooth).
 
 use super::{fan, MeshError, MeshReport, TriangleMesh};
 use std::fmt;
@@ -70,6 +58,8 @@ pub struct NffView {
     pub hither: f64,
     /// Image width and height in pixels.
     pub resolution: [u32; 2],
+    /// The line and column of the `v` keyword, for messages about the view.
+    pub at_keyword: (usize, usize),
 }
 
 /// A positional light `l`.
@@ -79,6 +69,8 @@ pub struct NffLight {
     pub position: [f64; 3],
     /// Its colour, when given.
     pub color: Option<[f64; 3]>,
+    /// The line and column of the `l` keyword, for messages about the light.
+    pub at_keyword: (usize, usize),
 }
 
 /// A fill `f`: colour and shading parameters for the objects that follow.
@@ -96,6 +88,8 @@ pub struct NffFill {
     pub t: f64,
     /// The index of refraction.
     pub ior: f64,
+    /// The line and column of the `f` keyword, for messages about the fill.
+    pub at_keyword: (usize, usize),
 }
 
 /// The shapes of NFF.
@@ -140,6 +134,8 @@ pub struct NffObject {
     pub fill: Option<usize>,
     /// The line of the object's keyword.
     pub line: usize,
+    /// The column of the object's keyword.
+    pub column: usize,
     /// The shape.
     pub shape: NffShape,
 }
@@ -151,6 +147,8 @@ pub struct NffScene {
     pub view: Option<NffView>,
     /// The background colour, if given.
     pub background: Option<[f64; 3]>,
+    /// The line and column of the (last) `b` keyword.
+    pub background_at: (usize, usize),
     /// The lights.
     pub lights: Vec<NffLight>,
     /// The fills, in file order.
@@ -283,6 +281,7 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
             scene.objects.push(NffObject {
                 fill,
                 line: t.line,
+                column: t.column,
                 shape,
             })
         };
@@ -316,9 +315,13 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                     angle,
                     hither,
                     resolution: [w, h],
+                    at_keyword: (t.line, t.column),
                 });
             }
-            "b" => scene.background = Some(tk.vec3("a background colour component")?),
+            "b" => {
+                scene.background = Some(tk.vec3("a background colour component")?);
+                scene.background_at = (t.line, t.column);
+            }
             "l" => {
                 let position = tk.vec3("a light position coordinate")?;
                 let color = if tk.number_follows() {
@@ -326,7 +329,11 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                 } else {
                     None
                 };
-                scene.lights.push(NffLight { position, color });
+                scene.lights.push(NffLight {
+                    position,
+                    color,
+                    at_keyword: (t.line, t.column),
+                });
             }
             "f" => {
                 let color = tk.vec3("a fill colour component")?;
@@ -337,6 +344,7 @@ pub fn parse_nff(src: &str) -> Result<NffScene, NffError> {
                     shine: tk.number("Shine")?,
                     t: tk.number("T (transmittance)")?,
                     ior: tk.number("the index of refraction")?,
+                    at_keyword: (t.line, t.column),
                 });
             }
             "s" => {
