@@ -96,7 +96,7 @@ impl Node {
 
 /// The largest `f32` not above `x` (NaN becomes −∞, so a bad box can only grow).
 #[inline]
-fn round_down(x: f64) -> f32 {
+pub(crate) fn round_down(x: f64) -> f32 {
     if x.is_nan() {
         return f32::NEG_INFINITY;
     }
@@ -111,7 +111,7 @@ fn round_down(x: f64) -> f32 {
 
 /// The smallest `f32` not below `x` (NaN becomes +∞).
 #[inline]
-fn round_up(x: f64) -> f32 {
+pub(crate) fn round_up(x: f64) -> f32 {
     if x.is_nan() {
         return f32::INFINITY;
     }

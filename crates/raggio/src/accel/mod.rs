@@ -6,12 +6,17 @@
 //! to intersect the primitives of the leaves the ray reaches. Unbounded shapes (planes)
 //! stay outside it and are tested separately. [`Tlas`] puts instances — a transform
 //! and a shared [`Bvh`] — into a top-level hierarchy of its own (two-level BVH,
-//! pbrt-v4 §7.1.2 and §7.1.4).
+//! pbrt-v4 §7.1.2 and §7.1.4). [`MeshAccel`] is the fast path for triangle meshes: a
+//! four-wide BVH with `f32` SIMD-friendly box tests over one mesh's triangles
+//! (see `docs/bvh.md`).
 
 mod bvh;
+mod mesh_accel;
 mod tlas;
+pub mod wide;
 
 pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
+pub use mesh_accel::{MeshAccel, LEAF_MAX};
 pub use tlas::{Instance, Tlas};
 
 use crate::math::{Aabb, Point3};

@@ -111,7 +111,7 @@ impl RayTri {
     /// The operations depend only on the ray and `p`, so a vertex shared by several
     /// triangles lands on the same bits for all of them.
     #[inline(always)]
-    fn project(&self, p: Point3) -> [f64; 3] {
+    pub fn project(&self, p: Point3) -> [f64; 3] {
         let a = p - self.origin;
         let z = a[self.kz];
         [a[self.kx] - self.sx * z, a[self.ky] - self.sy * z, z]
@@ -128,9 +128,27 @@ impl RayTri {
         t_min: f64,
         t_max: f64,
     ) -> Option<TriHit> {
-        let a = self.project(p0);
-        let b = self.project(p1);
-        let c = self.project(p2);
+        self.intersect_projected(
+            self.project(p0),
+            self.project(p1),
+            self.project(p2),
+            t_min,
+            t_max,
+        )
+    }
+
+    /// [`RayTri::intersect`] on vertices already moved into the ray's frame by
+    /// [`RayTri::project`]: a BVH leaf projects each of its shared vertices once and
+    /// tests its triangles on the results, with bit-identical outcomes.
+    #[inline]
+    pub fn intersect_projected(
+        &self,
+        a: [f64; 3],
+        b: [f64; 3],
+        c: [f64; 3],
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<TriHit> {
         // The edge functions, each opposite one vertex: u for edge p1→p2, v for p2→p0,
         // w for p0→p1 (the paper's U, V, W).
         let mut u = edge(c, b);

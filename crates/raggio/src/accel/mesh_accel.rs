@@ -1,0 +1,493 @@
+//! The triangle-mesh accelerator: a four-wide BVH ([`Node4`]) collapsed from the binned
+//! SAH binary [`Bvh`], with its triangles in leaf order, traversed near-first with the
+//! conservative `f32` box test of [`super::wide`] and intersected with the `f64`
+//! watertight test of [`crate::mesh::watertight`] (Woop, Benthin and Wald 2013), so every
+//! hit is bit-identical to the brute-force reference [`TriangleMesh::intersect_brute`].
+//!
+//! Collapsing (Wald, Benthin and Boulos, "Getting Rid of Packets", *IEEE RT* 2008; the
+//! usual way Embree and pbrt-style builders make wide trees): each wide node takes a
+//! binary node's two children and repeatedly replaces the interior child of largest
+//! surface area by its own two children, until it has four or only leaves are left.
+//! The binary build is parallel and deterministic for any thread count, and the
+//! collapse is a sequential pass over it, so the result is too.
+
+use super::bvh::{round_up, Node, MAX_DEPTH};
+use super::wide::{Node4, RayBox4, EMPTY};
+use super::{Bvh, Primitive};
+use crate::math::{Aabb, Point3};
+use crate::mesh::{RayTri, TriangleMesh};
+use crate::ray::Ray;
+
+/// The traversal stack's size: at most three siblings are pushed per level and the
+/// wide tree is no deeper than the binary one ([`MAX_DEPTH`]).
+const STACK: usize = 3 * MAX_DEPTH + 1;
+
+/// A four-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
+/// the vertices, so queries need only the ray.
+///
+/// # Leaves
+///
+/// A leaf child `(offset, count)` of a [`Node4`] is a block of `leaves` starting at
+/// `offset`: the number `v` of distinct vertices of its `count` triangles, their
+/// positions (`3v` words, the mesh's `f32` bits), then per triangle its number in the
+/// mesh and its three corners as byte indices into the block's vertices. A shared
+/// vertex is thus stored and projected into the ray's frame once per leaf, and a leaf
+/// is one contiguous run of memory (two or three cache lines) instead of an index
+/// triple plus three scattered vertex reads per triangle. The copies carry the mesh's
+/// exact `f32` bits, so the intersection, and watertightness, are unchanged.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshAccel {
+    /// The nodes, root first.
+    nodes: Vec<Node4>,
+    /// The leaf blocks, in leaf order.
+    leaves: Vec<u32>,
+    /// The number of triangles.
+    len: usize,
+}
+
+/// The most distinct vertices a leaf block holds.
+const LEAF_VERTICES: usize = 3 * LEAF_MAX as usize;
+
+/// A triangle as the binary build sees it: its box and centroid.
+struct TriRef {
+    bounds: Aabb,
+    centroid: Point3,
+}
+
+impl Primitive for TriRef {
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+    #[inline]
+    fn centroid(&self) -> Point3 {
+        self.centroid
+    }
+}
+
+impl MeshAccel {
+    /// Builds the accelerator over all triangles of `mesh` on the current rayon pool
+    /// (call inside `ThreadPool::install` to choose it). Identical for any number of
+    /// threads.
+    pub fn build(mesh: &TriangleMesh) -> MeshAccel {
+        use rayon::prelude::*;
+        let refs: Vec<TriRef> = (0..mesh.triangle_count())
+            .into_par_iter()
+            .map(|t| TriRef {
+                bounds: mesh.triangle_bounds(t),
+                centroid: mesh.centroid(t),
+            })
+            .collect();
+        let bvh = Bvh::build(&refs);
+        drop(refs);
+        if bvh.is_empty() {
+            return MeshAccel::default();
+        }
+        let bin = bvh.nodes();
+        let mut nodes = Vec::with_capacity(bin.len() / 3 + 1);
+        let mut c = Collapse::new(bin, bvh.indices(), mesh);
+        if c.is_leaf(0) {
+            let mut n = Node4::EMPTY;
+            c.set_child(&mut n, 0, 0, 0);
+            nodes.push(n);
+        } else {
+            c.collapse(0, &mut nodes);
+        }
+        nodes.shrink_to_fit();
+        let mut leaves = c.leaves;
+        leaves.shrink_to_fit();
+        MeshAccel {
+            nodes,
+            leaves,
+            len: mesh.triangle_count(),
+        }
+    }
+
+    /// The number of triangles.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are no triangles.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The triangle numbers of the leaf block at `offset` with `count` triangles.
+    pub fn leaf_triangles(&self, offset: u32, count: u8) -> impl Iterator<Item = u32> + '_ {
+        let o = offset as usize;
+        let tris = o + 1 + 3 * self.leaves[o] as usize;
+        (0..usize::from(count)).map(move |k| self.leaves[tris + 2 * k])
+    }
+
+    /// The nodes, root first.
+    pub fn nodes(&self) -> &[Node4] {
+        &self.nodes
+    }
+
+    /// Heap bytes of the accelerator (nodes and leaf blocks); the mesh's own arrays
+    /// are [`TriangleMesh::memory_bytes`].
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.nodes.capacity() * size_of::<Node4>() + self.leaves.capacity() * size_of::<u32>()
+    }
+
+    /// The depth of the deepest node (0 for a lone root or an empty accelerator).
+    pub fn depth(&self) -> usize {
+        if self.nodes.is_empty() {
+            return 0;
+        }
+        let mut deepest = 0;
+        let mut stack = vec![(0usize, 0usize)];
+        while let Some((i, d)) = stack.pop() {
+            deepest = deepest.max(d);
+            let n = &self.nodes[i];
+            for c in 0..4 {
+                if n.child[c] != EMPTY && n.count[c] == 0 {
+                    stack.push((n.child[c] as usize, d + 1));
+                }
+            }
+        }
+        deepest
+    }
+
+    /// Projects the vertices of the leaf block at `offset` into the ray's frame;
+    /// returns where its triangle records start.
+    #[inline(always)]
+    fn project_leaf(&self, rt: &RayTri, offset: usize, p: &mut [[f64; 3]; LEAF_VERTICES]) -> usize {
+        let nv = self.leaves[offset] as usize;
+        let verts = &self.leaves[offset + 1..offset + 1 + 3 * nv];
+        for (q, v) in p.iter_mut().zip(verts.chunks_exact(3)) {
+            let w = |i: usize| f64::from(f32::from_bits(v[i]));
+            *q = rt.project(Point3::new(w(0), w(1), w(2)));
+        }
+        offset + 1 + 3 * nv
+    }
+
+    /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the barycentrics of vertices 1
+    /// and 2 (`b0 = 1 − b1 − b2`). `t` and the barycentrics are those of the `f64`
+    /// watertight test, bit for bit; on a tie (a ray through a shared edge) any of
+    /// the triangles at that `t` may be reported.
+    ///
+    /// Near-first traversal: a node's hit children are sorted by entry distance, the
+    /// farther ones pushed with it and skipped on pop once a nearer hit is known.
+    #[inline]
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, [f64; 2])> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let rt = RayTri::new(ray)?;
+        let rb = RayBox4::new(ray, t_min);
+        let mut t_max = t_max;
+        let mut t_max32 = round_up(t_max);
+        let mut limit = rb.limit(t_max);
+        let mut best: Option<(f64, u32, [f64; 2])> = None;
+        let mut proj = [[0.0; 3]; LEAF_VERTICES];
+        // (child, count, entry): count 0 is an interior node.
+        let mut stack = [(0u32, 0u32, 0f32); STACK];
+        let mut sp = 0usize;
+        let (mut at, mut count) = (0u32, 0u32);
+        loop {
+            if count == 0 {
+                let node = &self.nodes[at as usize];
+                let (tn, mut mask) = rb.test(node, t_max32, t_max);
+                if mask != 0 {
+                    // Sort the hit children by entry (at most four: insertion sort).
+                    let mut order = [(0u32, 0u32, 0f32); 4];
+                    let mut k = 0;
+                    while mask != 0 {
+                        let l = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let e = (node.child[l], u32::from(node.count[l]), tn[l]);
+                        let mut j = k;
+                        while j > 0 && order[j - 1].2 > e.2 {
+                            order[j] = order[j - 1];
+                            j -= 1;
+                        }
+                        order[j] = e;
+                        k += 1;
+                    }
+                    // Farthest first onto the stack, so the nearest pops next.
+                    for &e in order[1..k].iter().rev() {
+                        stack[sp] = e;
+                        sp += 1;
+                    }
+                    (at, count) = (order[0].0, order[0].1);
+                    continue;
+                }
+            } else {
+                let tris = self.project_leaf(&rt, at as usize, &mut proj);
+                for rec in self.leaves[tris..tris + 2 * count as usize].chunks_exact(2) {
+                    let [a, b, c] = corners(rec[1]).map(|i| proj[i]);
+                    if let Some(h) = rt.intersect_projected(a, b, c, t_min, t_max) {
+                        t_max = h.t;
+                        best = Some((h.t, rec[0], [h.b[1], h.b[2]]));
+                    }
+                }
+                if let Some((t, _, _)) = best {
+                    t_max32 = round_up(t);
+                    limit = rb.limit(t);
+                }
+            }
+            loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                let (c, n, e) = stack[sp];
+                if e <= limit {
+                    (at, count) = (c, n);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Whether any triangle is hit in `[t_min, t_max]` (shadow rays): stops
+    /// at the first hit found, unordered.
+    #[inline]
+    pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let Some(rt) = RayTri::new(ray) else {
+            return false;
+        };
+        let rb = RayBox4::new(ray, t_min);
+        let t_max32 = round_up(t_max);
+        let mut stack = [(0u32, 0u32); STACK];
+        let mut proj = [[0.0; 3]; LEAF_VERTICES];
+        let mut sp = 0usize;
+        let (mut at, mut count) = (0u32, 0u32);
+        loop {
+            if count == 0 {
+                let node = &self.nodes[at as usize];
+                let (_, mut mask) = rb.test(node, t_max32, t_max);
+                while mask != 0 {
+                    let l = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    stack[sp] = (node.child[l], u32::from(node.count[l]));
+                    sp += 1;
+                }
+            } else {
+                let tris = self.project_leaf(&rt, at as usize, &mut proj);
+                for rec in self.leaves[tris..tris + 2 * count as usize].chunks_exact(2) {
+                    let [a, b, c] = corners(rec[1]).map(|i| proj[i]);
+                    if rt.intersect_projected(a, b, c, t_min, t_max).is_some() {
+                        return true;
+                    }
+                }
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            (at, count) = stack[sp];
+        }
+    }
+}
+
+/// The most triangles a leaf of the wide tree holds: a binary subtree with this many
+/// or fewer becomes one leaf (its triangles are contiguous in leaf order), which fills
+/// the wide nodes and cuts their number (memory, and cache misses while tracing).
+/// At most 85, so that a leaf's vertices have byte indices.
+pub const LEAF_MAX: u32 = 8;
+
+/// What the collapse needs per binary node: its subtree's triangle count and first
+/// leaf slot.
+struct Collapse<'a> {
+    bin: &'a [Node],
+    count: Vec<u32>,
+    first: Vec<u32>,
+    /// The binary BVH's triangle numbers in leaf order.
+    order: &'a [u32],
+    mesh: &'a TriangleMesh,
+    /// The leaf blocks written so far.
+    leaves: Vec<u32>,
+}
+
+/// The byte-packed corners of a leaf triangle record.
+#[inline(always)]
+fn corners(packed: u32) -> [usize; 3] {
+    [
+        (packed & 0xff) as usize,
+        ((packed >> 8) & 0xff) as usize,
+        ((packed >> 16) & 0xff) as usize,
+    ]
+}
+
+impl<'a> Collapse<'a> {
+    fn new(bin: &'a [Node], order: &'a [u32], mesh: &'a TriangleMesh) -> Collapse<'a> {
+        let mut count = vec![0; bin.len()];
+        let mut first = vec![0; bin.len()];
+        // Children come after their parent (depth-first order), so one backward pass.
+        for i in (0..bin.len()).rev() {
+            let n = &bin[i];
+            if n.is_leaf() {
+                count[i] = n.meta;
+                first[i] = n.offset;
+            } else {
+                count[i] = count[i + 1] + count[n.offset as usize];
+                first[i] = first[i + 1];
+            }
+        }
+        Collapse {
+            bin,
+            count,
+            first,
+            order,
+            mesh,
+            leaves: Vec::with_capacity(order.len() * 6),
+        }
+    }
+
+    /// Writes the leaf block of the binary subtree `c`; returns its offset.
+    fn write_leaf(&mut self, c: usize) -> u32 {
+        let offset = self.leaves.len();
+        let (first, count) = (self.first[c] as usize, self.count[c] as usize);
+        let tris = &self.order[first..first + count];
+        // Distinct vertices in first-use order (a leaf has at most 3·LEAF_MAX).
+        let mut verts: Vec<u32> = Vec::with_capacity(LEAF_VERTICES);
+        let mut packed = Vec::with_capacity(count);
+        for &t in tris {
+            let mut p = 0u32;
+            for (j, &v) in self.mesh.indices()[t as usize].iter().enumerate() {
+                let local = verts.iter().position(|&w| w == v).unwrap_or_else(|| {
+                    verts.push(v);
+                    verts.len() - 1
+                });
+                p |= (local as u32) << (8 * j);
+            }
+            packed.push(p);
+        }
+        self.leaves.push(verts.len() as u32);
+        for &v in &verts {
+            let p = self.mesh.positions()[v as usize];
+            self.leaves.extend(p.map(f32::to_bits));
+        }
+        for (&t, &p) in tris.iter().zip(&packed) {
+            self.leaves.extend([t, p]);
+        }
+        u32::try_from(offset).expect("leaf blocks beyond 2³² words")
+    }
+
+    /// Whether binary node `i` becomes a leaf of the wide tree.
+    fn is_leaf(&self, i: usize) -> bool {
+        self.count[i] <= LEAF_MAX
+    }
+
+    /// Puts binary node `c` into slot `i` of `n`: a leaf child, or interior child
+    /// `index`. The binary boxes are already rounded outward to `f32`.
+    fn set_child(&mut self, n: &mut Node4, i: usize, c: usize, index: u32) {
+        let b = &self.bin[c];
+        for a in 0..3 {
+            n.bounds[2 * a][i] = b.min[a];
+            n.bounds[2 * a + 1][i] = b.max[a];
+        }
+        if self.is_leaf(c) {
+            n.child[i] = self.write_leaf(c);
+            n.count[i] = self.count[c] as u8; // ≤ LEAF_MAX
+        } else {
+            n.child[i] = index;
+            n.count[i] = 0;
+        }
+    }
+
+    /// Collapses the binary subtree under interior node `at` (not a wide leaf) into
+    /// wide nodes appended to `out`; returns the index of the wide node made for `at`.
+    fn collapse(&mut self, at: usize, out: &mut Vec<Node4>) -> u32 {
+        let bin = self.bin;
+        let index = out.len();
+        out.push(Node4::EMPTY);
+        let mut kids = [at + 1, bin[at].offset as usize, 0, 0];
+        let mut k = 2;
+        while k < 4 {
+            // The interior child with the largest box (ties: the first).
+            let mut pick = None;
+            let mut area = f32::NEG_INFINITY;
+            for (j, &c) in kids[..k].iter().enumerate() {
+                if !self.is_leaf(c) {
+                    let a = half_area(&bin[c]);
+                    if pick.is_none() || a > area {
+                        pick = Some(j);
+                        area = a;
+                    }
+                }
+            }
+            let Some(j) = pick else { break };
+            let c = kids[j];
+            kids[j] = c + 1;
+            kids[k] = bin[c].offset as usize;
+            k += 1;
+        }
+        let mut node = Node4::EMPTY;
+        for (i, &c) in kids[..k].iter().enumerate() {
+            let child = if self.is_leaf(c) {
+                0
+            } else {
+                self.collapse(c, out)
+            };
+            self.set_child(&mut node, i, c, child);
+        }
+        out[index] = node;
+        u32::try_from(index).expect("fewer nodes than triangles")
+    }
+}
+
+/// The surface area of a binary node's box (half of it: only the order matters).
+fn half_area(n: &Node) -> f32 {
+    let d = [
+        n.max[0] - n.min[0],
+        n.max[1] - n.min[1],
+        n.max[2] - n.min[2],
+    ];
+    d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::icosphere::icosphere;
+
+    #[test]
+    fn every_triangle_in_exactly_one_leaf_and_boxes_nest() {
+        let m = icosphere(3).unwrap();
+        let acc = MeshAccel::build(&m);
+        let mut seen = vec![0u32; m.triangle_count()];
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let n = &acc.nodes[i];
+            for c in 0..4 {
+                if n.child[c] == EMPTY {
+                    continue;
+                }
+                let lo = [n.bounds[0][c], n.bounds[2][c], n.bounds[4][c]];
+                let hi = [n.bounds[1][c], n.bounds[3][c], n.bounds[5][c]];
+                if n.count[c] == 0 {
+                    let ch = &acc.nodes[n.child[c] as usize];
+                    for l in 0..4 {
+                        if ch.child[l] == EMPTY {
+                            continue;
+                        }
+                        for a in 0..3 {
+                            assert!(ch.bounds[2 * a][l] >= lo[a]);
+                            assert!(ch.bounds[2 * a + 1][l] <= hi[a]);
+                        }
+                    }
+                    stack.push(n.child[c] as usize);
+                } else {
+                    for t in acc.leaf_triangles(n.child[c], n.count[c]) {
+                        let t = t as usize;
+                        seen[t] += 1;
+                        let b = m.triangle_bounds(t);
+                        let (bl, bh) = (b.min.to_array(), b.max.to_array());
+                        for a in 0..3 {
+                            assert!(f64::from(lo[a]) <= bl[a] && bh[a] <= f64::from(hi[a]));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(seen.iter().all(|&s| s == 1));
+    }
+}
