@@ -22,6 +22,12 @@ use crate::ray::Ray;
 /// wide tree is no deeper than the binary one ([`MAX_DEPTH`]).
 const STACK: usize = 3 * MAX_DEPTH + 1;
 
+/// The stack of the usual traversal: enough for trees up to depth 21, which covers
+/// meshes far beyond 10⁹ triangles when the SAH is sane. Deeper trees take a copy of
+/// the traversal with the [`STACK`]-sized array (zeroing 3.5 kB per ray measurably
+/// costs on a 500 ns ray; 0.8 kB does not).
+const SMALL_STACK: usize = 64;
+
 /// A four-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
 /// the vertices, so queries need only the ray.
 ///
@@ -43,6 +49,8 @@ pub struct MeshAccel {
     leaves: Vec<u32>,
     /// The number of triangles.
     len: usize,
+    /// Whether the tree is too deep for [`SMALL_STACK`].
+    deep: bool,
 }
 
 /// The most distinct vertices a leaf block holds.
@@ -96,11 +104,15 @@ impl MeshAccel {
         nodes.shrink_to_fit();
         let mut leaves = c.leaves;
         leaves.shrink_to_fit();
-        MeshAccel {
+        let mut acc = MeshAccel {
             nodes,
             leaves,
             len: mesh.triangle_count(),
-        }
+            deep: false,
+        };
+        // `any` may hold 3 entries per level above a node plus its 4 children.
+        acc.deep = 3 * acc.depth() + 4 > SMALL_STACK;
+        acc
     }
 
     /// The number of triangles.
@@ -173,6 +185,21 @@ impl MeshAccel {
     /// farther ones pushed with it and skipped on pop once a nearer hit is known.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, [f64; 2])> {
+        if self.deep {
+            self.nearest_with::<STACK>(ray, t_min, t_max)
+        } else {
+            self.nearest_with::<SMALL_STACK>(ray, t_min, t_max)
+        }
+    }
+
+    /// [`MeshAccel::nearest`] with a stack of `N` entries (enough for the tree).
+    #[inline(always)]
+    fn nearest_with<const N: usize>(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<(f64, u32, [f64; 2])> {
         if self.nodes.is_empty() {
             return None;
         }
@@ -184,36 +211,66 @@ impl MeshAccel {
         let mut best: Option<(f64, u32, [f64; 2])> = None;
         let mut proj = [[0.0; 3]; LEAF_VERTICES];
         // (child, count, entry): count 0 is an interior node.
-        let mut stack = [(0u32, 0u32, 0f32); STACK];
+        let mut stack = [(0u32, 0u32, 0f32); N];
         let mut sp = 0usize;
         let (mut at, mut count) = (0u32, 0u32);
         loop {
             if count == 0 {
                 let node = &self.nodes[at as usize];
                 let (tn, mut mask) = rb.test(node, t_max32, t_max);
-                if mask != 0 {
-                    // Sort the hit children by entry (at most four: insertion sort).
-                    let mut order = [(0u32, 0u32, 0f32); 4];
-                    let mut k = 0;
-                    while mask != 0 {
-                        let l = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        let e = (node.child[l], u32::from(node.count[l]), tn[l]);
-                        let mut j = k;
-                        while j > 0 && order[j - 1].2 > e.2 {
-                            order[j] = order[j - 1];
-                            j -= 1;
-                        }
-                        order[j] = e;
-                        k += 1;
+                let child = |l: u32| {
+                    let l = l as usize;
+                    (node.child[l], u32::from(node.count[l]), tn[l])
+                };
+                // The number of hits, without `popcnt` (not in baseline x86-64).
+                let rest = mask & mask.wrapping_sub(1);
+                let hits = if mask == 0 {
+                    0
+                } else if rest == 0 {
+                    1
+                } else if rest & (rest - 1) == 0 {
+                    2
+                } else {
+                    3
+                };
+                match hits {
+                    0 => {}
+                    1 => {
+                        (at, count, _) = child(mask.trailing_zeros());
+                        continue;
                     }
-                    // Farthest first onto the stack, so the nearest pops next.
-                    for &e in order[1..k].iter().rev() {
-                        stack[sp] = e;
+                    2 => {
+                        let a = child(mask.trailing_zeros());
+                        let b = child(31 - mask.leading_zeros());
+                        let (near, far) = if b.2 < a.2 { (b, a) } else { (a, b) };
+                        stack[sp] = far;
                         sp += 1;
+                        (at, count, _) = near;
+                        continue;
                     }
-                    (at, count) = (order[0].0, order[0].1);
-                    continue;
+                    _ => {
+                        // Sort the hit children by entry (insertion sort of three or
+                        // four), push the farther ones farthest first.
+                        let mut order = [(0u32, 0u32, 0f32); 4];
+                        let mut k = 0;
+                        while mask != 0 {
+                            let e = child(mask.trailing_zeros());
+                            mask &= mask - 1;
+                            let mut j = k;
+                            while j > 0 && order[j - 1].2 > e.2 {
+                                order[j] = order[j - 1];
+                                j -= 1;
+                            }
+                            order[j] = e;
+                            k += 1;
+                        }
+                        for &e in order[1..k].iter().rev() {
+                            stack[sp] = e;
+                            sp += 1;
+                        }
+                        (at, count, _) = order[0];
+                        continue;
+                    }
                 }
             } else {
                 let tris = self.project_leaf(&rt, at as usize, &mut proj);
@@ -247,6 +304,16 @@ impl MeshAccel {
     /// at the first hit found, unordered.
     #[inline]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        if self.deep {
+            self.any_with::<STACK>(ray, t_min, t_max)
+        } else {
+            self.any_with::<SMALL_STACK>(ray, t_min, t_max)
+        }
+    }
+
+    /// [`MeshAccel::any`] with a stack of `N` entries (enough for the tree).
+    #[inline(always)]
+    fn any_with<const N: usize>(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
@@ -255,7 +322,7 @@ impl MeshAccel {
         };
         let rb = RayBox4::new(ray, t_min);
         let t_max32 = round_up(t_max);
-        let mut stack = [(0u32, 0u32); STACK];
+        let mut stack = [(0u32, 0u32); N];
         let mut proj = [[0.0; 3]; LEAF_VERTICES];
         let mut sp = 0usize;
         let (mut at, mut count) = (0u32, 0u32);

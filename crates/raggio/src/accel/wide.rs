@@ -110,10 +110,9 @@ impl Node4 {
 /// is the near plane, and the origin rounded for the near and the far plane.
 #[derive(Clone, Copy, Debug)]
 pub struct RayBox4 {
-    /// Row index (into [`Node4::bounds`]) of the near plane per axis: `2a` or `2a + 1`.
-    near_row: [usize; 3],
-    /// Row index of the far plane per axis.
-    far_row: [usize; 3],
+    /// Per axis whether the direction is negative (−0 included): the near plane is then
+    /// the box's upper row.
+    neg: [bool; 3],
     /// The origin rounded away from the near plane (so near distances only shrink).
     o_near: [f32; 3],
     /// The origin rounded towards the far plane (so far distances only grow).
@@ -134,8 +133,7 @@ impl RayBox4 {
     pub fn new(ray: &Ray, t_min: f64) -> RayBox4 {
         let o = ray.origin.to_array();
         let d = ray.direction.to_array();
-        let mut near_row = [0; 3];
-        let mut far_row = [0; 3];
+        let mut negs = [false; 3];
         let mut o_near = [0.0; 3];
         let mut o_far = [0.0; 3];
         let mut inv = [0.0; 3];
@@ -145,16 +143,13 @@ impl RayBox4 {
             // −0 gives −∞ and counts as negative, as in `RayBox`.
             let neg = i < 0.0;
             let (lo, hi) = (round_down(o[a]), round_up(o[a]));
+            negs[a] = neg;
             if neg {
                 // Near plane is the max row; t = (b − o)·inv with inv < 0 shrinks as
                 // b − o grows: round o down for the near plane, up for the far one.
-                near_row[a] = 2 * a + 1;
-                far_row[a] = 2 * a;
                 o_near[a] = lo;
                 o_far[a] = hi;
             } else {
-                near_row[a] = 2 * a;
-                far_row[a] = 2 * a + 1;
                 o_near[a] = hi;
                 o_far[a] = lo;
             }
@@ -164,8 +159,7 @@ impl RayBox4 {
                 && (ai.is_infinite() || (7.9e-31..=1.2e30).contains(&ai));
         }
         RayBox4 {
-            near_row,
-            far_row,
+            neg: negs,
             o_near,
             o_far,
             inv,
@@ -201,8 +195,9 @@ impl RayBox4 {
         let mut tn = [self.t_min; 4];
         let mut tf = [t_max32; 4];
         for a in 0..3 {
-            let near = &b[self.near_row[a]];
-            let far = &b[self.far_row[a]];
+            // Constant row indices and a select (no bounds checks on the rows).
+            let (lo, hi) = (&b[2 * a], &b[2 * a + 1]);
+            let (near, far) = if self.neg[a] { (hi, lo) } else { (lo, hi) };
             for l in 0..4 {
                 let n = (near[l] - self.o_near[a]) * self.inv[a];
                 let f = (far[l] - self.o_far[a]) * self.inv[a];

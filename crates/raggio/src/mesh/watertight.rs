@@ -154,12 +154,14 @@ impl RayTri {
         let mut u = edge(c, b);
         let mut v = edge(a, c);
         let mut w = edge(b, a);
-        if u == 0.0 || v == 0.0 || w == 0.0 {
+        // Non-short-circuit `|`/`&`: one well-predicted branch instead of six
+        // data-dependent ones (the sign tests are what a BVH leaf mostly does).
+        if (u == 0.0) | (v == 0.0) | (w == 0.0) {
             u = edge_exact(c, b);
             v = edge_exact(a, c);
             w = edge_exact(b, a);
         }
-        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        if ((u < 0.0) | (v < 0.0) | (w < 0.0)) & ((u > 0.0) | (v > 0.0) | (w > 0.0)) {
             return None;
         }
         let det = u + v + w;
