@@ -99,7 +99,8 @@ impl MeshAccel {
             c.set_child(&mut n, 0, 0, 0);
             nodes.push(n);
         } else {
-            c.collapse(0, &mut nodes);
+            nodes.push(Node4::EMPTY);
+            c.collapse(0, 0, &mut nodes);
         }
         nodes.shrink_to_fit();
         let mut leaves = c.leaves;
@@ -461,11 +462,12 @@ impl<'a> Collapse<'a> {
     }
 
     /// Collapses the binary subtree under interior node `at` (not a wide leaf) into
-    /// wide nodes appended to `out`; returns the index of the wide node made for `at`.
-    fn collapse(&mut self, at: usize, out: &mut Vec<Node4>) -> u32 {
+    /// the wide node `out[index]` and the nodes it appends to `out`. A node's interior
+    /// children are placed next to each other (and its leaf blocks too), so the
+    /// siblings a traversal visits after the nearest child share cache lines and pages
+    /// with it (Embree lays BVH4 nodes out the same way).
+    fn collapse(&mut self, at: usize, index: usize, out: &mut Vec<Node4>) {
         let bin = self.bin;
-        let index = out.len();
-        out.push(Node4::EMPTY);
         let mut kids = [at + 1, bin[at].offset as usize, 0, 0];
         let mut k = 2;
         while k < 4 {
@@ -488,16 +490,23 @@ impl<'a> Collapse<'a> {
             k += 1;
         }
         let mut node = Node4::EMPTY;
+        let mut slots = [0usize; 4];
         for (i, &c) in kids[..k].iter().enumerate() {
             let child = if self.is_leaf(c) {
                 0
             } else {
-                self.collapse(c, out)
+                slots[i] = out.len();
+                out.push(Node4::EMPTY);
+                u32::try_from(slots[i]).expect("fewer nodes than triangles")
             };
             self.set_child(&mut node, i, c, child);
         }
         out[index] = node;
-        u32::try_from(index).expect("fewer nodes than triangles")
+        for (i, &c) in kids[..k].iter().enumerate() {
+            if !self.is_leaf(c) {
+                self.collapse(c, slots[i], out);
+            }
+        }
     }
 }
 
