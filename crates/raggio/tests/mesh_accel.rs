@@ -102,7 +102,7 @@ proptest! {
         for _ in 0..200 {
             let tri = m.indices()[rng.next_u32() as usize % m.triangle_count()];
             let (a, b) = (vertex(&m, tri[0]), vertex(&m, tri[1]));
-            let target = if rng.next_u32() % 2 == 0 { a } else { (a + b) * 0.5 };
+            let target = if rng.next_u32() & 1 == 0 { a } else { (a + b) * 0.5 };
             let o = uniform_sphere([rng.next_f64(), rng.next_f64()]) * 3.0;
             let ray = Ray::new(o, target - o);
             agree(&acc, &m, &ray, 0.0, f64::INFINITY).map_err(TestCaseError::fail)?;
