@@ -415,21 +415,21 @@ impl<'a> Collapse<'a> {
         let (first, count) = (self.first[c] as usize, self.count[c] as usize);
         let tris = &self.order[first..first + count];
         // Distinct vertices in first-use order (a leaf has at most 3·LEAF_MAX).
-        let mut verts: Vec<u32> = Vec::with_capacity(LEAF_VERTICES);
-        let mut packed = Vec::with_capacity(count);
-        for &t in tris {
-            let mut p = 0u32;
+        let mut verts = [0u32; LEAF_VERTICES];
+        let mut nv = 0;
+        let mut packed = [0u32; LEAF_MAX as usize];
+        for (&t, p) in tris.iter().zip(&mut packed) {
             for (j, &v) in self.mesh.indices()[t as usize].iter().enumerate() {
-                let local = verts.iter().position(|&w| w == v).unwrap_or_else(|| {
-                    verts.push(v);
-                    verts.len() - 1
+                let local = verts[..nv].iter().position(|&w| w == v).unwrap_or_else(|| {
+                    verts[nv] = v;
+                    nv += 1;
+                    nv - 1
                 });
-                p |= (local as u32) << (8 * j);
+                *p |= (local as u32) << (8 * j);
             }
-            packed.push(p);
         }
-        self.leaves.push(verts.len() as u32);
-        for &v in &verts {
+        self.leaves.push(nv as u32);
+        for &v in &verts[..nv] {
             let p = self.mesh.positions()[v as usize];
             self.leaves.extend(p.map(f32::to_bits));
         }
