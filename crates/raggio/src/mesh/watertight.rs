@@ -112,9 +112,13 @@ impl RayTri {
     /// triangles lands on the same bits for all of them.
     #[inline(always)]
     pub fn project(&self, p: Point3) -> [f64; 3] {
-        let a = p - self.origin;
-        let z = a[self.kz];
-        [a[self.kx] - self.sx * z, a[self.ky] - self.sy * z, z]
+        // An array, not `Vec3`'s `match` indexing: the axis choice becomes address
+        // arithmetic (`& 3` keeps the index in bounds without a check; `kx`, `ky`,
+        // `kz` are always 0–2).
+        let d = p - self.origin;
+        let a = [d.x, d.y, d.z, d.z];
+        let z = a[self.kz & 3];
+        [a[self.kx & 3] - self.sx * z, a[self.ky & 3] - self.sy * z, z]
     }
 
     /// The intersection of the ray with triangle `(p0, p1, p2)` in `[t_min, t_max]`, or
