@@ -118,7 +118,11 @@ impl RayTri {
         let d = p - self.origin;
         let a = [d.x, d.y, d.z, d.z];
         let z = a[self.kz & 3];
-        [a[self.kx & 3] - self.sx * z, a[self.ky & 3] - self.sy * z, z]
+        [
+            a[self.kx & 3] - self.sx * z,
+            a[self.ky & 3] - self.sy * z,
+            z,
+        ]
     }
 
     /// The intersection of the ray with triangle `(p0, p1, p2)` in `[t_min, t_max]`, or
