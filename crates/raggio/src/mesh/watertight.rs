@@ -111,10 +111,18 @@ impl RayTri {
     /// The operations depend only on the ray and `p`, so a vertex shared by several
     /// triangles lands on the same bits for all of them.
     #[inline(always)]
-    fn project(&self, p: Point3) -> [f64; 3] {
-        let a = p - self.origin;
-        let z = a[self.kz];
-        [a[self.kx] - self.sx * z, a[self.ky] - self.sy * z, z]
+    pub fn project(&self, p: Point3) -> [f64; 3] {
+        // An array, not `Vec3`'s `match` indexing: the axis choice becomes address
+        // arithmetic (`& 3` keeps the index in bounds without a check; `kx`, `ky`,
+        // `kz` are always 0–2).
+        let d = p - self.origin;
+        let a = [d.x, d.y, d.z, d.z];
+        let z = a[self.kz & 3];
+        [
+            a[self.kx & 3] - self.sx * z,
+            a[self.ky & 3] - self.sy * z,
+            z,
+        ]
     }
 
     /// The intersection of the ray with triangle `(p0, p1, p2)` in `[t_min, t_max]`, or
@@ -128,20 +136,40 @@ impl RayTri {
         t_min: f64,
         t_max: f64,
     ) -> Option<TriHit> {
-        let a = self.project(p0);
-        let b = self.project(p1);
-        let c = self.project(p2);
+        self.intersect_projected(
+            self.project(p0),
+            self.project(p1),
+            self.project(p2),
+            t_min,
+            t_max,
+        )
+    }
+
+    /// [`RayTri::intersect`] on vertices already moved into the ray's frame by
+    /// [`RayTri::project`]: a BVH leaf projects each of its shared vertices once and
+    /// tests its triangles on the results, with bit-identical outcomes.
+    #[inline]
+    pub fn intersect_projected(
+        &self,
+        a: [f64; 3],
+        b: [f64; 3],
+        c: [f64; 3],
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<TriHit> {
         // The edge functions, each opposite one vertex: u for edge p1→p2, v for p2→p0,
         // w for p0→p1 (the paper's U, V, W).
         let mut u = edge(c, b);
         let mut v = edge(a, c);
         let mut w = edge(b, a);
-        if u == 0.0 || v == 0.0 || w == 0.0 {
+        // Non-short-circuit `|`/`&`: one well-predicted branch instead of six
+        // data-dependent ones (the sign tests are what a BVH leaf mostly does).
+        if (u == 0.0) | (v == 0.0) | (w == 0.0) {
             u = edge_exact(c, b);
             v = edge_exact(a, c);
             w = edge_exact(b, a);
         }
-        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        if ((u < 0.0) | (v < 0.0) | (w < 0.0)) & ((u > 0.0) | (v > 0.0) | (w > 0.0)) {
             return None;
         }
         let det = u + v + w;
