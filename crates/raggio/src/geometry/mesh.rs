@@ -2,13 +2,13 @@
 //! bottom-level acceleration structure, intersected with the watertight test of Woop,
 //! Benthin and Wald (2013, [`crate::mesh::watertight`]).
 //!
-//! The accelerator is reached only through [`Mesh::nearest`] and [`Mesh::any`], so that
-//! a faster one can replace the [`Bvh`] here and nowhere else.
+//! The accelerator, a four-wide BVH with self-contained leaves ([`MeshAccel`]), is
+//! reached only through [`Mesh::nearest`] and [`Mesh::any`].
 
 use super::Shape;
-use crate::accel::{Bvh, Primitive};
+use crate::accel::MeshAccel;
 use crate::hit::SurfacePoint;
-use crate::math::{Aabb, Point3};
+use crate::math::Aabb;
 use crate::mesh::{RayTri, TriHit, TriangleMesh};
 use crate::ray::Ray;
 use std::sync::Arc;
@@ -18,24 +18,9 @@ use std::sync::Arc;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     triangles: Arc<TriangleMesh>,
-    blas: Arc<Bvh>,
+    blas: Arc<MeshAccel>,
     bounds: Option<Aabb>,
     smooth: bool,
-}
-
-/// One triangle of a mesh as a BVH primitive: its exact box and its vertex centroid.
-struct Tri<'a>(&'a TriangleMesh, usize);
-
-impl Primitive for Tri<'_> {
-    #[inline]
-    fn bounds(&self) -> Aabb {
-        self.0.triangle_bounds(self.1)
-    }
-
-    #[inline]
-    fn centroid(&self) -> Point3 {
-        self.0.centroid(self.1)
-    }
 }
 
 impl Mesh {
@@ -43,11 +28,7 @@ impl Mesh {
     /// pool). `smooth` interpolates the vertex normals for shading when the mesh has
     /// them; otherwise every triangle shades with its geometric normal.
     pub fn new(triangles: Arc<TriangleMesh>, smooth: bool) -> Mesh {
-        let prims: Vec<Tri<'_>> = (0..triangles.triangle_count())
-            .map(|t| Tri(&triangles, t))
-            .collect();
-        let blas = Arc::new(Bvh::build(&prims));
-        drop(prims);
+        let blas = Arc::new(MeshAccel::build(&triangles));
         let bounds = triangles.bounds();
         Mesh {
             triangles,
@@ -92,27 +73,15 @@ impl Mesh {
     /// The nearest hit in `[t_min, t_max]`: its `t` and the triangle's index.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
-        let rt = RayTri::new(ray)?;
-        let m = &*self.triangles;
         self.blas
-            .nearest(ray, t_min, t_max, |tri, _, t_max| {
-                let [a, b, c] = m.vertices(tri as usize);
-                rt.intersect(a, b, c, t_min, t_max).map(|h| h.t)
-            })
-            .map(|(tri, t)| (t, tri))
+            .nearest(ray, t_min, t_max)
+            .map(|(t, tri, _)| (t, tri))
     }
 
     /// Whether any triangle is hit in `[t_min, t_max]` (the shadow-ray query).
     #[inline]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        let Some(rt) = RayTri::new(ray) else {
-            return false;
-        };
-        let m = &*self.triangles;
-        self.blas.any(ray, t_min, t_max, |tri, _, t_max| {
-            let [a, b, c] = m.vertices(tri as usize);
-            rt.intersect(a, b, c, t_min, t_max).is_some()
-        })
+        self.blas.any(ray, t_min, t_max)
     }
 
     /// The surface at parameter `t` of `ray` on triangle `tri`, which [`Mesh::nearest`]
