@@ -195,28 +195,63 @@ fn tile_with<C: Camera>(
             };
             let mut sum = Color::BLACK;
             let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
-            for &offset in samples.iter() {
-                let lens = if uses_lens {
-                    tracer.next_2d()
-                } else {
-                    [0.5; 2]
-                };
-                let sample = CameraSample {
-                    col,
-                    row,
-                    offset,
-                    lens,
-                };
-                let l = match camera.generate_ray(&vp, &sample) {
-                    Some(ray) => tracer.trace_primary(&ray),
-                    None => scene.world.background,
-                };
+            let mut add = |l: Color, offset: [f64; 2]| {
                 sum += l;
                 if weighted {
                     let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
                     weighted_sum += l * w;
                     weight_sum += w;
                 }
+            };
+            let ray_at = |offset, lens| {
+                camera.generate_ray(
+                    &vp,
+                    &CameraSample {
+                        col,
+                        row,
+                        offset,
+                        lens,
+                    },
+                )
+            };
+            // Without a lens no random number is drawn between two samples' rays, so
+            // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
+            // the same image, bit for bit.
+            let mut paired = 0;
+            if !uses_lens {
+                for pair in samples.chunks_exact(2) {
+                    let (a, b) = (pair[0], pair[1]);
+                    match (ray_at(a, [0.5; 2]), ray_at(b, [0.5; 2])) {
+                        (Some(ra), Some(rb)) => {
+                            let [la, lb] = tracer.trace_primary2(&[ra, rb]);
+                            add(la, a);
+                            add(lb, b);
+                        }
+                        (ra, rb) => {
+                            for (ray, offset) in [(ra, a), (rb, b)] {
+                                add(
+                                    ray.map_or(scene.world.background, |r| {
+                                        tracer.trace_primary(&r)
+                                    }),
+                                    offset,
+                                );
+                            }
+                        }
+                    }
+                }
+                paired = samples.len() / 2 * 2;
+            }
+            for &offset in &samples[paired..] {
+                let lens = if uses_lens {
+                    tracer.next_2d()
+                } else {
+                    [0.5; 2]
+                };
+                let l = match ray_at(offset, lens) {
+                    Some(ray) => tracer.trace_primary(&ray),
+                    None => scene.world.background,
+                };
+                add(l, offset);
             }
             // The box filter: the mean of the pixel's samples (RTFGU §4.1). A weighted
             // filter: Σ wᵢ Lᵢ / Σ wᵢ (pbrt-v4 §8.8.1), falling back to the mean in the

@@ -9,6 +9,7 @@ use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
 use crate::math::{Aabb, Point3, Vec3};
 use crate::ray::{Ray, RayKind, RayStats, EPSILON};
+use wide::f64x2;
 
 /// One object of the scene: a shape and the index of its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -264,6 +265,86 @@ impl World {
             self.nearest_rest(ray, &mut best);
         }
         (best.object != u32::MAX).then_some((best.t, best.object as usize, best.part))
+    }
+
+    /// [`World::nearest_t`] for two rays at once, with the same result for each as
+    /// alone, bit for bit: the spheres' and planes' arithmetic runs in two lanes (SSE2
+    /// packs them: one `divpd` or `sqrtpd` for two rays), each lane with its own
+    /// nearest hit so far; the other shapes are then tested ray by ray. Camera rays come
+    /// in pairs from the pixel's samples (`render.rs`).
+    #[inline(always)]
+    pub fn nearest_t2(&self, rays: &[Ray; 2], t_max: f64) -> [Option<(f64, usize, u32)>; 2] {
+        let eps = self.epsilon;
+        let ix = &self.index;
+        let mut best = [Best {
+            t: t_max,
+            object: u32::MAX,
+            part: 0,
+        }; 2];
+        let pair = |a: f64, b: f64| f64x2::from([a, b]);
+        let splat = f64x2::splat;
+        let [o0, o1] = [rays[0].origin, rays[1].origin];
+        let [d0, d1] = [rays[0].direction, rays[1].direction];
+        let (ox, oy, oz) = (pair(o0.x, o1.x), pair(o0.y, o1.y), pair(o0.z, o1.z));
+        let (dx, dy, dz) = (pair(d0.x, d1.x), pair(d0.y, d1.y), pair(d0.z, d1.z));
+        // Sphere::roots, term by term in the same order (Ray Tracing Gems ch. 7); the
+        // negation flips the sign bit, as `-x` does on an `f64`.
+        let a = dx * dx + dy * dy + dz * dz;
+        for (s, i) in &ix.spheres {
+            let r2 = splat(s.radius * s.radius);
+            let fx = ox - splat(s.center.x);
+            let fy = oy - splat(s.center.y);
+            let fz = oz - splat(s.center.z);
+            let b = fx * dx + fy * dy + fz * dz;
+            let k = b / a;
+            let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
+            let disc = a * (r2 - (px * px + py * py + pz * pz));
+            let d = disc.to_array();
+            if !(d[0] >= 0.0 || d[1] >= 0.0) {
+                continue;
+            }
+            let c = (fx * fx + fy * fy + fz * fz) - r2;
+            let q = (b + disc.sqrt().copysign(b)) ^ splat(-0.0);
+            let (q, t0, t1) = (q.to_array(), (c / q).to_array(), (q / a).to_array());
+            for l in 0..2 {
+                if !(d[l] >= 0.0) {
+                    continue;
+                }
+                let (lo, hi) = if q[l] == 0.0 {
+                    (0.0, 0.0)
+                } else if t0[l] <= t1[l] {
+                    (t0[l], t1[l])
+                } else {
+                    (t1[l], t0[l])
+                };
+                let tm = best[l].t;
+                if lo >= eps && lo <= tm {
+                    best[l].offer(lo, *i, 0);
+                } else if hi >= eps && hi <= tm {
+                    best[l].offer(hi, *i, 0);
+                }
+            }
+        }
+        // Plane::hit_t likewise.
+        for (p, i) in &ix.planes {
+            let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
+            let denom = dx * nx + dy * ny + dz * nz;
+            let t = ((splat(p.point.x) - ox) * nx
+                + (splat(p.point.y) - oy) * ny
+                + (splat(p.point.z) - oz) * nz)
+                / denom;
+            let (denom, t) = (denom.to_array(), t.to_array());
+            for l in 0..2 {
+                if denom[l] != 0.0 && t[l] >= eps && t[l] <= best[l].t && t[l].is_finite() {
+                    best[l].offer(t[l], *i, 0);
+                }
+            }
+        }
+        if !ix.others.is_empty() || !ix.bvh_prims.is_empty() {
+            self.nearest_rest(&rays[0], &mut best[0]);
+            self.nearest_rest(&rays[1], &mut best[1]);
+        }
+        best.map(|b| (b.object != u32::MAX).then_some((b.t, b.object as usize, b.part)))
     }
 
     /// The rest of [`World::nearest_t`]: the other shapes, and the BVH.

@@ -165,4 +165,27 @@ proptest! {
         prop_assert_eq!(got, best);
         prop_assert_eq!(world.occluded(&ray, t_max), best.is_some());
     }
+
+    /// Two rays traced as a pair get exactly what each gets alone (the paired search
+    /// repeats the sphere and plane arithmetic in SIMD lanes).
+    #[test]
+    fn a_ray_pair_gets_what_each_ray_gets_alone(
+        geoms in prop::collection::vec(mixed_geometry(), 0..14),
+        a in ray_towards(Vec3::ZERO, 800.0),
+        b in ray_towards(Vec3::ZERO, 800.0),
+        same_origin in any::<bool>(),
+        t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
+    ) {
+        let world = World::new(
+            geoms.into_iter().map(|geometry| Object { geometry, material: 0 }).collect(),
+            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
+        );
+        // Camera rays of one pixel often share the origin (a pinhole).
+        let b = if same_origin { Ray::new(a.origin, b.direction) } else { b };
+        let pair = world.nearest_t2(&[a, b], t_max);
+        let alone = [world.nearest_t(&a, t_max), world.nearest_t(&b, t_max)];
+        // Bit for bit, NaN-free: compare the bits of t.
+        let bits = |h: [Option<(f64, usize, u32)>; 2]| h.map(|o| o.map(|(t, i, p)| (t.to_bits(), i, p)));
+        prop_assert_eq!(bits(pair), bits(alone));
+    }
 }

@@ -80,6 +80,21 @@ impl Tracer<'_> {
         self.radiance(ray)
     }
 
+    /// [`Tracer::trace_primary`] for two camera rays, traced together
+    /// ([`World::nearest_t2`]) and shaded in order, first `rays[0]` then `rays[1]`: the
+    /// same colours, and the same random numbers drawn in the same order, as two calls.
+    #[inline]
+    pub fn trace_primary2(&mut self, rays: &[Ray; 2]) -> [Color; 2] {
+        self.depth = 0;
+        self.stats.count(RayKind::Primary);
+        self.stats.count(RayKind::Primary);
+        let hits = self.world.nearest_t2(rays, f64::INFINITY);
+        [
+            self.shade_nearest(&rays[0], hits[0]).0,
+            self.shade_nearest(&rays[1], hits[1]).0,
+        ]
+    }
+
     /// The radiance arriving along a reflected or refracted ray, one bounce deeper, or
     /// black beyond the integrator's maximum depth.
     pub fn trace_secondary(&mut self, ray: &Ray) -> Color {
@@ -183,8 +198,15 @@ impl Tracer<'_> {
 
     #[inline(always)]
     fn radiance_and_distance(&mut self, ray: &Ray) -> (Color, f64) {
+        let nearest = self.world.nearest_t(ray, f64::INFINITY);
+        self.shade_nearest(ray, nearest)
+    }
+
+    /// The radiance along `ray` given its nearest hit, and the distance to it.
+    #[inline(always)]
+    fn shade_nearest(&mut self, ray: &Ray, nearest: Option<(f64, usize, u32)>) -> (Color, f64) {
         let world = self.world;
-        let Some((t, object, part)) = world.nearest_t(ray, f64::INFINITY) else {
+        let Some((t, object, part)) = nearest else {
             return (world.miss(ray), f64::INFINITY);
         };
         let material = &world.materials[world.objects()[object].material];
