@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up the benchmark's throwaway Python environment: a venv in bench/.venv with
-# Mitsuba 3 (pinned) and numpy, and Debian's libLLVM 19 for Dr.Jit's LLVM backend
-# (the `llvm_ad_rgb` variant). Idempotent: a second run only checks and exits.
+# Mitsuba 3 and embreex (both pinned) and numpy, and Debian's libLLVM 19 for Dr.Jit's
+# LLVM backend (the `llvm_ad_rgb` variant). Idempotent: a second run only checks.
 #
 #   bash bench/setup.sh            # then: bench/mitsuba/compare.py … (see README.md)
 #
@@ -12,6 +12,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 venv="${BENCH_VENV:-$here/.venv}"
 python="${PYTHON:-python3}"
 mitsuba_version="3.9.1"
+embreex_version="4.4.0.post1"
 llvm_pkg="libllvm19"
 llvm_lib="/usr/lib/x86_64-linux-gnu/libLLVM-19.so"
 
@@ -35,19 +36,21 @@ if [ ! -e "$llvm_lib" ]; then
     done
 fi
 
-# 2. The venv with Mitsuba and numpy.
+# 2. The venv with Mitsuba, embreex (Embree 4 for Python, bench/bench.py's rays) and numpy.
 if [ ! -x "$venv/bin/python" ]; then
     echo "setup: creating $venv" >&2
     "$python" -m venv "$venv"
 fi
-if ! "$venv/bin/python" - "$mitsuba_version" <<'PY' 2>/dev/null
+if ! "$venv/bin/python" - "$mitsuba_version" "$embreex_version" <<'PY' 2>/dev/null
 import sys, importlib.metadata as md
 assert md.version("mitsuba") == sys.argv[1]
+assert md.version("embreex") == sys.argv[2]
 md.version("numpy")
 PY
 then
-    echo "setup: installing mitsuba==$mitsuba_version and numpy" >&2
-    "$venv/bin/python" -m pip install -q --disable-pip-version-check "mitsuba==$mitsuba_version" numpy
+    echo "setup: installing mitsuba==$mitsuba_version, embreex==$embreex_version and numpy" >&2
+    "$venv/bin/python" -m pip install -q --disable-pip-version-check \
+        "mitsuba==$mitsuba_version" "embreex==$embreex_version" numpy
 fi
 
 # 3. Record where libLLVM is, for compare.py (it also looks by itself), and check the
@@ -63,5 +66,6 @@ for v in ("scalar_rgb", "llvm_ad_rgb"):
         ok.append(v)
     except Exception as e:  # noqa: BLE001
         print(f"setup: warning: variant {v} unusable: {e}")
-print(f"setup: mitsuba {mi.__version__}, variants: {', '.join(ok)}")
+import importlib.metadata as md
+print(f"setup: mitsuba {mi.__version__}, variants: {', '.join(ok)}; embreex {md.version('embreex')}")
 PY

@@ -304,7 +304,7 @@ def build_scene(a):
             raggio_scene.write_text(json.dumps(doc, indent=1))
             warn(f"removed {n} ambient light(s) from both renderers' scene "
                  f"(raggio renders {raggio_scene})")
-    sc = scenes.parse(doc)
+    sc = scenes.parse(doc, Path(a.scene).parent)
     sc.set_resolution(a.width, a.height)
     if a.spp:
         sc.samples = a.spp

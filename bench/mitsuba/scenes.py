@@ -15,6 +15,8 @@ seed scenes use, with raggio's defaults, and builds the equivalent Mitsuba scene
   sphere center/radius                 `sphere` center/radius
   plane point/normal                   `rectangle` scaled far beyond the scene, its +z
                                          turned to the normal (Mitsuba has no plane)
+  mesh file (PLY, no transform)        `ply` filename, face_normals unless the file has
+                                         vertex normals (raggio shades flat without them)
   flat colour (all materials flat)     integrator `aov` "albedo", `diffuse` reflectance =
                                          colour: the albedo image is the flat colour
   matte kd·cd (no ambient light)       `diffuse` reflectance = kd·cd, integrator `direct`
@@ -149,6 +151,8 @@ class Scene:
             if o["type"] == "sphere":
                 pts.append(o["center"])
                 r = max(r, o["radius"])
+            elif o["type"] == "mesh":
+                pts += o["bounds"]
             else:
                 pts.append(o["point"])
         for l in self.lights:
@@ -169,8 +173,49 @@ def _material(m: dict) -> Material:
     raise Unsupported(f"material type {kind!r}")
 
 
-def parse(doc: dict) -> Scene:
-    """A raggio scene document (as loaded by `load`) with raggio's defaults filled in."""
+def ply_info(path: Path) -> tuple[list, bool]:
+    """A PLY mesh's bounding box corners and whether it has vertex normals (for the
+    scene's extent and Mitsuba's `face_normals`). Reads binary little-endian files whose
+    first element is `vertex` with scalar properties only (what the benchmark writes);
+    other layouts are refused with `Unsupported`."""
+    import numpy as np
+
+    data = path.read_bytes()
+    end = data.find(b"end_header\n")
+    if not data.startswith(b"ply") or end < 0:
+        raise Unsupported(f"{path}: not a PLY file")
+    header = data[:end].decode("ascii", "replace").splitlines()
+    if "format binary_little_endian 1.0" not in header:
+        raise Unsupported(f"{path}: only binary little-endian PLY is mapped to Mitsuba here")
+    types = {"char": "i1", "uchar": "u1", "short": "<i2", "ushort": "<u2", "int": "<i4",
+             "uint": "<u4", "float": "<f4", "double": "<f8", "int8": "i1", "uint8": "u1",
+             "int16": "<i2", "uint16": "<u2", "int32": "<i4", "uint32": "<u4",
+             "float32": "<f4", "float64": "<f8"}
+    count, props, element = 0, [], None
+    for line in header:
+        w = line.split()
+        if w[:1] == ["element"]:
+            if element is None and w[1] != "vertex":
+                raise Unsupported(f"{path}: the vertex element must come first")
+            element = w[1]
+            if element == "vertex":
+                count = int(w[2])
+        elif w[:1] == ["property"] and element == "vertex":
+            if w[1] == "list":
+                raise Unsupported(f"{path}: list property in the vertex element")
+            props.append((w[2], types[w[1]]))
+    names = [n for n, _ in props]
+    if not {"x", "y", "z"} <= set(names):
+        raise Unsupported(f"{path}: vertices without x, y, z")
+    v = np.frombuffer(data, dtype=np.dtype(props), count=count, offset=end + len("end_header\n"))
+    xyz = np.stack([v["x"], v["y"], v["z"]], axis=1).astype(np.float64)
+    return [xyz.min(axis=0).tolist(), xyz.max(axis=0).tolist()], {"nx", "ny", "nz"} <= set(names)
+
+
+def parse(doc: dict, base: Path | None = None) -> Scene:
+    """A raggio scene document (as loaded by `load`) with raggio's defaults filled in.
+    `base` is the directory that relative mesh file names are read from (the scene
+    file's, as raggio does)."""
     img = doc["image"]
     cam = doc.get("camera", {})
     if cam.get("type", "orthographic") != "orthographic":
@@ -224,6 +269,14 @@ def parse(doc: dict) -> Scene:
             obj = dict(type="sphere", center=_vec(o["center"]), radius=float(o["radius"]))
         elif t == "plane":
             obj = dict(type="plane", point=_vec(o["point"]), normal=_norm(_vec(o["normal"])))
+        elif t == "mesh":
+            extra = set(o) - {"type", "file", "material"}
+            if extra:
+                raise Unsupported(f"mesh keys {sorted(extra)} (only file and material)")
+            f = Path(o["file"])
+            f = f if f.is_absolute() or base is None else Path(base) / f
+            bounds, normals = ply_info(f)
+            obj = dict(type="mesh", file=str(f.resolve()), bounds=bounds, normals=normals)
         else:
             raise Unsupported(f"object type {t!r}")
         obj["material"] = mat
@@ -341,6 +394,9 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
         if o["type"] == "sphere":
             d[key] = {"type": "sphere", "center": o["center"], "radius": o["radius"],
                       "bsdf": bsdf(o["material"])}
+        elif o["type"] == "mesh":
+            d[key] = {"type": "ply", "filename": o["file"], "face_normals": not o["normals"],
+                      "bsdf": bsdf(o["material"])}
         else:
             p, n = o["point"], o["normal"]
             to_world = T().look_at(origin=p, target=[a + b for a, b in zip(p, n)],
@@ -363,6 +419,6 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
 if __name__ == "__main__":  # a quick look: python scenes.py SCENE.toml
     import sys
 
-    s = parse(load(sys.argv[1]))
+    s = parse(load(sys.argv[1]), Path(sys.argv[1]).parent)
     print(s)
     print("mode:", mode(s), "window:", s.window, "extent:", s.extent())

@@ -1,0 +1,499 @@
+#!/usr/bin/env python3
+"""raggio against Mitsuba 3 and Embree: the driver behind `bench/run.sh`.
+
+Run it through bench/run.sh, which sets up the venv (Mitsuba 3.9.1, embreex, numpy),
+builds raggio and its two benchmark examples, and passes their paths here. Sections:
+
+1. Renders, raggio against Mitsuba `llvm_ad_rgb`, at 1920×1080 and 16 spp:
+   (1) the seed's multiple-objects scene, flat (Mitsuba: `aov` albedo);
+   (2) the same with matte materials and one point light (Mitsuba: `direct`);
+   (3) a level-8 icosphere (1 310 720 triangles, from one binary PLY both load) over a
+       plane, lit the same way.
+   Per case: Mitsuba's warm-up render (kernel compilation) apart, then RUNS rounds
+   alternating a raggio process, a Mitsuba `mi.render` in this process and a fresh
+   Mitsuba process; medians of raggio's own render time and of whole-process time for
+   both. Images: relative RMSE of raggio against Mitsuba (seed 0) next to Mitsuba
+   against itself with seed 1 (its noise); a cross figure at the noise level is noise.
+   Mitsuba `scalar_rgb` renders each case once, for orientation.
+2. Rays: 2M coherent rays (a 1414×1414 pinhole view of the whole mesh) and 2M random
+   ones (origins on the sphere of radius 3, aimed at uniform points of the unit ball),
+   written once as raw float32 (origin, direction) files that both sides read; traced
+   by raggio (examples/trace_rays.rs: accelerator built on 2 threads, rays on 1) and
+   by embreex, alternating, RUNS rounds; Mrays/s per core, hit agreement.
+
+The final table is printed twice: as Markdown (for bench/README.md) and as `RESULT`
+lines of key=value pairs (for grep). Exit status: 0 unless something failed to run;
+missed targets and disagreeing images are reported in the table, not as failures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+sys.path.insert(0, str(HERE / "mitsuba"))
+
+import numpy as np  # noqa: E402
+
+import compare  # noqa: E402  (the helpers of bench/mitsuba/compare.py)
+import scenes  # noqa: E402
+
+WIDTH, HEIGHT, SPP = 1920, 1080, 16
+N_SIDE = 1414  # 1414² = 1 999 396 rays per set
+MESH_UNSUPPORTED = 'unknown type "mesh"'
+
+med = statistics.median
+
+
+def log(msg: str) -> None:
+    print(msg, flush=True)
+
+
+def load() -> str:
+    return compare.cpu_load()
+
+
+# ---------------------------------------------------------------------------------------
+# Scenes
+
+
+def case3_scene(tmp: Path) -> Path:
+    """The icosphere scene, beside its PLY in the temporary directory (the mesh is read
+    relative to the scene file). Orthographic, 4.8 × 2.7 units around the unit sphere,
+    the plane behind it like the seed's, the light up and to the right, ≈ 2.5 W/m² at
+    the sphere as in scene (2)."""
+    path = tmp / "icosphere.toml"
+    path.write_text(f"""\
+# bench/bench.py case (3): the level-8 icosphere (1 310 720 triangles) lit as the seed's
+# multiple-objects-direct scene: matte, one point light, inverse square, shadows.
+background = [0.0, 0.0, 0.0]
+
+[image]
+width = {WIDTH}
+height = {HEIGHT}
+pixel_size = {4.8 / WIDTH!r}
+samples = {SPP}
+
+[camera]
+type = "orthographic"
+eye = [0.0, 0.0, 10.0]
+
+[[lights]]
+type = "point"
+position = [2.0, 2.0, 4.0]
+color = [1.0, 1.0, 1.0]
+intensity = 40.0
+falloff = "inverse_square"
+shadows = true
+
+[[objects]]
+type = "mesh"
+file = "icosphere.ply"
+material = {{ type = "matte", color = [1.0, 0.0, 0.0], kd = 1.0 }}
+
+[[objects]]
+type = "plane"
+point = [0.0, -1.5, 0.0]
+normal = [0.0, 1.0, 1.0]
+material = {{ type = "matte", color = [0.0, 0.3, 0.0], kd = 1.0 }}
+""")
+    return path
+
+
+def scene_for(mi, scene: Path):
+    """The parsed scene at the benchmark's size, and its Mitsuba dictionary for the
+    current variant."""
+    sc = scenes.parse(scenes.load(scene), scene.parent)
+    sc.set_resolution(WIDTH, HEIGHT)
+    sc.samples = SPP
+    d, notes = scenes.to_mitsuba(sc, mi)
+    for n in notes:
+        compare.warn(n)
+    return sc, d
+
+
+def raggio_render_cmd(raggio: Path, scene: Path, out: Path, seed: int) -> list[str]:
+    return [str(raggio), "render", str(scene), "-o", str(out), "--seed", str(seed),
+            "--width", str(WIDTH), "--height", str(HEIGHT), "--samples", str(SPP),
+            "--quiet"]
+
+
+def mitsuba_process_cmd(scene: Path, out: Path, variant: str) -> list[str]:
+    """A fresh Python running compare.py's Mitsuba-only path: start, import, scene load,
+    one render, EXR write: what a user of Mitsuba waits for."""
+    return [sys.executable, str(HERE / "mitsuba" / "compare.py"), str(scene), "--variant",
+            variant, "--seed", "0", "--width", str(WIDTH), "--height", str(HEIGHT),
+            "--spp", str(SPP), "--out-dir", str(out.parent), "--mitsuba-only", str(out)]
+
+
+def render_case(a, mi, key: str, title: str, scene: Path, raggio_ok: bool) -> dict:
+    """One render case; the row of the final table."""
+    tmp: Path = a.tmp
+    log(f"\n== case {key}: {title} ({scene.name}, {WIDTH}×{HEIGHT}, {SPP} spp); {load()}")
+    row = {"case": key, "title": title, "load_before": os.getloadavg()[0]}
+    mi.set_variant("llvm_ad_rgb")
+    sc, d = scene_for(mi, scene)
+    t0 = time.perf_counter()
+    m_scene = mi.load_dict(d)
+    row["mitsuba_load_s"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    m_img = compare.mitsuba_render(mi, m_scene, SPP, 0)  # warm-up: JIT compilation
+    row["mitsuba_cold_s"] = time.perf_counter() - t0
+    log(f"  Mitsuba llvm_ad_rgb: load_dict {row['mitsuba_load_s']:.2f} s, first (cold) "
+        f"render {row['mitsuba_cold_s']:.2f} s")
+
+    r_render, r_proc, m_render, m_proc = [], [], [], []
+    r_out = tmp / f"case{key}-raggio.pfm"
+    m_out = tmp / f"case{key}-mitsuba-process.exr"
+    for i in range(a.runs):
+        if raggio_ok:
+            wall, render, _ = compare.run_raggio(raggio_render_cmd(a.raggio, scene, r_out, 0))
+            r_proc.append(wall)
+            if render is None:
+                sys.exit("bench: raggio's summary line has no render time")
+            r_render.append(render)
+        t0 = time.perf_counter()
+        compare.mitsuba_render(mi, m_scene, SPP, 0)
+        m_render.append(time.perf_counter() - t0)
+        p, wall, _ = compare.timed_child(mitsuba_process_cmd(scene, m_out, "llvm_ad_rgb"))
+        if p.returncode != 0:
+            sys.exit(f"bench: the Mitsuba process failed:\n{p.stderr}")
+        m_proc.append(wall)
+        log(f"  round {i + 1}: "
+            + (f"raggio render {r_render[-1]:.3f} s, process {r_proc[-1]:.3f} s; "
+               if raggio_ok else "")
+            + f"Mitsuba render {m_render[-1]:.3f} s, process {m_proc[-1]:.3f} s")
+    row.update(mitsuba_render_s=med(m_render), mitsuba_process_s=med(m_proc),
+               mitsuba_render_runs=m_render, mitsuba_process_runs=m_proc)
+
+    # Mitsuba's own noise: the same render with the next seed.
+    m_img1 = compare.mitsuba_render(mi, m_scene, SPP, 1)
+    row["noise_relrmse"] = compare.metrics(m_img1, m_img)["rel_rmse"]
+    if raggio_ok:
+        r_img = compare.read_pfm(r_out)
+        if r_img.shape != m_img.shape:
+            sys.exit(f"bench: image sizes differ: raggio {r_img.shape}, Mitsuba {m_img.shape}")
+        row["relrmse"] = compare.metrics(r_img, m_img)["rel_rmse"]
+        row.update(raggio_render_s=med(r_render), raggio_process_s=med(r_proc),
+                   raggio_render_runs=r_render, raggio_process_runs=r_proc)
+        row["speedup_render"] = row["mitsuba_render_s"] / row["raggio_render_s"]
+        row["speedup_process"] = row["mitsuba_process_s"] / row["raggio_process_s"]
+        log(f"  images: relRMSE raggio vs Mitsuba {row['relrmse']:.2e}; Mitsuba seed 1 vs 0 "
+            f"{row['noise_relrmse']:.2e}")
+        log(f"  medians: raggio render {row['raggio_render_s']:.3f} s, process "
+            f"{row['raggio_process_s']:.3f} s; Mitsuba render {row['mitsuba_render_s']:.3f} s, "
+            f"process {row['mitsuba_process_s']:.3f} s; raggio speed-up ×"
+            f"{row['speedup_render']:.2f} (render), ×{row['speedup_process']:.2f} (process)")
+    else:
+        row["skipped"] = "raggio cannot load meshes yet"
+        log(f"  skipped: raggio cannot load meshes yet (Mitsuba alone: render "
+            f"{row['mitsuba_render_s']:.3f} s, process {row['mitsuba_process_s']:.3f} s)")
+    del m_scene
+
+    if not a.no_scalar:
+        # Once, for orientation: Mitsuba's CPU variant without the JIT.
+        mi.set_variant("scalar_rgb")
+        _, d = scene_for(mi, scene)
+        s = mi.load_dict(d)
+        t0 = time.perf_counter()
+        compare.mitsuba_render(mi, s, SPP, 0)
+        row["scalar_render_s"] = time.perf_counter() - t0
+        del s
+        mi.set_variant("llvm_ad_rgb")
+        log(f"  Mitsuba scalar_rgb, once: render {row['scalar_render_s']:.2f} s")
+    row["load_after"] = os.getloadavg()[0]
+    return row
+
+
+# ---------------------------------------------------------------------------------------
+# Rays
+
+
+def normalize(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def write_rays(tmp: Path) -> tuple[Path, Path]:
+    """The two ray files: raw little-endian float32, six per ray (origin, direction)."""
+    n = N_SIDE
+    # Coherent: a pinhole 3 units out (off the axes, so that no ray runs along a
+    # symmetry plane of the icosphere), its square field of view 10 % wider than the
+    # unit sphere's silhouette (half-angle asin(1/3)), one ray through each pixel centre.
+    eye = 3.0 * normalize(np.array([0.3, 0.5, 1.0]))
+    fwd = normalize(-eye)
+    right = normalize(np.cross(fwd, [0.0, 1.0, 0.0]))
+    up = np.cross(right, fwd)
+    half = 1.1 * np.tan(np.arcsin(1.0 / 3.0))
+    s = (np.arange(n) + 0.5) / n * 2.0 - 1.0
+    u, v = np.meshgrid(s * half, -s * half)
+    d = normalize(fwd + u[..., None] * right + v[..., None] * up).reshape(-1, 3)
+    coherent = np.concatenate([np.broadcast_to(eye, d.shape), d], axis=1)
+    # Random: origins uniform on the sphere of radius 3, towards points uniform in the
+    # unit ball (most hit, in every direction, with no coherence between neighbours).
+    rng = np.random.default_rng(20261212)
+    m = n * n
+    o = 3.0 * normalize(rng.standard_normal((m, 3)))
+    target = normalize(rng.standard_normal((m, 3))) * rng.random((m, 1)) ** (1.0 / 3.0)
+    rand = np.concatenate([o, normalize(target - o)], axis=1)
+    paths = (tmp / "coherent.bin", tmp / "random.bin")
+    for p, r in zip(paths, (coherent, rand)):
+        p.write_bytes(np.ascontiguousarray(r, dtype="<f4").tobytes())
+    return paths
+
+
+def read_ply_arrays(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (float32, V×3) and triangles (int32, T×3) of the PLY write_icosphere
+    writes (binary little-endian, float x y z, list uchar uint vertex_indices)."""
+    data = path.read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode("ascii")
+    nv = int(re.search(r"element vertex (\d+)", header).group(1))
+    nf = int(re.search(r"element face (\d+)", header).group(1))
+    if "property list uchar uint vertex_indices" not in header:
+        sys.exit(f"bench: {path}: not the layout write_icosphere writes")
+    v = np.frombuffer(data, dtype="<f4", count=3 * nv, offset=end).reshape(nv, 3)
+    f = np.frombuffer(data, dtype=np.dtype([("n", "u1"), ("i", "<u4", 3)]), count=nf,
+                      offset=end + 12 * nv)
+    if not (f["n"] == 3).all():
+        sys.exit(f"bench: {path}: faces that are not triangles")
+    return np.ascontiguousarray(v), np.ascontiguousarray(f["i"].astype(np.int32))
+
+
+def thread_cpu() -> float:
+    return time.clock_gettime(time.CLOCK_THREAD_CPUTIME_ID)
+
+
+def parse_kv(line: str) -> dict:
+    return dict(kv.split("=", 1) for kv in line.split()[1:] if "=" in kv)
+
+
+def rays_section(a, ply: Path) -> dict:
+    log(f"\n== rays: {N_SIDE}² coherent and {N_SIDE}² random rays against {ply.name}; {load()}")
+    from embreex import rtcore_scene
+    from embreex.mesh_construction import TriangleMesh
+
+    paths = write_rays(a.tmp)
+    rays = {p.stem: np.fromfile(p, dtype="<f4").reshape(-1, 6) for p in paths}
+    verts, tris = read_ply_arrays(ply)
+
+    # Embree: the scene is committed (the BVH built, with its own TBB threads: all
+    # cores) on the first run; a one-ray run does that, timed as the build.
+    scene = rtcore_scene.EmbreeScene()
+    TriangleMesh(scene, verts, tris)
+    one = rays["coherent"][:1]
+    t0, c0 = time.perf_counter(), time.process_time()
+    scene.run(np.ascontiguousarray(one[:, :3]), np.ascontiguousarray(one[:, 3:]), output=1)
+    e_build = (time.perf_counter() - t0, time.process_time() - c0)
+    log(f"  embreex build (rtcCommitScene, TBB on all cores): {e_build[0]:.3f} s wall, "
+        f"{e_build[1]:.2f} s CPU")
+    orig = {k: np.ascontiguousarray(r[:, :3]) for k, r in rays.items()}
+    dirs = {k: np.ascontiguousarray(r[:, 3:]) for k, r in rays.items()}
+
+    res = {k: {"raggio_wall": [], "raggio_cpu": [], "embree_wall": [], "embree_cpu": [],
+               "embree_proc_cpu": []} for k in rays}
+    builds, mem, e_out = [], None, {}
+    hits_dir = a.tmp / "hits"
+    hits_dir.mkdir(exist_ok=True)
+    for i in range(a.runs):
+        # raggio: a fresh process (PLY read, 2-thread build, the two ray sets on 1 thread).
+        p = subprocess.run([str(a.trace_rays), str(ply), *map(str, paths), "--hits",
+                            str(hits_dir)], capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"bench: trace_rays failed ({p.returncode}):\n{p.stderr}")
+        for line in p.stdout.splitlines():
+            kv = parse_kv(line)
+            if line.startswith("build "):
+                builds.append(float(kv["wall_s"]))
+                mem = kv
+            elif line.startswith("trace "):
+                res[kv["rays"]]["raggio_wall"].append(float(kv["wall_s"]))
+                res[kv["rays"]]["raggio_cpu"].append(float(kv["cpu_s"]))
+                res[kv["rays"]]["raggio_hits"] = int(kv["hits"])
+        # embreex: `run` is a plain loop over rtcIntersect1 in the calling thread (no
+        # TBB inside: see bench/README.md), so its per-core rate is rays per second of
+        # this thread's CPU time; the process CPU time, all threads, checks that.
+        for k in rays:
+            t0, c0, pc0 = time.perf_counter(), thread_cpu(), time.process_time()
+            out = scene.run(orig[k], dirs[k], output=1)
+            res[k]["embree_wall"].append(time.perf_counter() - t0)
+            res[k]["embree_cpu"].append(thread_cpu() - c0)
+            res[k]["embree_proc_cpu"].append(time.process_time() - pc0)
+            e_out[k] = out
+        log(f"  round {i + 1}: raggio build {builds[-1]:.3f} s; "
+            + "; ".join(f"{k}: raggio {res[k]['raggio_cpu'][-1]:.3f} s CPU "
+                        f"({res[k]['raggio_wall'][-1]:.3f} wall), embree "
+                        f"{res[k]['embree_cpu'][-1]:.3f} s CPU ({res[k]['embree_wall'][-1]:.3f} "
+                        f"wall)" for k in rays))
+
+    out = {"raggio_build_s": med(builds), "raggio_build_runs": builds,
+           "embree_build_s": e_build[0], "mem": mem, "sets": {}}
+    for k, r in res.items():
+        n = len(rays[k])
+        t_r = np.fromfile(hits_dir / f"{k}.hits", dtype="<f8", count=n)
+        hit_r = np.isfinite(t_r)
+        e = e_out[k]
+        hit_e = e["geomID"] != -1
+        both = hit_r & hit_e
+        dt = np.abs(t_r[both] - e["tfar"][both].astype(np.float64))
+        prim_r = np.fromfile(hits_dir / f"{k}.hits", dtype="<u4", count=n, offset=8 * n)
+        s = {
+            "n": n,
+            "raggio_mrays_cpu": n / med(r["raggio_cpu"]) * 1e-6,
+            "raggio_mrays_wall": n / med(r["raggio_wall"]) * 1e-6,
+            "embree_mrays_cpu": n / med(r["embree_cpu"]) * 1e-6,
+            "embree_mrays_wall": n / med(r["embree_wall"]) * 1e-6,
+            "embree_threads": med(r["embree_proc_cpu"]) / med(r["embree_cpu"]),
+            "hits_raggio": int(hit_r.sum()), "hits_embree": int(hit_e.sum()),
+            "only_raggio": int((hit_r & ~hit_e).sum()), "only_embree": int((hit_e & ~hit_r).sum()),
+            "same_triangle": float((prim_r[both] == e["primID"][both].astype(np.uint32)).mean()),
+            "max_dt": float(dt.max()) if dt.size else 0.0,
+        }
+        s["ratio"] = s["raggio_mrays_cpu"] / s["embree_mrays_cpu"]
+        out["sets"][k] = s
+        log(f"  {k}: raggio {s['raggio_mrays_cpu']:.2f} Mrays/s per core "
+            f"({s['raggio_mrays_wall']:.2f} per wall s), embree {s['embree_mrays_cpu']:.2f} "
+            f"({s['embree_mrays_wall']:.2f}; process/thread CPU {s['embree_threads']:.2f}); "
+            f"hits {s['hits_raggio']} / {s['hits_embree']} (only raggio {s['only_raggio']}, "
+            f"only embree {s['only_embree']}), same triangle {100 * s['same_triangle']:.3f} %, "
+            f"max |Δt| {s['max_dt']:.2e}")
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# The table
+
+
+def fmt(x, spec: str) -> str:
+    return "–" if x is None else format(x, spec)
+
+
+def report(rows: list[dict], rays: dict | None, meta: dict) -> None:
+    log(f"\n== results: {meta['date']}, raggio {meta['git']}, {meta['cpus']} CPUs; "
+        f"load average before {meta['load_before']}, after {meta['load_after']}")
+    log("Renders, 1920×1080, 16 spp, medians of "
+        f"{meta['runs']} alternating runs; speed-up = Mitsuba time ÷ raggio time "
+        "(> 1: raggio faster); relRMSE = ‖raggio − Mitsuba‖/‖Mitsuba‖, noise = Mitsuba "
+        "seed 1 against seed 0")
+    log("")
+    log("| case | raggio render s | Mitsuba llvm render s | speed-up render | raggio process s "
+        "| Mitsuba process s | speed-up process | relRMSE (noise) | Mitsuba scalar render s |")
+    log("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        if "skipped" in r:
+            log(f"| ({r['case']}) {r['title']} | skipped: {r['skipped']} | "
+                f"{r['mitsuba_render_s']:.3f} | – | – | {r['mitsuba_process_s']:.3f} | – | – "
+                f"| {fmt(r.get('scalar_render_s'), '.2f')} |")
+            continue
+        log(f"| ({r['case']}) {r['title']} | {r['raggio_render_s']:.3f} | "
+            f"{r['mitsuba_render_s']:.3f} | ×{r['speedup_render']:.2f} | "
+            f"{r['raggio_process_s']:.3f} | {r['mitsuba_process_s']:.3f} | "
+            f"×{r['speedup_process']:.2f} | {r['relrmse']:.2e} ({r['noise_relrmse']:.2e}) | "
+            f"{fmt(r.get('scalar_render_s'), '.2f')} |")
+    if rays:
+        m = rays["mem"]
+        log("")
+        log(f"Rays against the level-8 icosphere (1 310 720 triangles), 1 thread, "
+            f"medians of {meta['runs']} alternating runs; Mrays/s per second of the tracing "
+            "thread's CPU time (per wall second in brackets)")
+        log("")
+        log("| rays | raggio Mrays/s per core | embreex Mrays/s per core | raggio ÷ embreex "
+            "| hits raggio / embreex | only raggio / only embreex | max abs Δt |")
+        log("|---|---:|---:|---:|---:|---:|---:|")
+        for k, s in rays["sets"].items():
+            log(f"| {k} ({s['n']}) | {s['raggio_mrays_cpu']:.2f} ({s['raggio_mrays_wall']:.2f}) | "
+                f"{s['embree_mrays_cpu']:.2f} ({s['embree_mrays_wall']:.2f}) | "
+                f"{s['ratio']:.2f} | {s['hits_raggio']} / {s['hits_embree']} | "
+                f"{s['only_raggio']} / {s['only_embree']} | {s['max_dt']:.1e} |")
+        log("")
+        log(f"raggio accelerator ({m['accel']}): build {rays['raggio_build_s']:.3f} s on 2 "
+            f"threads (median), memory {m['total_bytes_per_tri']} B/triangle (mesh "
+            f"{m['mesh_bytes_per_tri']} + accelerator {m['accel_bytes_per_tri']}); embreex "
+            f"build {rays['embree_build_s']:.3f} s")
+    log("")
+    for r in rows:
+        kv = {"case": r["case"]}
+        for k in ("raggio_render_s", "mitsuba_render_s", "speedup_render", "raggio_process_s",
+                  "mitsuba_process_s", "speedup_process", "relrmse", "noise_relrmse",
+                  "scalar_render_s"):
+            if k in r:
+                kv[k] = f"{r[k]:.4g}"
+        if "skipped" in r:
+            kv["skipped"] = "raggio_cannot_load_meshes_yet"
+        log("RESULT render " + " ".join(f"{k}={v}" for k, v in kv.items()))
+    if rays:
+        for k, s in rays["sets"].items():
+            log(f"RESULT rays set={k} n={s['n']} raggio_mrays_core={s['raggio_mrays_cpu']:.4g} "
+                f"embree_mrays_core={s['embree_mrays_cpu']:.4g} ratio={s['ratio']:.4g} "
+                f"hits_raggio={s['hits_raggio']} hits_embree={s['hits_embree']} "
+                f"max_dt={s['max_dt']:.3g}")
+        m = rays["mem"]
+        log(f"RESULT build raggio_s={rays['raggio_build_s']:.4g} threads=2 "
+            f"bytes_per_tri={m['total_bytes_per_tri']} embree_s={rays['embree_build_s']:.4g}")
+    log(f"RESULT machine date={meta['date']} git={meta['git']} "
+        f"load_before={meta['load_before'].replace(' ', ',')} "
+        f"load_after={meta['load_after'].replace(' ', ',')}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--raggio", type=Path, required=True, help="the raggio binary")
+    ap.add_argument("--trace-rays", type=Path, required=True, help="examples/trace_rays")
+    ap.add_argument("--write-icosphere", type=Path, required=True,
+                    help="examples/write_icosphere")
+    ap.add_argument("--tmp", type=Path, required=True, help="the scratch directory")
+    ap.add_argument("--runs", type=int, default=3, help="alternating rounds (default 3)")
+    ap.add_argument("--only", choices=["renders", "rays"], help="one section only")
+    ap.add_argument("--no-scalar", action="store_true", help="skip the scalar_rgb renders")
+    a = ap.parse_args()
+    a.runs = max(a.runs, 1)
+
+    import mitsuba as mi
+
+    git = subprocess.run(["git", "-C", str(REPO), "describe", "--always", "--dirty"],
+                         capture_output=True, text=True).stdout.strip() or "?"
+    la = os.getloadavg()
+    meta = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "git": git, "cpus": os.cpu_count(), "runs": a.runs,
+            "load_before": f"{la[0]:.2f} {la[1]:.2f} {la[2]:.2f}"}
+    compare.set_variant(mi, "llvm_ad_rgb")
+    if mi.variant() != "llvm_ad_rgb":
+        sys.exit("bench: Mitsuba's llvm_ad_rgb variant does not work here (libLLVM?)")
+    log(f"bench: Mitsuba {mi.__version__}, raggio {git}, {a.runs} rounds; {load()}")
+
+    ply = a.tmp / "icosphere.ply"
+    p = subprocess.run([str(a.write_icosphere), str(ply), "8"], capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"bench: write_icosphere failed:\n{p.stderr}")
+    log(f"  {p.stdout.strip()}")
+
+    rows = []
+    if a.only in (None, "renders"):
+        seed = REPO / "scenes" / "seed"
+        case3 = case3_scene(a.tmp)
+        chk = subprocess.run([str(a.raggio), "check", str(case3)], capture_output=True,
+                             text=True)
+        mesh_ok = chk.returncode == 0
+        if not mesh_ok and MESH_UNSUPPORTED not in chk.stderr:
+            sys.exit(f"bench: raggio check {case3} failed:\n{chk.stderr}")
+        for key, title, scene, ok in (
+                ("1", "flat", seed / "multiple-objects.toml", True),
+                ("2", "lit, shadows", seed / "multiple-objects-direct.toml", True),
+                ("3", "icosphere 1.3M tris, lit", case3, mesh_ok)):
+            rows.append(render_case(a, mi, key, title, scene, ok))
+    rays = rays_section(a, ply) if a.only in (None, "rays") else None
+    la = os.getloadavg()
+    meta["load_after"] = f"{la[0]:.2f} {la[1]:.2f} {la[2]:.2f}"
+    report(rows, rays, meta)
+
+
+if __name__ == "__main__":
+    main()

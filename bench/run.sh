@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The one-command benchmark: raggio against Mitsuba 3 (renders) and Embree (rays).
+#
+#   bench/run.sh              # RUNS=3 alternating rounds; a few minutes on 2 cores
+#   RUNS=5 bench/run.sh       # more rounds
+#   KEEP=1 bench/run.sh       # keep the scratch directory (images, PLY, rays, hits)
+#
+# 1. bench/setup.sh: the venv bench/.venv with mitsuba 3.9.1, embreex 4.4.0.post1 and
+#    numpy (reused when it is already there) and Debian's libLLVM 19;
+# 2. cargo build --release: the raggio binary and the examples write_icosphere and
+#    trace_rays;
+# 3. bench/bench.py: the renders, the rays and the final table (see its docstring and
+#    bench/README.md).
+#
+# Extra arguments go to bench/bench.py (--only renders|rays, --no-scalar, --runs N).
+# Exit status: non-zero only when something fails to run.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+export BENCH_VENV="${BENCH_VENV:-$root/bench/.venv}"
+
+bash bench/setup.sh >&2
+llvm="$(cat "$BENCH_VENV/llvm-path" 2>/dev/null || true)"
+export DRJIT_LIBLLVM_PATH="${DRJIT_LIBLLVM_PATH:-${llvm:-/usr/lib/x86_64-linux-gnu/libLLVM-19.so}}"
+
+echo "run.sh: cargo build --release (raggio, examples write_icosphere, trace_rays)" >&2
+cargo build --release --quiet -p raggio-cli
+cargo build --release --quiet -p raggio --example write_icosphere --example trace_rays
+target="${CARGO_TARGET_DIR:-$root/target}/release"
+
+tmp="$(mktemp -d "${TMPDIR:-/tmp}/raggio-bench.XXXXXX")"
+if [ -n "${KEEP:-}" ]; then
+    echo "run.sh: scratch directory kept: $tmp" >&2
+else
+    trap 'rm -rf "$tmp"' EXIT
+fi
+
+"$BENCH_VENV/bin/python" bench/bench.py --raggio "$target/raggio" \
+    --trace-rays "$target/examples/trace_rays" --write-icosphere "$target/examples/write_icosphere" \
+    --tmp "$tmp" --runs "${RUNS:-3}" "$@"

@@ -1,0 +1,255 @@
+//! The mesh side of the benchmark against Embree: reads a PLY mesh and files of rays,
+//! builds the accelerator on 2 threads and traces every ray on 1 thread.
+//!
+//! ```text
+//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR]
+//! ```
+//!
+//! A ray file is raw little-endian `f32`, six per ray: origin x y z, direction x y z
+//! (no header; `bench/bench.py` writes them, and hands the same files to embreex). Rays
+//! are widened to `f64` exactly and traced over `[0, ∞]`, as Embree's `tnear = 0` does.
+//!
+//! Printed, one `key=value` line per measurement (`bench/bench.py` parses them):
+//! - `load`: the PLY read;
+//! - `build`: wall time and the CPU time of all threads (`/proc/self/stat`) on a 2-thread
+//!   rayon pool, and memory per triangle of the mesh and of the accelerator;
+//! - `trace`, per ray file and run: wall time and the tracing thread's own CPU time
+//!   (`/proc/thread-self/schedstat`; on a shared machine the wall time also counts the
+//!   other processes' turns, the thread's CPU time does not), Mrays/s of each, hits.
+//!
+//! With `--hits DIR`, each ray file's results are written to `DIR/NAME.hits`: `f64` t
+//! per ray (`+∞` for a miss), then `u32` triangle per ray (`u32::MAX` for a miss), so
+//! the caller can compare them with Embree's.
+
+use raggio::accel::{Bvh, Primitive};
+use raggio::math::{Aabb, Point3, Vec3};
+use raggio::mesh::{RayTri, TriangleMesh};
+use raggio::ray::Ray;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The accelerator under test, behind the interface of the coming `accel::MeshAccel`
+/// (`build(&TriangleMesh)`, `nearest(&self, &mesh, &ray, t_min, t_max) -> Option<(t,
+/// triangle, barycentrics)>`), so that swapping it in is a change to this type alone.
+/// For now: the generic `accel::Bvh` over the triangles, with the watertight test.
+struct Accel {
+    bvh: Bvh,
+}
+
+/// One triangle as a BVH primitive: the BVH splits by the vertex mean.
+struct Tri<'a>(&'a TriangleMesh, usize);
+
+impl Primitive for Tri<'_> {
+    fn bounds(&self) -> Aabb {
+        self.0.triangle_bounds(self.1)
+    }
+    fn centroid(&self) -> Point3 {
+        self.0.centroid(self.1)
+    }
+}
+
+impl Accel {
+    /// Builds over every triangle of `mesh`, on the current rayon pool.
+    fn build(mesh: &TriangleMesh) -> Accel {
+        let tris: Vec<Tri> = (0..mesh.triangle_count()).map(|i| Tri(mesh, i)).collect();
+        Accel {
+            bvh: Bvh::build(&tris),
+        }
+    }
+
+    /// The nearest hit in `[t_min, t_max]`: its `t`, triangle and barycentrics `(b1, b2)`.
+    fn nearest(
+        &self,
+        mesh: &TriangleMesh,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<(f64, u32, [f64; 2])> {
+        let rt = RayTri::new(ray)?;
+        let mut b = [0.0; 2];
+        let (tri, t) = self.bvh.nearest(ray, t_min, t_max, |i, _, tm| {
+            let [p0, p1, p2] = mesh.vertices(i as usize);
+            let h = rt.intersect(p0, p1, p2, t_min, tm)?;
+            // The BVH takes every returned hit as its new t_max, so the last one
+            // returned is the winner.
+            b = [h.b[1], h.b[2]];
+            Some(h.t)
+        })?;
+        Some((t, tri, b))
+    }
+
+    /// Heap bytes the accelerator keeps (not counting the mesh).
+    fn memory_bytes(&self) -> usize {
+        self.bvh.memory_bytes()
+    }
+}
+
+/// This thread's CPU time in seconds (`/proc/thread-self/schedstat`, first field, ns).
+fn thread_cpu() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
+/// The process's CPU time, all threads, in seconds (`/proc/self/stat` utime + stime, in
+/// clock ticks of 1/100 s: coarse, but it is only used for the second-long build).
+fn process_cpu() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    let Some(close) = s.rfind(')') else {
+        return f64::NAN;
+    };
+    let f: Vec<&str> = s[close + 2..].split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok());
+    match (tick(11), tick(12)) {
+        (Some(u), Some(s)) => (u + s) / 100.0,
+        _ => f64::NAN,
+    }
+}
+
+/// The rays of a file of six little-endian `f32` per ray, widened to `f64`.
+fn read_rays(path: &Path) -> Result<Vec<Ray>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if bytes.len() % 24 != 0 {
+        return Err(format!(
+            "{}: {} bytes is not a whole number of 24-byte rays",
+            path.display(),
+            bytes.len()
+        ));
+    }
+    Ok(bytes
+        .chunks_exact(24)
+        .map(|r| {
+            let f = |i: usize| {
+                f64::from(f32::from_le_bytes([
+                    r[4 * i],
+                    r[4 * i + 1],
+                    r[4 * i + 2],
+                    r[4 * i + 3],
+                ]))
+            };
+            Ray::new(Vec3::new(f(0), f(1), f(2)), Vec3::new(f(3), f(4), f(5)))
+        })
+        .collect())
+}
+
+struct Args {
+    mesh: PathBuf,
+    rays: Vec<PathBuf>,
+    runs: usize,
+    hits: Option<PathBuf>,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut mesh = None;
+    let mut rays = Vec::new();
+    let mut runs = 1;
+    let mut hits = None;
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--runs" => {
+                runs = it
+                    .next()
+                    .and_then(|n| n.parse().ok())
+                    .filter(|&n| n > 0)
+                    .ok_or("--runs needs a positive count")?;
+            }
+            "--hits" => hits = Some(PathBuf::from(it.next().ok_or("--hits needs a directory")?)),
+            _ if mesh.is_none() => mesh = Some(PathBuf::from(a)),
+            _ => rays.push(PathBuf::from(a)),
+        }
+    }
+    let mesh = mesh.ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR]")?;
+    Ok(Args {
+        mesh,
+        rays,
+        runs,
+        hits,
+    })
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("trace_rays: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args = parse_args()?;
+    let t0 = Instant::now();
+    let (mesh, report) = raggio::mesh::ply::load_ply(&args.mesh).map_err(|e| e.to_string())?;
+    println!(
+        "load file={} triangles={} vertices={} degenerate={} wall_s={:.3}",
+        args.mesh.display(),
+        mesh.triangle_count(),
+        mesh.positions().len(),
+        report.degenerate,
+        t0.elapsed().as_secs_f64()
+    );
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let (c0, t0) = (process_cpu(), Instant::now());
+    let accel = pool.install(|| Accel::build(&mesh));
+    let (wall, cpu) = (t0.elapsed().as_secs_f64(), process_cpu() - c0);
+    let n = mesh.triangle_count() as f64;
+    println!(
+        "build accel=bvh+watertight threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
+         mesh_bytes_per_tri={:.1} accel_bytes_per_tri={:.1} total_bytes_per_tri={:.1}",
+        mesh.memory_bytes() as f64 / n,
+        accel.memory_bytes() as f64 / n,
+        (mesh.memory_bytes() + accel.memory_bytes()) as f64 / n
+    );
+
+    for path in &args.rays {
+        let rays = read_rays(path)?;
+        let name = path.file_stem().map_or_else(
+            || "rays".to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        let mut ts = vec![f64::INFINITY; rays.len()];
+        let mut tris = vec![u32::MAX; rays.len()];
+        for run in 0..args.runs {
+            let (c0, t0) = (thread_cpu(), Instant::now());
+            let mut hits = 0usize;
+            for (i, ray) in rays.iter().enumerate() {
+                if let Some((t, tri, _)) = accel.nearest(&mesh, ray, 0.0, f64::INFINITY) {
+                    hits += 1;
+                    ts[i] = t;
+                    tris[i] = tri;
+                }
+            }
+            let (wall, cpu) = (t0.elapsed().as_secs_f64(), thread_cpu() - c0);
+            let m = rays.len() as f64 * 1e-6;
+            println!(
+                "trace rays={name} run={run} n={} hits={hits} threads=1 wall_s={wall:.4} \
+                 cpu_s={cpu:.4} mrays_wall={:.3} mrays_cpu={:.3}",
+                rays.len(),
+                m / wall,
+                m / cpu
+            );
+        }
+        if let Some(dir) = &args.hits {
+            let out = dir.join(format!("{name}.hits"));
+            let mut buf = Vec::with_capacity(rays.len() * 12);
+            ts.iter().for_each(|t| buf.extend_from_slice(&t.to_le_bytes()));
+            tris.iter()
+                .for_each(|t| buf.extend_from_slice(&t.to_le_bytes()));
+            std::fs::File::create(&out)
+                .and_then(|mut f| f.write_all(&buf))
+                .map_err(|e| format!("{}: {e}", out.display()))?;
+        }
+    }
+    Ok(())
+}
