@@ -123,8 +123,7 @@ def scene_for(mi, scene: Path):
 
 def raggio_render_cmd(raggio: Path, scene: Path, out: Path, seed: int) -> list[str]:
     return [str(raggio), "render", str(scene), "-o", str(out), "--seed", str(seed),
-            "--width", str(WIDTH), "--height", str(HEIGHT), "--samples", str(SPP),
-            "--quiet"]
+            "--width", str(WIDTH), "--height", str(HEIGHT), "--samples", str(SPP)]
 
 
 def mitsuba_process_cmd(scene: Path, out: Path, variant: str) -> list[str]:
@@ -151,29 +150,33 @@ def render_case(a, mi, key: str, title: str, scene: Path, raggio_ok: bool) -> di
     log(f"  Mitsuba llvm_ad_rgb: load_dict {row['mitsuba_load_s']:.2f} s, first (cold) "
         f"render {row['mitsuba_cold_s']:.2f} s")
 
-    r_render, r_proc, m_render, m_proc = [], [], [], []
+    r_render, r_proc, r_cpu, m_render, m_proc, m_cpu = [], [], [], [], [], []
     r_out = tmp / f"case{key}-raggio.pfm"
     m_out = tmp / f"case{key}-mitsuba-process.exr"
     for i in range(a.runs):
         if raggio_ok:
-            wall, render, _ = compare.run_raggio(raggio_render_cmd(a.raggio, scene, r_out, 0))
+            wall, render, cpu = compare.run_raggio(raggio_render_cmd(a.raggio, scene, r_out, 0))
             r_proc.append(wall)
+            r_cpu.append(cpu)
             if render is None:
                 sys.exit("bench: raggio's summary line has no render time")
             r_render.append(render)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         compare.mitsuba_render(mi, m_scene, SPP, 0)
         m_render.append(time.perf_counter() - t0)
+        m_cpu.append(time.process_time() - c0)  # all threads of this process
         p, wall, _ = compare.timed_child(mitsuba_process_cmd(scene, m_out, "llvm_ad_rgb"))
         if p.returncode != 0:
             sys.exit(f"bench: the Mitsuba process failed:\n{p.stderr}")
         m_proc.append(wall)
         log(f"  round {i + 1}: "
-            + (f"raggio render {r_render[-1]:.3f} s, process {r_proc[-1]:.3f} s; "
-               if raggio_ok else "")
-            + f"Mitsuba render {m_render[-1]:.3f} s, process {m_proc[-1]:.3f} s")
+            + (f"raggio render {r_render[-1]:.3f} s, process {r_proc[-1]:.3f} s "
+               f"(CPU {r_cpu[-1]:.2f} s); " if raggio_ok else "")
+            + f"Mitsuba render {m_render[-1]:.3f} s (CPU {m_cpu[-1]:.2f} s), process "
+            f"{m_proc[-1]:.3f} s")
     row.update(mitsuba_render_s=med(m_render), mitsuba_process_s=med(m_proc),
-               mitsuba_render_runs=m_render, mitsuba_process_runs=m_proc)
+               mitsuba_render_runs=m_render, mitsuba_process_runs=m_proc,
+               mitsuba_render_cpu_s=med(m_cpu))
 
     # Mitsuba's own noise: the same render with the next seed.
     m_img1 = compare.mitsuba_render(mi, m_scene, SPP, 1)
@@ -184,6 +187,7 @@ def render_case(a, mi, key: str, title: str, scene: Path, raggio_ok: bool) -> di
             sys.exit(f"bench: image sizes differ: raggio {r_img.shape}, Mitsuba {m_img.shape}")
         row["relrmse"] = compare.metrics(r_img, m_img)["rel_rmse"]
         row.update(raggio_render_s=med(r_render), raggio_process_s=med(r_proc),
+                   raggio_process_cpu_s=med(r_cpu),
                    raggio_render_runs=r_render, raggio_process_runs=r_proc)
         row["speedup_render"] = row["mitsuba_render_s"] / row["raggio_render_s"]
         row["speedup_process"] = row["mitsuba_process_s"] / row["raggio_process_s"]
@@ -191,7 +195,9 @@ def render_case(a, mi, key: str, title: str, scene: Path, raggio_ok: bool) -> di
             f"{row['noise_relrmse']:.2e}")
         log(f"  medians: raggio render {row['raggio_render_s']:.3f} s, process "
             f"{row['raggio_process_s']:.3f} s; Mitsuba render {row['mitsuba_render_s']:.3f} s, "
-            f"process {row['mitsuba_process_s']:.3f} s; raggio speed-up ×"
+            f"process {row['mitsuba_process_s']:.3f} s; CPU s: raggio process "
+            f"{row['raggio_process_cpu_s']:.2f}, Mitsuba render {row['mitsuba_render_cpu_s']:.2f}; "
+            f"raggio speed-up ×"
             f"{row['speedup_render']:.2f} (render), ×{row['speedup_process']:.2f} (process)")
     else:
         row["skipped"] = "raggio cannot load meshes yet"
@@ -345,6 +351,7 @@ def rays_section(a, ply: Path) -> dict:
         both = hit_r & hit_e
         dt = np.abs(t_r[both] - e["tfar"][both].astype(np.float64))
         prim_r = np.fromfile(hits_dir / f"{k}.hits", dtype="<u4", count=n, offset=8 * n)
+        same = prim_r[both] == e["primID"][both].astype(np.uint32)
         s = {
             "n": n,
             "raggio_mrays_cpu": n / med(r["raggio_cpu"]) * 1e-6,
@@ -354,8 +361,10 @@ def rays_section(a, ply: Path) -> dict:
             "embree_threads": med(r["embree_proc_cpu"]) / med(r["embree_cpu"]),
             "hits_raggio": int(hit_r.sum()), "hits_embree": int(hit_e.sum()),
             "only_raggio": int((hit_r & ~hit_e).sum()), "only_embree": int((hit_e & ~hit_r).sum()),
-            "same_triangle": float((prim_r[both] == e["primID"][both].astype(np.uint32)).mean()),
+            "same_triangle": float(same.mean()) if same.size else 1.0,
             "max_dt": float(dt.max()) if dt.size else 0.0,
+            # Where both found the same triangle: the float32 rounding of Embree's t.
+            "max_dt_same": float(dt[same].max()) if same.any() else 0.0,
         }
         s["ratio"] = s["raggio_mrays_cpu"] / s["embree_mrays_cpu"]
         out["sets"][k] = s
@@ -364,7 +373,7 @@ def rays_section(a, ply: Path) -> dict:
             f"({s['embree_mrays_wall']:.2f}; process/thread CPU {s['embree_threads']:.2f}); "
             f"hits {s['hits_raggio']} / {s['hits_embree']} (only raggio {s['only_raggio']}, "
             f"only embree {s['only_embree']}), same triangle {100 * s['same_triangle']:.3f} %, "
-            f"max |Δt| {s['max_dt']:.2e}")
+            f"max |Δt| {s['max_dt']:.2e} (same triangle: {s['max_dt_same']:.2e})")
     return out
 
 
@@ -434,7 +443,7 @@ def report(rows: list[dict], rays: dict | None, meta: dict) -> None:
             log(f"RESULT rays set={k} n={s['n']} raggio_mrays_core={s['raggio_mrays_cpu']:.4g} "
                 f"embree_mrays_core={s['embree_mrays_cpu']:.4g} ratio={s['ratio']:.4g} "
                 f"hits_raggio={s['hits_raggio']} hits_embree={s['hits_embree']} "
-                f"max_dt={s['max_dt']:.3g}")
+                f"max_dt={s['max_dt']:.3g} max_dt_same_triangle={s['max_dt_same']:.3g}")
         m = rays["mem"]
         log(f"RESULT build raggio_s={rays['raggio_build_s']:.4g} threads=2 "
             f"bytes_per_tri={m['total_bytes_per_tri']} embree_s={rays['embree_build_s']:.4g}")

@@ -214,10 +214,9 @@ fn run() -> Result<(), String> {
 
     for path in &args.rays {
         let rays = read_rays(path)?;
-        let name = path.file_stem().map_or_else(
-            || "rays".to_string(),
-            |s| s.to_string_lossy().into_owned(),
-        );
+        let name = path
+            .file_stem()
+            .map_or_else(|| "rays".to_string(), |s| s.to_string_lossy().into_owned());
         let mut ts = vec![f64::INFINITY; rays.len()];
         let mut tris = vec![u32::MAX; rays.len()];
         for run in 0..args.runs {
@@ -243,7 +242,8 @@ fn run() -> Result<(), String> {
         if let Some(dir) = &args.hits {
             let out = dir.join(format!("{name}.hits"));
             let mut buf = Vec::with_capacity(rays.len() * 12);
-            ts.iter().for_each(|t| buf.extend_from_slice(&t.to_le_bytes()));
+            ts.iter()
+                .for_each(|t| buf.extend_from_slice(&t.to_le_bytes()));
             tris.iter()
                 .for_each(|t| buf.extend_from_slice(&t.to_le_bytes()));
             std::fs::File::create(&out)
