@@ -125,6 +125,29 @@ impl Geometry {
 }
 
 impl Geometry {
+    /// [`Shape::hit_t`] with the part of the shape that was hit: a mesh's triangle, 0
+    /// for shapes of one piece. [`Geometry::surface_at_part`] takes it back.
+    #[inline]
+    pub fn hit_part(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
+        self.hit_t(ray, t_min, t_max).map(|t| (t, 0))
+    }
+
+    /// [`Shape::surface_at`] on the part [`Geometry::hit_part`] reported.
+    #[inline]
+    pub fn surface_at_part(&self, ray: &Ray, t: f64, _part: u32) -> SurfacePoint {
+        self.surface_at(ray, t)
+    }
+
+    /// [`Geometry::surface_at_part`], leaving out the (u, v) parameters where they are
+    /// dear to compute (a sphere's) when `uv` is false; they are then NaN.
+    #[inline]
+    pub fn surface_for(&self, ray: &Ray, t: f64, part: u32, uv: bool) -> SurfacePoint {
+        match self {
+            Geometry::Sphere(s) => s.surface_point(ray, t, uv),
+            g => g.surface_at_part(ray, t, part),
+        }
+    }
+
     /// [`Shape::hit_t`] for every shape but the sphere and the plane.
     #[inline(never)]
     fn hit_t_other(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
