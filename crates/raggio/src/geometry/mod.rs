@@ -16,6 +16,9 @@ mod annulus;
 mod cylinder;
 mod instance;
 mod torus;
+// Triangle meshes and NFF (issue 4).
+mod cone;
+mod mesh;
 mod triangle;
 
 pub use disk::Disk;
@@ -25,14 +28,17 @@ pub use sphere::Sphere;
 // Shapes and instancing (RTFGU ch. 19–21).
 pub use aa_box::AaBox;
 pub use annulus::Annulus;
+pub use cone::Cone;
 pub use cylinder::Cylinder;
 pub use instance::Instance;
+pub use mesh::Mesh;
 pub use torus::Torus;
 pub use triangle::Triangle;
 
 use crate::hit::SurfacePoint;
 use crate::math::Aabb;
 use crate::ray::Ray;
+use std::sync::Arc;
 
 /// A surface that rays can hit.
 pub trait Shape: Send + Sync {
@@ -90,6 +96,11 @@ pub enum Geometry {
     /// A shared shape under an affine transform; boxed, as its two matrices would
     /// otherwise make every `Geometry` (and the seed's sphere loop) five times larger.
     Instance(Box<Instance>),
+    /// A triangle mesh with its hierarchy, shared by every object that uses the same
+    /// mesh (issue 4).
+    Mesh(Arc<Mesh>),
+    /// An open truncated cone about y (NFF's `c`).
+    Cone(Cone),
 }
 
 impl Geometry {
@@ -105,6 +116,8 @@ impl Geometry {
         ("annulus", "annuli"),
         ("cylinder", "cylinders"),
         ("torus", "tori"),
+        ("mesh", "meshes"),
+        ("cone", "cones"),
     ];
 
     /// The scene-file type name of the shape; for an instance, that of the shape placed.
@@ -120,24 +133,36 @@ impl Geometry {
             Geometry::Cylinder(_) => "cylinder",
             Geometry::Torus(_) => "torus",
             Geometry::Instance(i) => i.shape.name(),
+            Geometry::Mesh(_) => "mesh",
+            Geometry::Cone(_) => "cone",
+        }
+    }
+
+    /// The nearest hit in `[t_min, t_max]` and which part of the shape was hit: the
+    /// triangle of a mesh (also through an instance), 0 for every other shape. The part
+    /// is what [`Geometry::surface_at_part`] needs to find the surface again.
+    #[inline]
+    pub fn hit_part(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
+        match self {
+            Geometry::Mesh(m) => m.nearest(ray, t_min, t_max),
+            Geometry::Instance(i) => i.hit_part(ray, t_min, t_max),
+            other => other.hit_t(ray, t_min, t_max).map(|t| (t, 0)),
+        }
+    }
+
+    /// The surface at parameter `t` of `ray` on part `part` (from
+    /// [`Geometry::hit_part`]); shapes of one part ignore it.
+    #[inline]
+    pub fn surface_at_part(&self, ray: &Ray, t: f64, part: u32) -> SurfacePoint {
+        match self {
+            Geometry::Mesh(m) => m.surface_on(ray, t, part),
+            Geometry::Instance(i) => i.surface_at_part(ray, t, part),
+            other => other.surface_at(ray, t),
         }
     }
 }
 
 impl Geometry {
-    /// [`Shape::hit_t`] with the part of the shape that was hit: a mesh's triangle, 0
-    /// for shapes of one piece. [`Geometry::surface_at_part`] takes it back.
-    #[inline]
-    pub fn hit_part(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
-        self.hit_t(ray, t_min, t_max).map(|t| (t, 0))
-    }
-
-    /// [`Shape::surface_at`] on the part [`Geometry::hit_part`] reported.
-    #[inline]
-    pub fn surface_at_part(&self, ray: &Ray, t: f64, _part: u32) -> SurfacePoint {
-        self.surface_at(ray, t)
-    }
-
     /// [`Geometry::surface_at_part`], leaving out the (u, v) parameters where they are
     /// dear to compute (a sphere's) when `uv` is false; they are then NaN.
     #[inline]
@@ -162,6 +187,8 @@ impl Geometry {
             Geometry::Cylinder(g) => g.hit_t(ray, t_min, t_max),
             Geometry::Torus(g) => g.hit_t(ray, t_min, t_max),
             Geometry::Instance(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Mesh(g) => g.hit_t(ray, t_min, t_max),
+            Geometry::Cone(g) => g.hit_t(ray, t_min, t_max),
         }
     }
 }
@@ -179,6 +206,8 @@ impl Shape for Geometry {
             Geometry::Cylinder(g) => g.bounds(),
             Geometry::Torus(g) => g.bounds(),
             Geometry::Instance(g) => g.bounds(),
+            Geometry::Mesh(g) => g.bounds(),
+            Geometry::Cone(g) => g.bounds(),
         }
     }
 
@@ -195,6 +224,16 @@ impl Shape for Geometry {
     }
 
     #[inline]
+    fn occludes(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        // A mesh stops at its first blocking triangle instead of searching the nearest.
+        match self {
+            Geometry::Mesh(m) => m.any(ray, t_min, t_max),
+            Geometry::Instance(i) => i.occludes(ray, t_min, t_max),
+            other => other.hit_t(ray, t_min, t_max).is_some(),
+        }
+    }
+
+    #[inline]
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
         match self {
             Geometry::Sphere(s) => s.surface_at(ray, t),
@@ -207,6 +246,8 @@ impl Shape for Geometry {
             Geometry::Cylinder(g) => g.surface_at(ray, t),
             Geometry::Torus(g) => g.surface_at(ray, t),
             Geometry::Instance(g) => g.surface_at(ray, t),
+            Geometry::Mesh(g) => g.surface_at(ray, t),
+            Geometry::Cone(g) => g.surface_at(ray, t),
         }
     }
 }

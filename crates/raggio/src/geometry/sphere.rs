@@ -114,6 +114,7 @@ impl Sphere {
         SurfacePoint {
             point,
             normal,
+            shading_normal: normal,
             error,
             uv,
             local: point,
