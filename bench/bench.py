@@ -18,7 +18,7 @@ builds raggio and its two benchmark examples, and passes their paths here. Secti
 2. Rays: 2M coherent rays (a 1414×1414 pinhole view of the whole mesh) and 2M random
    ones (origins on the sphere of radius 3, aimed at uniform points of the unit ball),
    written once as raw float32 (origin, direction) files that both sides read; traced
-   by raggio (examples/trace_rays.rs: accelerator built on 2 threads, rays on 1) and
+   by raggio (examples/trace_rays.rs: `accel::MeshAccel` built on 2 threads, rays on 1) and
    by embreex, alternating, RUNS rounds; Mrays/s per core, hit agreement.
 
 The final table is printed twice: as Markdown (for bench/README.md) and as `RESULT`
@@ -312,7 +312,7 @@ def rays_section(a, ply: Path) -> dict:
     for i in range(a.runs):
         # raggio: a fresh process (PLY read, 2-thread build, the two ray sets on 1 thread).
         p = subprocess.run([str(a.trace_rays), str(ply), *map(str, paths), "--hits",
-                            str(hits_dir)], capture_output=True, text=True)
+                            str(hits_dir), "--accel", a.accel], capture_output=True, text=True)
         if p.returncode != 0:
             sys.exit(f"bench: trace_rays failed ({p.returncode}):\n{p.stderr}")
         for line in p.stdout.splitlines():
@@ -462,6 +462,9 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=3, help="alternating rounds (default 3)")
     ap.add_argument("--only", choices=["renders", "rays"], help="one section only")
     ap.add_argument("--no-scalar", action="store_true", help="skip the scalar_rgb renders")
+    ap.add_argument("--accel", choices=["mesh", "bvh"], default="mesh",
+                    help="raggio's accelerator for the rays: accel::MeshAccel (default) or "
+                    "the generic accel::Bvh with the watertight test")
     a = ap.parse_args()
     a.runs = max(a.runs, 1)
 

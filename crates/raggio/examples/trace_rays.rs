@@ -2,7 +2,7 @@
 //! builds the accelerator on 2 threads and traces every ray on 1 thread.
 //!
 //! ```text
-//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR]
+//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh]
 //! ```
 //!
 //! A ray file is raw little-endian `f32`, six per ray: origin x y z, direction x y z
@@ -11,8 +11,10 @@
 //!
 //! Printed, one `key=value` line per measurement (`bench/bench.py` parses them):
 //! - `load`: the PLY read;
-//! - `build`: wall time and the CPU time of all threads (`/proc/self/stat`) on a 2-thread
-//!   rayon pool, and memory per triangle of the mesh and of the accelerator;
+//! - `build`: the accelerator (`accel::MeshAccel`, or `accel::Bvh` with the watertight
+//!   test for `--accel bvh`), wall time and the CPU time of all threads
+//!   (`/proc/self/stat`) on a 2-thread rayon pool, and memory per triangle of the mesh
+//!   and of the accelerator;
 //! - `trace`, per ray file and run: wall time and the tracing thread's own CPU time
 //!   (`/proc/thread-self/schedstat`; on a shared machine the wall time also counts the
 //!   other processes' turns, the thread's CPU time does not), Mrays/s of each, hits.
@@ -21,7 +23,7 @@
 //! per ray (`+∞` for a miss), then `u32` triangle per ray (`u32::MAX` for a miss), so
 //! the caller can compare them with Embree's.
 
-use raggio::accel::{Bvh, Primitive};
+use raggio::accel::{Bvh, MeshAccel, Primitive};
 use raggio::math::{Aabb, Point3, Vec3};
 use raggio::mesh::{RayTri, TriangleMesh};
 use raggio::ray::Ray;
@@ -30,12 +32,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// The accelerator under test, behind the interface of the coming `accel::MeshAccel`
-/// (`build(&TriangleMesh)`, `nearest(&self, &mesh, &ray, t_min, t_max) -> Option<(t,
-/// triangle, barycentrics)>`), so that swapping it in is a change to this type alone.
-/// For now: the generic `accel::Bvh` over the triangles, with the watertight test.
-struct Accel {
-    bvh: Bvh,
+/// The accelerator under test, behind one type so that the benchmark can swap it:
+/// `accel::MeshAccel` (the four-wide BVH the mesh shapes use), or with `--accel bvh` the
+/// generic binary `accel::Bvh` over the triangles with the watertight test (what this
+/// example measured before `MeshAccel` landed, kept for comparison).
+enum Accel {
+    Mesh(MeshAccel),
+    Bvh(Bvh),
 }
 
 /// One triangle as a BVH primitive: the BVH splits by the vertex mean.
@@ -51,11 +54,22 @@ impl Primitive for Tri<'_> {
 }
 
 impl Accel {
-    /// Builds over every triangle of `mesh`, on the current rayon pool.
-    fn build(mesh: &TriangleMesh) -> Accel {
-        let tris: Vec<Tri> = (0..mesh.triangle_count()).map(|i| Tri(mesh, i)).collect();
-        Accel {
-            bvh: Bvh::build(&tris),
+    /// Builds `kind` (`"mesh"` or `"bvh"`) over every triangle of `mesh`, on the current
+    /// rayon pool.
+    fn build(kind: &str, mesh: &TriangleMesh) -> Accel {
+        if kind == "bvh" {
+            let tris: Vec<Tri> = (0..mesh.triangle_count()).map(|i| Tri(mesh, i)).collect();
+            Accel::Bvh(Bvh::build(&tris))
+        } else {
+            Accel::Mesh(MeshAccel::build(mesh))
+        }
+    }
+
+    /// The name printed in the `build` line.
+    fn name(&self) -> &'static str {
+        match self {
+            Accel::Mesh(_) => "MeshAccel",
+            Accel::Bvh(_) => "Bvh+watertight",
         }
     }
 
@@ -67,22 +81,31 @@ impl Accel {
         t_min: f64,
         t_max: f64,
     ) -> Option<(f64, u32, [f64; 2])> {
-        let rt = RayTri::new(ray)?;
-        let mut b = [0.0; 2];
-        let (tri, t) = self.bvh.nearest(ray, t_min, t_max, |i, _, tm| {
-            let [p0, p1, p2] = mesh.vertices(i as usize);
-            let h = rt.intersect(p0, p1, p2, t_min, tm)?;
-            // The BVH takes every returned hit as its new t_max, so the last one
-            // returned is the winner.
-            b = [h.b[1], h.b[2]];
-            Some(h.t)
-        })?;
-        Some((t, tri, b))
+        match self {
+            // Self-contained leaves: the mesh is not consulted.
+            Accel::Mesh(a) => a.nearest(ray, t_min, t_max),
+            Accel::Bvh(bvh) => {
+                let rt = RayTri::new(ray)?;
+                let mut b = [0.0; 2];
+                let (tri, t) = bvh.nearest(ray, t_min, t_max, |i, _, tm| {
+                    let [p0, p1, p2] = mesh.vertices(i as usize);
+                    let h = rt.intersect(p0, p1, p2, t_min, tm)?;
+                    // The BVH takes every returned hit as its new t_max, so the last
+                    // one returned is the winner.
+                    b = [h.b[1], h.b[2]];
+                    Some(h.t)
+                })?;
+                Some((t, tri, b))
+            }
+        }
     }
 
     /// Heap bytes the accelerator keeps (not counting the mesh).
     fn memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes()
+        match self {
+            Accel::Mesh(a) => a.memory_bytes(),
+            Accel::Bvh(bvh) => bvh.memory_bytes(),
+        }
     }
 }
 
@@ -138,6 +161,7 @@ fn read_rays(path: &Path) -> Result<Vec<Ray>, String> {
 }
 
 struct Args {
+    accel: String,
     mesh: PathBuf,
     rays: Vec<PathBuf>,
     runs: usize,
@@ -149,6 +173,7 @@ fn parse_args() -> Result<Args, String> {
     let mut rays = Vec::new();
     let mut runs = 1;
     let mut hits = None;
+    let mut accel = "mesh".to_string();
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -159,13 +184,21 @@ fn parse_args() -> Result<Args, String> {
                     .filter(|&n| n > 0)
                     .ok_or("--runs needs a positive count")?;
             }
+            "--accel" => {
+                accel = it
+                    .next()
+                    .filter(|a| a == "mesh" || a == "bvh")
+                    .ok_or("--accel needs mesh or bvh")?;
+            }
             "--hits" => hits = Some(PathBuf::from(it.next().ok_or("--hits needs a directory")?)),
             _ if mesh.is_none() => mesh = Some(PathBuf::from(a)),
             _ => rays.push(PathBuf::from(a)),
         }
     }
-    let mesh = mesh.ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR]")?;
+    let mesh = mesh
+        .ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh]")?;
     Ok(Args {
+        accel,
         mesh,
         rays,
         runs,
@@ -201,12 +234,13 @@ fn run() -> Result<(), String> {
         .build()
         .map_err(|e| e.to_string())?;
     let (c0, t0) = (process_cpu(), Instant::now());
-    let accel = pool.install(|| Accel::build(&mesh));
+    let accel = pool.install(|| Accel::build(&args.accel, &mesh));
     let (wall, cpu) = (t0.elapsed().as_secs_f64(), process_cpu() - c0);
     let n = mesh.triangle_count() as f64;
     println!(
-        "build accel=bvh+watertight threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
+        "build accel={} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
          mesh_bytes_per_tri={:.1} accel_bytes_per_tri={:.1} total_bytes_per_tri={:.1}",
+        accel.name(),
         mesh.memory_bytes() as f64 / n,
         accel.memory_bytes() as f64 / n,
         (mesh.memory_bytes() + accel.memory_bytes()) as f64 / n
