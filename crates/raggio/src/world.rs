@@ -377,16 +377,34 @@ impl World {
 
     /// The full hit record of object `object` at parameter `t` of `ray`, on the part
     /// (triangle) [`World::nearest_t`] reported. The surface's (u, v) are computed only
-    /// when the object's material reads them ([`Material::uses_uv`]).
-    #[inline]
+    /// when the object's material reads them ([`Material::uses_uv`]). Inlined, so that
+    /// the surface is built in place rather than copied into the `Hit`.
+    #[inline(always)]
     pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
         let o = &self.objects[object];
         let uv = self.materials.get(o.material).is_none_or(Material::uses_uv);
-        Hit {
-            t,
-            surface: o.geometry.surface_for(ray, t, part, uv),
-            object,
-            material: o.material,
+        let material = o.material;
+        // One `Hit` per arm, built in place: a surface chosen by a `match` and then moved
+        // into the `Hit` was a 136-byte `memcpy` per hit (6% of the lit seed scene).
+        match &o.geometry {
+            Geometry::Sphere(s) => Hit {
+                t,
+                surface: s.surface_point(ray, t, uv),
+                object,
+                material,
+            },
+            Geometry::Plane(p) => Hit {
+                t,
+                surface: p.surface_at(ray, t),
+                object,
+                material,
+            },
+            g => Hit {
+                t,
+                surface: g.surface_at_part(ray, t, part),
+                object,
+                material,
+            },
         }
     }
 

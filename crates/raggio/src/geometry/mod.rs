@@ -165,10 +165,12 @@ impl Geometry {
 impl Geometry {
     /// [`Geometry::surface_at_part`], leaving out the (u, v) parameters where they are
     /// dear to compute (a sphere's) when `uv` is false; they are then NaN.
-    #[inline]
+    /// The seed's shapes inline, the others out of line.
+    #[inline(always)]
     pub fn surface_for(&self, ray: &Ray, t: f64, part: u32, uv: bool) -> SurfacePoint {
         match self {
             Geometry::Sphere(s) => s.surface_point(ray, t, uv),
+            Geometry::Plane(p) => p.surface_at(ray, t),
             g => g.surface_at_part(ray, t, part),
         }
     }

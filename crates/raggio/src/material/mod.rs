@@ -76,6 +76,7 @@ impl Shade for Material {
 impl Material {
     /// Whether shading reads the surface's (u, v) parameters, which the nearest-hit
     /// search then computes (see [`crate::world::World::hit_at`]).
+    #[inline]
     pub fn uses_uv(&self) -> bool {
         let phong = |p: &Phong| p.color.uses_uv() || p.cs.uses_uv();
         match self {
