@@ -413,15 +413,22 @@ impl World {
     /// planes first, in call-free loops, as in [`World::nearest_t`].
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+        self.occluded_except(ray, t_max, u32::MAX)
+    }
+
+    /// [`World::occluded`] without testing the sphere or plane with index `skip` (one
+    /// the ray provably cannot hit; see [`World::visible`]).
+    #[inline(always)]
+    fn occluded_except(&self, ray: &Ray, t_max: f64, skip: u32) -> bool {
         let eps = self.epsilon;
         let ix = &self.index;
-        for (s, _) in &ix.spheres {
-            if s.occludes(ray, eps, t_max) {
+        for (s, i) in &ix.spheres {
+            if *i != skip && s.occludes(ray, eps, t_max) {
                 return true;
             }
         }
-        for (p, _) in &ix.planes {
-            if p.occludes(ray, eps, t_max) {
+        for (p, i) in &ix.planes {
+            if *i != skip && p.occludes(ray, eps, t_max) {
                 return true;
             }
         }
@@ -450,9 +457,16 @@ impl World {
     /// Whether the light at `target` (at distance `t_max` along the unit direction `wi`,
     /// infinite for a directional light) is visible from the surface point `surface`.
     /// Counts one shadow ray.
+    ///
+    /// `object` is the index of the object `surface` lies on (or `usize::MAX`). A
+    /// shadow ray cannot hit that object again when it is a plane (the ray starts on
+    /// its side of it) or a sphere it leaves outwards (`n·wi > 0`: |o + t·wi − c|² grows
+    /// with t from the surface on, the sphere being convex), so that object is not
+    /// tested: a third of the lit seed scene's shadow-ray tests.
     pub fn visible(
         &self,
         surface: &SurfacePoint,
+        object: usize,
         wi: Vec3,
         t_max: f64,
         stats: &mut RayStats,
@@ -465,7 +479,12 @@ impl World {
         } else {
             t_max
         };
-        !self.occluded(&Ray::new(origin, wi), t_max)
+        let skip = match self.objects.get(object).map(|o| &o.geometry) {
+            Some(Geometry::Plane(_)) => object as u32,
+            Some(Geometry::Sphere(_)) if surface.normal.dot(wi) > 0.0 => object as u32,
+            _ => u32::MAX,
+        };
+        !self.occluded_except(&Ray::new(origin, wi), t_max, skip)
     }
 
     /// The radiance of a ray that hits nothing: the environment's in its direction when

@@ -176,7 +176,7 @@ fn add(a: V, b: V) -> V {
 /// `1e6 · max(0, n_y)` (kd = 1, E = π·1e6): never black where the surface faces the
 /// light. The expected normal is computed here relative to the centre, without the
 /// 1e5 offset's rounding. Returns the number of lit pixels checked.
-fn check_no_acne(window: f64, view: V, tx: f64) -> usize {
+fn check_no_acne(window: f64, view: V, tx: f64, instanced: bool) -> usize {
     let center = [1e5, 0.0, 0.0];
     let terminator = [tx, 0.0, (1.0 - tx * tx).sqrt()];
     // The orthographic camera's frame (RTFGU §9.3), computed independently.
@@ -188,7 +188,7 @@ fn check_no_acne(window: f64, view: V, tx: f64) -> usize {
     let eye_rel = add(scale(view, 50.0), shift);
     let light =
         "type = \"directional\"\ndirection = [0.0, -1.0, 0.0]\nintensity = 3141592.653589793";
-    let s = sphere_scene(
+    let mut s = sphere_scene(
         center,
         add(center, eye_rel),
         add(center, shift),
@@ -196,6 +196,25 @@ fn check_no_acne(window: f64, view: V, tx: f64) -> usize {
         64,
         light,
     );
+    if instanced {
+        // The unit sphere at the origin moved by a transform: an instance, whose shadow
+        // rays test the sphere again (only a plain sphere is skipped, being convex), so
+        // the offset of the ray origin is what prevents acne.
+        let text = format!(
+            "[image]\nwidth = 64\nheight = 64\npixel_size = {:e}\n[camera]\neye = [{:e}, {:e}, {:e}]\nlook_at = [{:e}, {:e}, {:e}]\n[[lights]]\n{light}\n[[objects]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1.0\ntransform = [{{ translate = [{:e}, {:e}, {:e}] }}]\nmaterial = {{ type = \"matte\", color = [1.0, 1.0, 1.0], kd = 1.0 }}\n",
+            window / 64.0,
+            center[0] + eye_rel[0],
+            center[1] + eye_rel[1],
+            center[2] + eye_rel[2],
+            center[0] + shift[0],
+            center[1] + shift[1],
+            center[2] + shift[2],
+            center[0],
+            center[1],
+            center[2],
+        );
+        s = Scene::parse(&text, Syntax::Toml, "instanced.toml").unwrap();
+    }
     let film = render(&s, &RenderOptions::default(), &|_| Flow::Continue)
         .unwrap()
         .film;
@@ -238,12 +257,14 @@ const TERMINATOR_X: [f64; 3] = [0.7, 0.95, 0.3];
 fn no_shadow_acne_on_a_far_small_sphere() {
     // Right at the terminator, where shadow rays leave almost tangentially: n_y within
     // ±5e-6, where a shadow ray relying on ε alone hits its own sphere (next test).
-    for tx in TERMINATOR_X {
-        let lit = check_no_acne(1e-5, VIEW, tx);
-        assert!(
-            lit > 1000,
-            "the window must straddle the terminator ({lit} lit pixels)"
-        );
+    for instanced in [false, true] {
+        for tx in TERMINATOR_X {
+            let lit = check_no_acne(1e-5, VIEW, tx, instanced);
+            assert!(
+                lit > 1000,
+                "the window must straddle the terminator ({lit} lit pixels)"
+            );
+        }
     }
 }
 

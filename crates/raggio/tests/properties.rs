@@ -6,7 +6,7 @@ use raggio::color::Color;
 use raggio::geometry::{AaBox, Geometry, Plane, Shape, Sphere, Triangle};
 use raggio::material::{Flat, Material};
 use raggio::math::Vec3;
-use raggio::ray::{Ray, EPSILON};
+use raggio::ray::{Ray, RayStats, EPSILON};
 use raggio::world::{Object, World};
 
 fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
@@ -187,5 +187,27 @@ proptest! {
         // Bit for bit, NaN-free: compare the bits of t.
         let bits = |h: [Option<(f64, usize, u32)>; 2]| h.map(|o| o.map(|(t, i, p)| (t.to_bits(), i, p)));
         prop_assert_eq!(bits(pair), bits(alone));
+    }
+
+    /// A shadow ray does not test the sphere it leaves outwards, nor the plane it starts
+    /// on: testing them too would never find a blocker (they are convex, and the
+    /// origin is offset off the surface), so the answer is the full query's.
+    #[test]
+    fn skipping_the_shadow_ray_s_own_sphere_or_plane_changes_nothing(
+        geoms in prop::collection::vec(geometry(), 1..6),
+        ray in ray_towards(Vec3::ZERO, 500.0),
+        wi in direction(),
+        far in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
+    ) {
+        let world = World::new(
+            geoms.into_iter().map(|geometry| Object { geometry, material: 0 }).collect(),
+            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
+        );
+        let Some(hit) = world.nearest_hit(&ray, f64::INFINITY) else { return Ok(()); };
+        let wi = wi.normalize();
+        let mut stats = RayStats::default();
+        let skipping = world.visible(&hit.surface, hit.object, wi, far, &mut stats);
+        let full = world.visible(&hit.surface, usize::MAX, wi, far, &mut stats);
+        prop_assert_eq!(skipping, full);
     }
 }

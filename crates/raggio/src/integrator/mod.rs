@@ -7,7 +7,7 @@
 //! and secondary rays.
 
 use crate::color::Color;
-use crate::hit::SurfacePoint;
+use crate::hit::{Hit, SurfacePoint};
 use crate::light::{Illuminate, Light};
 use crate::material::Shade;
 use crate::math::{Onb, Vec3};
@@ -123,10 +123,11 @@ impl Tracer<'_> {
     }
 
     /// Whether a light in unit direction `wi`, at distance `distance` (infinite for a
-    /// directional light), is visible from `surface`. Casts one shadow ray.
+    /// directional light), is visible from the surface of `hit`. Casts one shadow ray.
     #[inline]
-    pub fn visible(&mut self, surface: &SurfacePoint, wi: Vec3, distance: f64) -> bool {
-        self.world.visible(surface, wi, distance, self.stats)
+    pub fn visible(&mut self, hit: &Hit, wi: Vec3, distance: f64) -> bool {
+        self.world
+            .visible(&hit.surface, hit.object, wi, distance, self.stats)
     }
 
     /// Shadow samples to take of `light` at one shading point: its `samples`, except

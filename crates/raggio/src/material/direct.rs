@@ -41,7 +41,7 @@ pub fn direct_lighting(
             if cos <= 0.0 {
                 continue;
             }
-            if light.casts_shadows() && !tracer.visible(&hit.surface, sample.wi, sample.distance) {
+            if light.casts_shadows() && !tracer.visible(hit, sample.wi, sample.distance) {
                 continue;
             }
             let c = f(sample.wi) * sample.irradiance * cos;
