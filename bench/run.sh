@@ -10,7 +10,10 @@
 # 2. cargo build --release: the raggio binary and the examples write_icosphere and
 #    trace_rays;
 # 3. bench/bench.py: the renders, the rays and the final table (see its docstring and
-#    bench/README.md).
+#    bench/README.md);
+# 4. the scaling table: time per primary ray through the renderer's nearest-hit search
+#    against N random spheres, N = 1, 10, …, 10⁶ (examples/world_scaling.rs; about half a
+#    minute; SCALING=0 skips it).
 #
 # Extra arguments go to bench/bench.py (--only renders|rays, --no-scalar, --runs N).
 # Exit status: non-zero only when something fails to run.
@@ -25,7 +28,8 @@ export DRJIT_LIBLLVM_PATH="${DRJIT_LIBLLVM_PATH:-${llvm:-/usr/lib/x86_64-linux-g
 
 echo "run.sh: cargo build --release (raggio, examples write_icosphere, trace_rays)" >&2
 cargo build --release --quiet -p raggio-cli
-cargo build --release --quiet -p raggio --example write_icosphere --example trace_rays
+cargo build --release --quiet -p raggio --example write_icosphere --example trace_rays \
+    --example world_scaling
 target="${CARGO_TARGET_DIR:-$root/target}/release"
 
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/raggio-bench.XXXXXX")"
@@ -38,3 +42,8 @@ fi
 "$BENCH_VENV/bin/python" bench/bench.py --raggio "$target/raggio" \
     --trace-rays "$target/examples/trace_rays" --write-icosphere "$target/examples/write_icosphere" \
     --tmp "$tmp" --runs "${RUNS:-3}" "$@"
+
+if [ "${SCALING:-1}" != 0 ]; then
+    echo
+    "$target/examples/world_scaling"
+fi
