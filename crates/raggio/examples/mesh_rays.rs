@@ -203,7 +203,7 @@ fn build(which: usize, mesh: &TriangleMesh) -> Accel {
 }
 
 const NAMES: [&str; 4] = [
-    "raggio MeshAccel (BVH4)",
+    "raggio MeshAccel (BVH8)",
     "raggio Bvh (binary)",
     "obvhs CWBVH",
     "bvh 0.12",
@@ -384,8 +384,9 @@ fn main() {
             if let Accel::Wide(w) = &a {
                 if round == 0 {
                     println!(
-                        "MeshAccel: {} nodes of 128 B, depth {}, {:.1} B/triangle; mesh {:.1} B/triangle; total {:.1} B/triangle",
+                        "MeshAccel: {} nodes of {} B, depth {}, {:.1} B/triangle; mesh {:.1} B/triangle; total {:.1} B/triangle",
                         w.nodes().len(),
+                        std::mem::size_of_val(&w.nodes()[0]),
                         w.depth(),
                         w.memory_bytes() as f64 / tris,
                         mesh.memory_bytes() as f64 / tris,

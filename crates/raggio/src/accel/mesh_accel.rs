@@ -1,4 +1,4 @@
-//! The triangle-mesh accelerator: a four-wide BVH ([`Node4`]) collapsed from the binned
+//! The triangle-mesh accelerator: an eight-wide BVH ([`MeshNode`]) collapsed from the binned
 //! SAH binary [`Bvh`], with its triangles in leaf order, traversed near-first with the
 //! conservative `f32` box test of [`super::wide`] and intersected with the `f64`
 //! watertight test of [`crate::mesh::watertight`] (Woop, Benthin and Wald 2013), so every
@@ -7,20 +7,27 @@
 //! Collapsing (Wald, Benthin and Boulos, "Getting Rid of Packets", *IEEE RT* 2008; the
 //! usual way Embree and pbrt-style builders make wide trees): each wide node takes a
 //! binary node's two children and repeatedly replaces the interior child of largest
-//! surface area by its own two children, until it has four or only leaves are left.
+//! surface area by its own two children, until it has [`WIDTH`] or only leaves are left.
 //! The binary build is parallel and deterministic for any thread count, and the
 //! collapse is a sequential pass over it, so the result is too.
 
 use super::bvh::{round_up, Node, MAX_DEPTH};
-use super::wide::{Node4, RayBox4, EMPTY};
+use super::wide::{RayBox4, WideNode, EMPTY};
 use super::{Bvh, Primitive};
 use crate::math::{Aabb, Point3};
 use crate::mesh::{RayTri, TriangleMesh};
 use crate::ray::Ray;
 
-/// The traversal stack's size: at most three siblings are pushed per level and the
-/// wide tree is no deeper than the binary one ([`MAX_DEPTH`]).
-const STACK: usize = 3 * MAX_DEPTH + 1;
+/// The branching factor of the tree.
+pub const WIDTH: usize = 8;
+
+/// The tree's nodes.
+pub type MeshNode = WideNode<WIDTH>;
+
+/// The traversal stack's size: at most `WIDTH − 1` siblings are pushed per level (all
+/// `WIDTH` children at the deepest one, for `any`) and the wide tree is no deeper than
+/// the binary one ([`MAX_DEPTH`]).
+const STACK: usize = (WIDTH - 1) * MAX_DEPTH + WIDTH;
 
 /// The stack of the usual traversal: enough for trees up to depth 21, which covers
 /// meshes far beyond 10⁹ triangles when the SAH is sane. Deeper trees take a copy of
@@ -28,12 +35,12 @@ const STACK: usize = 3 * MAX_DEPTH + 1;
 /// costs on a 500 ns ray; 0.8 kB does not).
 const SMALL_STACK: usize = 64;
 
-/// A four-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
+/// An eight-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
 /// the vertices, so queries need only the ray.
 ///
 /// # Leaves
 ///
-/// A leaf child `(offset, count)` of a [`Node4`] is a block of `leaves` starting at
+/// A leaf child `(offset, count)` of a [`MeshNode`] is a block of `leaves` starting at
 /// `offset`: the number `v` of distinct vertices of its `count` triangles, their
 /// positions (`3v` words, the mesh's `f32` bits), then per triangle its number in the
 /// mesh and its three corners as byte indices into the block's vertices. A shared
@@ -44,7 +51,7 @@ const SMALL_STACK: usize = 64;
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshAccel {
     /// The nodes, root first.
-    nodes: Vec<Node4>,
+    nodes: Vec<MeshNode>,
     /// The leaf blocks, in leaf order.
     leaves: Vec<u32>,
     /// The number of triangles.
@@ -95,11 +102,11 @@ impl MeshAccel {
         let mut nodes = Vec::with_capacity(bin.len() / 3 + 1);
         let mut c = Collapse::new(bin, bvh.indices(), mesh);
         if c.is_leaf(0) {
-            let mut n = Node4::EMPTY;
+            let mut n = MeshNode::EMPTY;
             c.set_child(&mut n, 0, 0, 0);
             nodes.push(n);
         } else {
-            nodes.push(Node4::EMPTY);
+            nodes.push(MeshNode::EMPTY);
             c.collapse(0, 0, &mut nodes);
         }
         nodes.shrink_to_fit();
@@ -111,8 +118,8 @@ impl MeshAccel {
             len: mesh.triangle_count(),
             deep: false,
         };
-        // `any` may hold 3 entries per level above a node plus its 4 children.
-        acc.deep = 3 * acc.depth() + 4 > SMALL_STACK;
+        // `any` may hold `WIDTH − 1` entries per level above a node plus its children.
+        acc.deep = (WIDTH - 1) * acc.depth() + WIDTH > SMALL_STACK;
         acc
     }
 
@@ -134,7 +141,7 @@ impl MeshAccel {
     }
 
     /// The nodes, root first.
-    pub fn nodes(&self) -> &[Node4] {
+    pub fn nodes(&self) -> &[MeshNode] {
         &self.nodes
     }
 
@@ -142,7 +149,7 @@ impl MeshAccel {
     /// are [`TriangleMesh::memory_bytes`].
     pub fn memory_bytes(&self) -> usize {
         use std::mem::size_of;
-        self.nodes.capacity() * size_of::<Node4>() + self.leaves.capacity() * size_of::<u32>()
+        self.nodes.capacity() * size_of::<MeshNode>() + self.leaves.capacity() * size_of::<u32>()
     }
 
     /// The depth of the deepest node (0 for a lone root or an empty accelerator).
@@ -155,7 +162,7 @@ impl MeshAccel {
         while let Some((i, d)) = stack.pop() {
             deepest = deepest.max(d);
             let n = &self.nodes[i];
-            for c in 0..4 {
+            for c in 0..WIDTH {
                 if n.child[c] != EMPTY && n.count[c] == 0 {
                     stack.push((n.child[c] as usize, d + 1));
                 }
@@ -250,9 +257,9 @@ impl MeshAccel {
                         continue;
                     }
                     _ => {
-                        // Sort the hit children by entry (insertion sort of three or
-                        // four), push the farther ones farthest first.
-                        let mut order = [(0u32, 0u32, 0f32); 4];
+                        // Sort the hit children by entry (insertion sort of three to
+                        // `WIDTH`), push the farther ones farthest first.
+                        let mut order = [(0u32, 0u32, 0f32); WIDTH];
                         let mut k = 0;
                         while mask != 0 {
                             let e = child(mask.trailing_zeros());
@@ -446,7 +453,7 @@ impl<'a> Collapse<'a> {
 
     /// Puts binary node `c` into slot `i` of `n`: a leaf child, or interior child
     /// `index`. The binary boxes are already rounded outward to `f32`.
-    fn set_child(&mut self, n: &mut Node4, i: usize, c: usize, index: u32) {
+    fn set_child(&mut self, n: &mut MeshNode, i: usize, c: usize, index: u32) {
         let b = &self.bin[c];
         for a in 0..3 {
             n.bounds[2 * a][i] = b.min[a];
@@ -466,11 +473,12 @@ impl<'a> Collapse<'a> {
     /// children are placed next to each other (and its leaf blocks too), so the
     /// siblings a traversal visits after the nearest child share cache lines and pages
     /// with it (Embree lays BVH4 nodes out the same way).
-    fn collapse(&mut self, at: usize, index: usize, out: &mut Vec<Node4>) {
+    fn collapse(&mut self, at: usize, index: usize, out: &mut Vec<MeshNode>) {
         let bin = self.bin;
-        let mut kids = [at + 1, bin[at].offset as usize, 0, 0];
+        let mut kids = [0; WIDTH];
+        kids[..2].copy_from_slice(&[at + 1, bin[at].offset as usize]);
         let mut k = 2;
-        while k < 4 {
+        while k < WIDTH {
             // The interior child with the largest box (ties: the first).
             let mut pick = None;
             let mut area = f32::NEG_INFINITY;
@@ -489,14 +497,14 @@ impl<'a> Collapse<'a> {
             kids[k] = bin[c].offset as usize;
             k += 1;
         }
-        let mut node = Node4::EMPTY;
-        let mut slots = [0usize; 4];
+        let mut node = MeshNode::EMPTY;
+        let mut slots = [0usize; WIDTH];
         for (i, &c) in kids[..k].iter().enumerate() {
             let child = if self.is_leaf(c) {
                 0
             } else {
                 slots[i] = out.len();
-                out.push(Node4::EMPTY);
+                out.push(MeshNode::EMPTY);
                 u32::try_from(slots[i]).expect("fewer nodes than triangles")
             };
             self.set_child(&mut node, i, c, child);
@@ -533,7 +541,7 @@ mod tests {
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let n = &acc.nodes[i];
-            for c in 0..4 {
+            for c in 0..WIDTH {
                 if n.child[c] == EMPTY {
                     continue;
                 }
@@ -541,7 +549,7 @@ mod tests {
                 let hi = [n.bounds[1][c], n.bounds[3][c], n.bounds[5][c]];
                 if n.count[c] == 0 {
                     let ch = &acc.nodes[n.child[c] as usize];
-                    for l in 0..4 {
+                    for l in 0..WIDTH {
                         if ch.child[l] == EMPTY {
                             continue;
                         }

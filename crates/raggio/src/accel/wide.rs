@@ -46,11 +46,11 @@ const WIDEN: f32 = 1.0 + 1.0 / 1_048_576.0;
 /// The absolute slack `S = 2⁻¹²⁵` for subnormal distances (see the module notes).
 const SLACK: f32 = 2.350_988_7e-38; // 2⁻¹²⁵
 
-/// Marks an empty child slot in [`Node4::child`].
+/// Marks an empty child slot in [`WideNode::child`].
 pub const EMPTY: u32 = u32::MAX;
 
-/// A node of the four-wide hierarchy: the boxes of up to four children and what they
-/// are. 128 bytes, aligned to a cache line pair.
+/// A node of a `W`-wide hierarchy: the boxes of up to `W` children and what they are,
+/// aligned to a cache line ([`Node4`]: 128 bytes, [`Node8`]: 256 bytes).
 ///
 /// A child is an interior node when `count[i] == 0` (`child[i]` is its index in the
 /// node array) and a leaf of `count[i]` triangles starting at `child[i]` (an index into
@@ -58,29 +58,35 @@ pub const EMPTY: u32 = u32::MAX;
 /// `child[i] == EMPTY` and the empty box `[+∞, −∞]`, which no ray enters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
-pub struct Node4 {
+pub struct WideNode<const W: usize> {
     /// Rows `min x, max x, min y, max y, min z, max z`, one lane per child, rounded
     /// outward from the `f64` boxes.
-    pub bounds: [[f32; 4]; 6],
+    pub bounds: [[f32; W]; 6],
     /// Node index or first triangle, per child.
-    pub child: [u32; 4],
+    pub child: [u32; W],
     /// Triangle count of a leaf child, 0 for an interior child or an empty slot.
-    pub count: [u8; 4],
+    pub count: [u8; W],
 }
 
-impl Node4 {
-    /// A node with four empty slots.
-    pub const EMPTY: Node4 = Node4 {
+/// A four-wide node (128 bytes).
+pub type Node4 = WideNode<4>;
+
+/// An eight-wide node (256 bytes).
+pub type Node8 = WideNode<8>;
+
+impl<const W: usize> WideNode<W> {
+    /// A node with all slots empty.
+    pub const EMPTY: WideNode<W> = WideNode {
         bounds: [
-            [f32::INFINITY; 4],
-            [f32::NEG_INFINITY; 4],
-            [f32::INFINITY; 4],
-            [f32::NEG_INFINITY; 4],
-            [f32::INFINITY; 4],
-            [f32::NEG_INFINITY; 4],
+            [f32::INFINITY; W],
+            [f32::NEG_INFINITY; W],
+            [f32::INFINITY; W],
+            [f32::NEG_INFINITY; W],
+            [f32::INFINITY; W],
+            [f32::NEG_INFINITY; W],
         ],
-        child: [EMPTY; 4],
-        count: [0; 4],
+        child: [EMPTY; W],
+        count: [0; W],
     };
 
     /// Child `i`'s box as a binary [`Node`] (for the `f64` fallback test).
@@ -106,7 +112,7 @@ impl Node4 {
     }
 }
 
-/// A ray prepared for [`Node4`] tests: per axis the reciprocal direction, which box row
+/// A ray prepared for [`WideNode`] tests: per axis the reciprocal direction, which box row
 /// is the near plane, and the origin rounded for the near and the far plane.
 #[derive(Clone, Copy, Debug)]
 pub struct RayBox4 {
@@ -181,24 +187,29 @@ impl RayBox4 {
         }
     }
 
-    /// Tests the four children of `node` against `[t_min, t_max]`, where `t_max32 =
+    /// Tests the `W` children of `node` against `[t_min, t_max]`, where `t_max32 =
     /// round_up(t_max)` and `t_max` is the `f64` bound (used by the fallback only).
     /// Returns the entry distances and a bit mask of the children hit; an entry is
     /// never above the true one by more than the test's widening, and a hit child's
     /// entry is at most `limit(t_max)`.
     #[inline(always)]
-    pub fn test(&self, node: &Node4, t_max32: f32, t_max: f64) -> ([f32; 4], u32) {
+    pub fn test<const W: usize>(
+        &self,
+        node: &WideNode<W>,
+        t_max32: f32,
+        t_max: f64,
+    ) -> ([f32; W], u32) {
         if let Some(rb) = &self.exact {
             return self.test_exact(rb, node, t_max);
         }
         let b = &node.bounds;
-        let mut tn = [self.t_min; 4];
-        let mut tf = [t_max32; 4];
+        let mut tn = [self.t_min; W];
+        let mut tf = [t_max32; W];
         for a in 0..3 {
             // Constant row indices and a select (no bounds checks on the rows).
             let (lo, hi) = (&b[2 * a], &b[2 * a + 1]);
             let (near, far) = if self.neg[a] { (hi, lo) } else { (lo, hi) };
-            for l in 0..4 {
+            for l in 0..W {
                 let n = (near[l] - self.o_near[a]) * self.inv[a];
                 let f = (far[l] - self.o_far[a]) * self.inv[a];
                 // Written so that a NaN leaves the bound unchanged (maxps/minps).
@@ -207,7 +218,7 @@ impl RayBox4 {
             }
         }
         let mut mask = 0;
-        for l in 0..4 {
+        for l in 0..W {
             mask |= u32::from(tn[l] <= tf[l] * WIDEN + SLACK) << l;
         }
         (tn, mask)
@@ -216,8 +227,13 @@ impl RayBox4 {
     /// The fallback: each child's box through pbrt's `f64` test.
     #[cold]
     #[inline(never)]
-    fn test_exact(&self, rb: &RayBox, node: &Node4, t_max: f64) -> ([f32; 4], u32) {
-        let mut tn = [0.0; 4];
+    fn test_exact<const W: usize>(
+        &self,
+        rb: &RayBox,
+        node: &WideNode<W>,
+        t_max: f64,
+    ) -> ([f32; W], u32) {
+        let mut tn = [0.0; W];
         let mut mask = 0;
         for (l, t) in tn.iter_mut().enumerate() {
             if node.child[l] == EMPTY {
@@ -241,6 +257,7 @@ mod tests {
     #[test]
     fn node_is_128_bytes() {
         assert_eq!(std::mem::size_of::<Node4>(), 128);
+        assert_eq!(std::mem::size_of::<Node8>(), 256);
     }
 
     fn one_box(b: Aabb) -> Node4 {
