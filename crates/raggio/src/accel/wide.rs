@@ -187,7 +187,7 @@ impl RayBox4 {
         }
     }
 
-    /// Tests the `W` children of `node` against `[t_min, t_max]`, where `t_max32 =
+    /// Tests the `W` children (a multiple of four) of `node` against `[t_min, t_max]`, where `t_max32 =
     /// round_up(t_max)` and `t_max` is the `f64` bound (used by the fallback only).
     /// Returns the entry distances and a bit mask of the children hit; an entry is
     /// never above the true one by more than the test's widening, and a hit child's
@@ -202,14 +202,39 @@ impl RayBox4 {
         if let Some(rb) = &self.exact {
             return self.test_exact(rb, node, t_max);
         }
+        const {
+            assert!(
+                W % 4 == 0 && W <= 32,
+                "lanes come in quads, the mask is a u32"
+            )
+        };
         let b = &node.bounds;
         let mut tn = [self.t_min; W];
-        let mut tf = [t_max32; W];
+        let mut mask = 0;
+        // Four lanes at a time: each quad compiles to the packed SSE2 sequence
+        // (`subps/mulps/maxps/minps/cmpleps/movmskps`); written over all `W` lanes at
+        // once, LLVM's SLP vectoriser splits the rows unevenly and builds the mask
+        // lane by lane.
+        for q in 0..W / 4 {
+            let quad =
+                |r: usize| -> &[f32; 4] { b[r][4 * q..4 * q + 4].try_into().expect("four lanes") };
+            let (t, m) = self.test4(std::array::from_fn(quad), t_max32);
+            tn[4 * q..4 * q + 4].copy_from_slice(&t);
+            mask |= m << (4 * q);
+        }
+        (tn, mask)
+    }
+
+    /// The slab test of four lanes of box rows (`min x, max x, …`).
+    #[inline(always)]
+    fn test4(&self, b: [&[f32; 4]; 6], t_max32: f32) -> ([f32; 4], u32) {
+        let mut tn = [self.t_min; 4];
+        let mut tf = [t_max32; 4];
         for a in 0..3 {
             // Constant row indices and a select (no bounds checks on the rows).
-            let (lo, hi) = (&b[2 * a], &b[2 * a + 1]);
+            let (lo, hi) = (b[2 * a], b[2 * a + 1]);
             let (near, far) = if self.neg[a] { (hi, lo) } else { (lo, hi) };
-            for l in 0..W {
+            for l in 0..4 {
                 let n = (near[l] - self.o_near[a]) * self.inv[a];
                 let f = (far[l] - self.o_far[a]) * self.inv[a];
                 // Written so that a NaN leaves the bound unchanged (maxps/minps).
@@ -218,7 +243,7 @@ impl RayBox4 {
             }
         }
         let mut mask = 0;
-        for l in 0..W {
+        for l in 0..4 {
             mask |= u32::from(tn[l] <= tf[l] * WIDEN + SLACK) << l;
         }
         (tn, mask)
