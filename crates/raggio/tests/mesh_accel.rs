@@ -1,10 +1,11 @@
 //! `accel::MeshAccel` against brute force over the mesh's own watertight test: the same
 //! `t` bit for bit, a reported triangle that really hits there with the reported
 //! barycentrics, any-hit ⇔ nearest; watertightness (a million rays from inside an
-//! icosphere all hit); the conservative `f32` box test; determinism; memory.
+//! icosphere all hit); the conservative `f32` box test (four- and eight-wide nodes);
+//! determinism; memory.
 
 use proptest::prelude::*;
-use raggio::accel::wide::{Node4, RayBox4};
+use raggio::accel::wide::{Node4, Node8, RayBox4};
 use raggio::accel::MeshAccel;
 use raggio::math::{Aabb, Vec3};
 use raggio::mesh::icosphere::icosphere;
@@ -152,6 +153,16 @@ proptest! {
             prop_assert_eq!(mask, 0b100, "lost a box: t0 {} t1 {}", t0, t1);
         }
         prop_assert_eq!(mask & !0b100, 0);
+        // The eight-wide node the accelerator uses: the same decision in every lane (the
+        // test runs in quads of four lanes), and empty slots never entered.
+        for lane in [1, 6] {
+            let mut node = Node8::EMPTY;
+            node.set_bounds(lane, &b);
+            node.child[lane] = 0;
+            node.count[lane] = 1;
+            let (_, mask8) = RayBox4::new(&ray, 0.0).test(&node, t_max32, t_max);
+            prop_assert_eq!(mask8, (mask >> 2) << lane, "lane {}", lane);
+        }
     }
 }
 

@@ -204,7 +204,7 @@ impl RayBox4 {
         }
         const {
             assert!(
-                W % 4 == 0 && W <= 32,
+                W.is_multiple_of(4) && W <= 32,
                 "lanes come in quads, the mask is a u32"
             )
         };
