@@ -400,14 +400,17 @@ fn main() {
         "\nBuild on 2 threads (wall ms / process CPU ms); rays on 1 thread (Mrays/s per wall \
          second / per thread-CPU second); medians of {rounds} interleaved rounds\n"
     );
-    println!("| accelerator | build ms | coherent Mrays/s | random Mrays/s | hits (coh. / rand.) | Σt (coh. / rand.) |");
-    println!("|---|---:|---:|---:|---:|---:|");
+    println!("| accelerator | build ms | coherent Mrays/s | random Mrays/s | hits (coh. / rand.) | Σt (coh. / rand.) | best round coh. / rand. |");
+    println!("|---|---:|---:|---:|---:|---:|---:|");
     for &k in &which {
         let s = &samples[k];
         let m = |i: usize| median(s[i].clone());
         let (ch, rh, cs, rs) = hits[k];
+        // The best round per thread-CPU second: the least disturbed by other processes'
+        // cache pressure (for A/B comparisons on a shared machine).
+        let best = |i: usize| s[i].iter().copied().fold(f64::INFINITY, f64::min);
         println!(
-            "| {} | {:.0} / {:.0} | {:.2} / {:.2} | {:.2} / {:.2} | {ch} / {rh} | {cs:.6} / {rs:.6} |",
+            "| {} | {:.0} / {:.0} | {:.2} / {:.2} | {:.2} / {:.2} | {ch} / {rh} | {cs:.6} / {rs:.6} | {:.2} / {:.2} |",
             NAMES[k],
             m(0) * 1e3,
             m(1) * 1e3,
@@ -415,6 +418,8 @@ fn main() {
             coherent.len() as f64 / m(3) * 1e-6,
             random.len() as f64 / m(4) * 1e-6,
             random.len() as f64 / m(5) * 1e-6,
+            coherent.len() as f64 / best(3) * 1e-6,
+            random.len() as f64 / best(5) * 1e-6,
         );
     }
 }

@@ -7,7 +7,7 @@
 //! stay outside it and are tested separately. [`Tlas`] puts instances — a transform
 //! and a shared [`Bvh`] — into a top-level hierarchy of its own (two-level BVH,
 //! pbrt-v4 §7.1.2 and §7.1.4). [`MeshAccel`] is the fast path for triangle meshes: a
-//! four-wide BVH with `f32` SIMD-friendly box tests over one mesh's triangles
+//! eight-wide BVH with `f32` SIMD-friendly box tests over one mesh's triangles
 //! (see `docs/bvh.md`).
 
 mod bvh;
