@@ -2,7 +2,7 @@
 //! bottom-level acceleration structure, intersected with the watertight test of Woop,
 //! Benthin and Wald (2013, [`crate::mesh::watertight`]).
 //!
-//! The accelerator, a four-wide BVH with self-contained leaves ([`MeshAccel`]), is
+//! The accelerator, an eight-wide BVH with self-contained leaves ([`MeshAccel`]), is
 //! reached only through [`Mesh::nearest`] and [`Mesh::any`].
 
 use super::Shape;
