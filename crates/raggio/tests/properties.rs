@@ -55,6 +55,36 @@ fn ray_towards(target: Vec3, spread: f64) -> impl Strategy<Value = Ray> {
     })
 }
 
+/// The world's nearest hit and shadow query against an independent search: each
+/// object's own nearest root, then the first smallest.
+fn check_nearest(geoms: &[Geometry], ray: &Ray, t_max: f64) -> Result<(), TestCaseError> {
+    let world = World::new(
+        geoms
+            .iter()
+            .cloned()
+            .map(|geometry| Object {
+                geometry,
+                material: 0,
+            })
+            .collect(),
+        vec![Material::Flat(Flat {
+            color: Color::WHITE.into(),
+        })],
+    );
+    let mut best: Option<(f64, usize)> = None;
+    for (i, g) in geoms.iter().enumerate() {
+        if let Some(t) = g.hit_t(ray, EPSILON, t_max) {
+            if best.is_none_or(|(bt, _)| t < bt) {
+                best = Some((t, i));
+            }
+        }
+    }
+    let got = world.nearest_hit(ray, t_max).map(|h| (h.t, h.object));
+    prop_assert_eq!(got, best);
+    prop_assert_eq!(world.occluded(ray, t_max), best.is_some());
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
@@ -116,22 +146,7 @@ proptest! {
         ray in ray_towards(Vec3::ZERO, 500.0),
         t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
     ) {
-        let world = World::new(
-            geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
-            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
-        );
-        // Independently: each object's own nearest root, then the first smallest.
-        let mut best: Option<(f64, usize)> = None;
-        for (i, g) in geoms.iter().enumerate() {
-            if let Some(t) = g.hit_t(&ray, EPSILON, t_max) {
-                if best.is_none_or(|(bt, _)| t < bt) {
-                    best = Some((t, i));
-                }
-            }
-        }
-        let got = world.nearest_hit(&ray, t_max).map(|h| (h.t, h.object));
-        prop_assert_eq!(got, best);
-        prop_assert_eq!(world.occluded(&ray, t_max), best.is_some());
+        check_nearest(&geoms, &ray, t_max)?;
     }
 
     /// Across the linear and the BVH index (up to 40 objects, `LINEAR_MAX` is 8), with
@@ -149,21 +164,7 @@ proptest! {
                 geoms.push(g);
             }
         }
-        let world = World::new(
-            geoms.iter().cloned().map(|geometry| Object { geometry, material: 0 }).collect(),
-            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
-        );
-        let mut best: Option<(f64, usize)> = None;
-        for (i, g) in geoms.iter().enumerate() {
-            if let Some(t) = g.hit_t(&ray, EPSILON, t_max) {
-                if best.is_none_or(|(bt, _)| t < bt) {
-                    best = Some((t, i));
-                }
-            }
-        }
-        let got = world.nearest_hit(&ray, t_max).map(|h| (h.t, h.object));
-        prop_assert_eq!(got, best);
-        prop_assert_eq!(world.occluded(&ray, t_max), best.is_some());
+        check_nearest(&geoms, &ray, t_max)?;
     }
 
     /// Two rays traced as a pair get exactly what each gets alone (the paired search
