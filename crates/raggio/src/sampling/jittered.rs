@@ -10,12 +10,15 @@ impl Sampler for Jittered {
     fn pixel_samples(&self, rng: &mut Pcg32, out: &mut [[f64; 2]]) {
         let (cols, rows) = grid(out.len());
         let (sx, sy) = (1.0 / cols as f64, 1.0 / rows as f64);
-        for (i, s) in out.iter_mut().enumerate() {
-            let (cx, cy) = (i % cols, i / cols);
-            let x = (cx as f64 + rng.next_f64()) * sx;
-            let y = (cy as f64 + rng.next_f64()) * sy;
-            // (k + u)/n with u < 1 can round up to 1.0 only for huge n; keep [0, 1).
-            *s = [x.min(ONE_MINUS), y.min(ONE_MINUS)];
+        // Row by row (cols × rows = len): the cell of sample i is (i mod cols, i div
+        // cols), without an integer division per sample.
+        for (cy, row) in out.chunks_exact_mut(cols).enumerate() {
+            for (cx, s) in row.iter_mut().enumerate() {
+                let x = (cx as f64 + rng.next_f64()) * sx;
+                let y = (cy as f64 + rng.next_f64()) * sy;
+                // (k + u)/n with u < 1 can round up to 1.0 only for huge n; keep [0, 1).
+                *s = [x.min(ONE_MINUS), y.min(ONE_MINUS)];
+            }
         }
     }
 }
