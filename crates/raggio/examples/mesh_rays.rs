@@ -13,6 +13,10 @@
 //! rounds. `--dump DIR` writes the mesh and both ray sets as raw little-endian arrays
 //! for `bench/embree_rays.py` (vertices `f32×3`, indices `u32×3`, rays `f32×6`).
 
+#[path = "../benches/support/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::{median, process_cpu, thread_cpu};
+
 use raggio::accel::{Bvh, MeshAccel, Primitive};
 use raggio::math::{Aabb, Point3, Vec3};
 use raggio::mesh::icosphere::icosphere;
@@ -21,36 +25,6 @@ use raggio::ray::Ray;
 use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// This thread's CPU time in seconds (first field of `/proc/thread-self/schedstat`).
-fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or(f64::NAN, |ns| ns * 1e-9)
-}
-
-/// The process's CPU time (all threads) in seconds (`/proc/self/stat`, utime + stime).
-fn process_cpu() -> f64 {
-    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
-        return f64::NAN;
-    };
-    let Some(p) = s.rfind(')') else {
-        return f64::NAN;
-    };
-    let f: Vec<&str> = s[p + 2..].split_whitespace().collect();
-    let tick = |i: usize| {
-        f.get(i)
-            .and_then(|x| x.parse::<f64>().ok())
-            .unwrap_or(f64::NAN)
-    };
-    (tick(11) + tick(12)) / 100.0
-}
 
 /// A deterministic uniform [0, 1) stream (64-bit LCG, top 53 bits).
 struct Lcg(u64);

@@ -23,6 +23,10 @@
 //! per ray (`+∞` for a miss), then `u32` triangle per ray (`u32::MAX` for a miss), so
 //! the caller can compare them with Embree's.
 
+#[path = "../benches/support/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::{process_cpu, thread_cpu};
+
 use raggio::accel::{Bvh, MeshAccel, Primitive};
 use raggio::math::{Aabb, Point3, Vec3};
 use raggio::mesh::{RayTri, TriangleMesh};
@@ -106,31 +110,6 @@ impl Accel {
             Accel::Mesh(a) => a.memory_bytes(),
             Accel::Bvh(bvh) => bvh.memory_bytes(),
         }
-    }
-}
-
-/// This thread's CPU time in seconds (`/proc/thread-self/schedstat`, first field, ns).
-fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or(f64::NAN, |ns| ns * 1e-9)
-}
-
-/// The process's CPU time, all threads, in seconds (`/proc/self/stat` utime + stime, in
-/// clock ticks of 1/100 s: coarse, but it is only used for the second-long build).
-fn process_cpu() -> f64 {
-    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
-        return f64::NAN;
-    };
-    let Some(close) = s.rfind(')') else {
-        return f64::NAN;
-    };
-    let f: Vec<&str> = s[close + 2..].split_whitespace().collect();
-    let tick = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok());
-    match (tick(11), tick(12)) {
-        (Some(u), Some(s)) => (u + s) / 100.0,
-        _ => f64::NAN,
     }
 }
 
