@@ -210,9 +210,8 @@ impl World {
     /// # Panics
     /// If there are more than `u32::MAX − 1` objects.
     pub fn set_objects(&mut self, objects: Vec<Object>) {
-        assert!(objects.len() < u32::MAX as usize, "too many objects");
-        self.index = Index::build(&objects);
         self.objects = objects;
+        self.reindex();
     }
 
     /// Rebuilds the index after `objects` changed in place.
