@@ -421,8 +421,10 @@ impl World {
     fn occluded_except(&self, ray: &Ray, t_max: f64, skip: u32) -> bool {
         let eps = self.epsilon;
         let ix = &self.index;
+        let a = ray.direction.dot(ray.direction);
+        let inv_a = 1.0 / a;
         for (s, i) in &ix.spheres {
-            if *i != skip && s.occludes(ray, eps, t_max) {
+            if *i != skip && s.occludes_segment(ray, a, inv_a, eps, t_max) {
                 return true;
             }
         }
@@ -471,17 +473,24 @@ impl World {
         stats: &mut RayStats,
     ) -> bool {
         stats.count(RayKind::Shadow);
-        let origin = offset_ray_origin(surface, wi);
+        let skip = match self.objects.get(object).map(|o| &o.geometry) {
+            Some(Geometry::Plane(_)) => object as u32,
+            Some(Geometry::Sphere(_)) if surface.normal.dot(wi) > 0.0 => object as u32,
+            _ => u32::MAX,
+        };
+        // The origin offset only keeps the ray off the surface it starts on; when that
+        // object is skipped there is nothing to keep it off, and the offset (an eighth
+        // of the lit seed scene's instructions) is saved.
+        let origin = if skip == u32::MAX {
+            offset_ray_origin(surface, wi)
+        } else {
+            surface.point
+        };
         // The offset moved the origin by at most |error|; shorten the segment to match.
         let t_max = if t_max.is_finite() {
             t_max * (1.0 - 1e-9)
         } else {
             t_max
-        };
-        let skip = match self.objects.get(object).map(|o| &o.geometry) {
-            Some(Geometry::Plane(_)) => object as u32,
-            Some(Geometry::Sphere(_)) if surface.normal.dot(wi) > 0.0 => object as u32,
-            _ => u32::MAX,
         };
         !self.occluded_except(&Ray::new(origin, wi), t_max, skip)
     }

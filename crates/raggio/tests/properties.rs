@@ -125,6 +125,33 @@ proptest! {
         }
     }
 
+    /// The shadow-ray sphere test multiplies where `hit_t` divides, so the two may differ
+    /// only where rounding decides: a ray grazing the sphere, or a root within rounding
+    /// of an end of the segment.
+    #[test]
+    fn the_shadow_ray_sphere_test_agrees_with_the_nearest_hit_one(
+        s in sphere(),
+        ray in ray_towards(Vec3::ZERO, 1e3),
+        t_min in prop_oneof![Just(EPSILON), Just(0.0), 1e-3..10.0f64],
+        t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
+    ) {
+        let a = ray.direction.dot(ray.direction);
+        let fast = s.occludes_segment(&ray, a, 1.0 / a, t_min, t_max);
+        let exact = s.hit_t(&ray, t_min, t_max).is_some();
+        if fast != exact {
+            let f = ray.origin - s.center;
+            let d = ray.direction;
+            let perp = f - d * (f.dot(d) / a);
+            let grazing = (perp.length() - s.radius).abs() <= 1e-9 * (s.radius + f.length());
+            let near_end = s.roots(&ray).is_some_and(|(t0, t1)| {
+                [t0, t1].iter().any(|&t| {
+                    [t_min, t_max].iter().any(|&e| (t - e).abs() <= 1e-12 * t.abs().max(1.0))
+                })
+            });
+            prop_assert!(grazing || near_end, "fast {fast}, exact {exact}");
+        }
+    }
+
     #[test]
     fn plane_hits_lie_on_the_plane(p in plane(), ray in ray_towards(Vec3::ZERO, 1e3)) {
         if let Some((t, hit)) = p.intersect(&ray, EPSILON, f64::INFINITY) {

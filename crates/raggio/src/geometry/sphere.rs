@@ -56,6 +56,47 @@ impl Sphere {
     }
 }
 
+impl Sphere {
+    /// Whether `ray` meets the sphere at some `t` in `[t_min, t_max]`: the shadow-ray
+    /// form of [`Shape::hit_t`], with `a = d·d` and `inv_a = 1 / a` computed once per
+    /// ray by the caller instead of three divisions per sphere.
+    ///
+    /// The same stable roots as [`Sphere::roots`] (Haines et al., *Ray Tracing Gems*
+    /// ch. 7), but `b/a` is taken as `b · inv_a` and the roots `q/a` and `c/q` are
+    /// compared with the segment's ends multiplied through (`a > 0`, and `q`'s sign is
+    /// known). The answer can differ from `hit_t` only where rounding decides anyway: a
+    /// ray grazing the sphere (Δ within rounding of 0), or a root within an ulp of
+    /// `t_min` or `t_max`. Shadow rays were a quarter of the lit seed scene's time,
+    /// much of it waiting on those divisions.
+    #[inline(always)]
+    pub fn occludes_segment(&self, ray: &Ray, a: f64, inv_a: f64, t_min: f64, t_max: f64) -> bool {
+        let f = ray.origin - self.center;
+        let d = ray.direction;
+        let b_half = f.dot(d);
+        let perp = f - d * (b_half * inv_a);
+        let r2 = self.radius * self.radius;
+        let disc = a * (r2 - perp.dot(perp));
+        if !(disc >= 0.0) {
+            return false;
+        }
+        let c = f.dot(f) - r2;
+        let q = -(b_half + disc.sqrt().copysign(b_half));
+        if q == 0.0 {
+            // The double root t = 0 of a ray grazing the sphere at its origin.
+            return t_min <= 0.0 && 0.0 <= t_max;
+        }
+        // t = q / a, a > 0.
+        let far = q >= t_min * a && q <= t_max * a;
+        // t = c / q.
+        let near = if q > 0.0 {
+            c >= t_min * q && c <= t_max * q
+        } else {
+            c <= t_min * q && c >= t_max * q
+        };
+        far || near
+    }
+}
+
 impl Shape for Sphere {
     fn bounds(&self) -> Option<Aabb> {
         let r = Vec3::splat(self.radius);

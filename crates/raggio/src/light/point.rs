@@ -38,12 +38,13 @@ impl Illuminate for PointLight {
             return None;
         }
         let radiance = self.color * self.intensity;
+        // Reciprocals taken once: two divisions per shading point instead of six.
         let irradiance = match self.falloff {
-            Falloff::InverseSquare => radiance / d2,
+            Falloff::InverseSquare => radiance * (1.0 / d2),
             Falloff::None => radiance,
         };
         Some(LightSample {
-            wi: to_light / distance,
+            wi: to_light * (1.0 / distance),
             distance,
             irradiance,
         })

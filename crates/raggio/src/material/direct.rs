@@ -4,7 +4,7 @@
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
-use crate::light::Illuminate;
+use crate::light::{Illuminate, Light, LightSample};
 use crate::math::Vec3;
 
 /// The radiance reflected towards the viewer from the direct lights: for each light, the
@@ -24,29 +24,69 @@ pub fn direct_lighting(
     mut f: impl FnMut(Vec3) -> Color,
 ) -> Color {
     let p = hit.point();
-    let world = tracer.world;
     let mut radiance = Color::BLACK;
-    for light in &world.lights {
-        // Delta lights take one sample and draw no random numbers; lights with an
-        // extent take their `samples`, averaged (area lights only under `area_lighting`;
-        // see `Tracer::light_samples`). One sample keeps its exact value.
-        let count = tracer.light_samples(light);
-        let weight = 1.0 / f64::from(count);
-        for _ in 0..count {
-            let u = tracer.light_u(light);
-            let Some(sample) = light.sample_li(p, n, u) else {
-                continue;
-            };
-            let cos = n.dot(sample.wi);
-            if cos <= 0.0 {
+    for light in &tracer.world.lights {
+        // Delta lights take their one sample here, inline; the lights that are sampled
+        // go through `sampled_light`, out of line, so that their loop invariants are not
+        // hoisted into every shading point of a scene lit by point lights alone (a
+        // tenth of the lit seed scene's instructions were such invariants).
+        let sample = match light {
+            Light::Point(l) => l.sample_li(p, n, [0.5; 2]),
+            Light::Directional(l) => l.sample_li(p, n, [0.5; 2]),
+            _ => {
+                sampled_light(hit, n, tracer, &mut f, light, &mut radiance);
                 continue;
             }
-            if light.casts_shadows() && !tracer.visible(hit, sample.wi, sample.distance) {
-                continue;
-            }
-            let c = f(sample.wi) * sample.irradiance * cos;
-            radiance += if count == 1 { c } else { c * weight };
+        };
+        if let Some(c) = contribution(hit, n, tracer, &mut f, light, sample) {
+            radiance += c;
         }
     }
     radiance
+}
+
+/// One light sample's `f · E · cos θ`, or `None` when the light is behind the surface
+/// or a shadow ray finds it blocked.
+#[inline(always)]
+fn contribution(
+    hit: &Hit,
+    n: Vec3,
+    tracer: &mut Tracer<'_>,
+    f: &mut impl FnMut(Vec3) -> Color,
+    light: &Light,
+    sample: Option<LightSample>,
+) -> Option<Color> {
+    let sample = sample?;
+    let cos = n.dot(sample.wi);
+    if cos <= 0.0 {
+        return None;
+    }
+    if light.casts_shadows() && !tracer.visible(hit, sample.wi, sample.distance) {
+        return None;
+    }
+    Some(f(sample.wi) * sample.irradiance * cos)
+}
+
+/// [`direct_lighting`] for one light that is not a delta light: adds the average over
+/// its shadow samples to `radiance`, sample by sample (the sum in the same order as
+/// when this loop was inline).
+#[inline(never)]
+fn sampled_light(
+    hit: &Hit,
+    n: Vec3,
+    tracer: &mut Tracer<'_>,
+    f: &mut impl FnMut(Vec3) -> Color,
+    light: &Light,
+    radiance: &mut Color,
+) {
+    let p = hit.point();
+    let count = tracer.light_samples(light);
+    let weight = 1.0 / f64::from(count);
+    for _ in 0..count {
+        let u = tracer.light_u(light);
+        let sample = light.sample_li(p, n, u);
+        if let Some(c) = contribution(hit, n, tracer, f, light, sample) {
+            *radiance += if count == 1 { c } else { c * weight };
+        }
+    }
 }
