@@ -58,7 +58,9 @@ pub enum Material {
 }
 
 impl Shade for Material {
-    #[inline]
+    // Always inlined: the dispatch is a jump table, and out of line it was a call of its
+    // own per shading point on top of the material's.
+    #[inline(always)]
     fn shade(&self, hit: &Hit, ray: &Ray, tracer: &mut Tracer<'_>) -> Color {
         match self {
             Material::Flat(m) => m.shade(hit, ray, tracer),
@@ -75,8 +77,9 @@ impl Shade for Material {
 
 impl Material {
     /// Whether shading reads the surface's (u, v) parameters, which the nearest-hit
-    /// search then computes (see [`crate::world::World::hit_at`]).
-    #[inline]
+    /// search then computes (see [`crate::world::World::hit_at`]). Always inlined: it
+    /// is asked once per hit.
+    #[inline(always)]
     pub fn uses_uv(&self) -> bool {
         let phong = |p: &Phong| p.color.uses_uv() || p.cs.uses_uv();
         match self {
