@@ -1,6 +1,7 @@
 //! The ray: an infinite half-line `p(t) = o + t d` (seed §2).
 
 use crate::math::{Point3, Vec3};
+use wide::f64x4;
 
 /// The smallest valid ray parameter by default: the seed's `kEpsilon` (RTFGU ch. 3).
 ///
@@ -29,6 +30,45 @@ impl Ray {
     #[inline]
     pub fn at(&self, t: f64) -> Point3 {
         self.origin + self.direction * t
+    }
+}
+
+/// Four rays, coordinate by coordinate (lane `k` of each is ray `k`): the layout the
+/// four-wide nearest-hit search ([`crate::world::World::nearest_t4`]) computes in, so
+/// that a camera can write its rays straight into SIMD lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct Rays4 {
+    /// The origins' x, y and z.
+    pub origin: [f64x4; 3],
+    /// The directions' x, y and z.
+    pub direction: [f64x4; 3],
+}
+
+impl Rays4 {
+    /// Packs four rays.
+    #[inline]
+    pub fn new(rays: &[Ray; 4]) -> Rays4 {
+        let lane = |f: fn(&Ray) -> f64| f64x4::from(rays.each_ref().map(f));
+        Rays4 {
+            origin: [
+                lane(|r| r.origin.x),
+                lane(|r| r.origin.y),
+                lane(|r| r.origin.z),
+            ],
+            direction: [
+                lane(|r| r.direction.x),
+                lane(|r| r.direction.y),
+                lane(|r| r.direction.z),
+            ],
+        }
+    }
+
+    /// Ray `k` (0 to 3) on its own.
+    #[inline]
+    pub fn get(&self, k: usize) -> Ray {
+        let [ox, oy, oz] = self.origin.map(|c| c.to_array()[k]);
+        let [dx, dy, dz] = self.direction.map(|c| c.to_array()[k]);
+        Ray::new(Point3::new(ox, oy, oz), Vec3::new(dx, dy, dz))
     }
 }
 

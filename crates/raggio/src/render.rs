@@ -11,12 +11,14 @@ use crate::color::Color;
 use crate::film::{Film, FilmError};
 use crate::filter::Reconstruct;
 use crate::integrator::Tracer;
-use crate::ray::RayStats;
+use crate::ray::{RayKind, RayStats};
 use crate::sampling::{Pcg32, Sampler};
 use crate::scene::Scene;
+use crate::world::World;
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use wide::f64x4;
 
 /// The default side of a square tile, in pixels.
 pub const DEFAULT_TILE_SIZE: u32 = 32;
@@ -142,16 +144,17 @@ pub fn render_tile(
     // Dispatch on the camera once per tile, not once per sample: each camera gets its own
     // copy of the sample loop, with its ray generation inlined.
     match &scene.camera {
-        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples),
-        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples),
-        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples),
-        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples),
-        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples),
-        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples),
+        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples, true),
+        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples, true),
+        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples, true),
+        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples, true),
+        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples, true),
+        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples, true),
     }
 }
 
-/// [`render_tile`] with the scene's camera `camera`, of a concrete type.
+/// [`render_tile`] with the scene's camera `camera`, of a concrete type; `flat_path`
+/// allows the flat path (`FlatColors`), which the tests turn off to compare.
 fn tile_with<C: Camera>(
     scene: &Scene,
     camera: &C,
@@ -159,6 +162,7 @@ fn tile_with<C: Camera>(
     tile: Tile,
     out: &mut [[f32; 3]],
     samples: &mut Vec<[f64; 2]>,
+    flat_path: bool,
 ) -> RayStats {
     let vp = scene.view_plane();
     let (film_width, _) = scene.film_size();
@@ -173,6 +177,10 @@ fn tile_with<C: Camera>(
     let spread = spp > 1 && !filter.is_pixel_box();
     let weighted = spread && !filter.equal_weights();
     let uses_lens = camera.uses_lens();
+    // Every object flat, no environment, the box filter and no lens: the flat path.
+    let flat = (flat_path && !uses_lens && !weighted && spp >= 4)
+        .then(|| FlatColors::new(&scene.world))
+        .flatten();
     let mut stats = RayStats::default();
     let mut i = 0;
     for row in tile.y0..tile.y1 {
@@ -218,6 +226,39 @@ fn tile_with<C: Camera>(
             // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
             // the same image, bit for bit.
             let mut paired = 0;
+            if let Some(colors) = &flat {
+                // The flat path: four rays at a time, a colour by object (see
+                // `FlatColors`), summed in sample order in the lanes r, g, b of one
+                // register. The same sums, bit for bit, as `add` below.
+                let mut sum4 = f64x4::ZERO;
+                let quads = samples.chunks_exact(4);
+                let rest = quads.remainder();
+                for quad in quads {
+                    let offsets: &[[f64; 2]; 4] = quad.try_into().expect("four samples");
+                    if let Some(rays) = camera.generate_rays4(&vp, col, row, offsets) {
+                        let hits = scene.world.nearest_t4(&rays, f64::INFINITY);
+                        for o in hits.object {
+                            tracer.stats.count(RayKind::Primary);
+                            sum4 += colors.get(o);
+                        }
+                    } else {
+                        for &offset in offsets {
+                            let l = ray_at(offset, [0.5; 2])
+                                .map_or(scene.world.background, |r| tracer.trace_primary(&r));
+                            sum4 += FlatColors::lanes(l);
+                        }
+                    }
+                }
+                for &offset in rest {
+                    let l = ray_at(offset, [0.5; 2])
+                        .map_or(scene.world.background, |r| tracer.trace_primary(&r));
+                    sum4 += FlatColors::lanes(l);
+                }
+                let c = (sum4 / f64x4::splat(spp as f64)).to_array();
+                out[i] = [c[0] as f32, c[1] as f32, c[2] as f32];
+                i += 1;
+                continue;
+            }
             if !uses_lens {
                 for pair in samples.chunks_exact(2) {
                     let (a, b) = (pair[0], pair[1]);
@@ -268,6 +309,54 @@ fn tile_with<C: Camera>(
         }
     }
     stats
+}
+
+/// The colour of every object of a world whose materials are all unlit
+/// ([`crate::material::Material::unlit`]),
+/// and of a miss, as `[r, g, b, 0]` lanes: what [`Tracer::trace_primary`] returns for a
+/// camera ray, found without its per-ray dispatch on the material. Kept on the stack (no
+/// allocation per tile) for worlds of up to [`FlatColors::MAX`] objects; larger ones
+/// spend their time in the nearest-hit search anyway.
+struct FlatColors {
+    /// Entry `i` is object `i`'s colour; entry `len` the background.
+    colors: [f64x4; FlatColors::MAX + 1],
+    /// The number of objects.
+    len: usize,
+}
+
+impl FlatColors {
+    /// The most objects the flat path takes.
+    const MAX: usize = 16;
+
+    /// The colours of `world`'s objects, or `None` when any of them is shaded (or the
+    /// world has an environment, whose colour depends on the ray, or too many objects).
+    fn new(world: &World) -> Option<FlatColors> {
+        let objects = world.objects();
+        if objects.len() > FlatColors::MAX || world.environment.is_some() {
+            return None;
+        }
+        let mut colors = [FlatColors::lanes(world.background); FlatColors::MAX + 1];
+        for (slot, o) in colors.iter_mut().zip(objects) {
+            *slot = FlatColors::lanes(world.materials.get(o.material)?.unlit()?);
+        }
+        colors[objects.len()] = FlatColors::lanes(world.background);
+        Some(FlatColors {
+            colors,
+            len: objects.len(),
+        })
+    }
+
+    /// A colour as lanes.
+    #[inline(always)]
+    fn lanes(c: Color) -> f64x4 {
+        f64x4::from([c.r, c.g, c.b, 0.0])
+    }
+
+    /// The colour of a camera ray that hit `object` (`u32::MAX`: nothing).
+    #[inline(always)]
+    fn get(&self, object: u32) -> f64x4 {
+        self.colors[(object as usize).min(self.len)]
+    }
 }
 
 /// A rendered tile: where it goes, its pixels and the rays it cast.
@@ -331,6 +420,53 @@ pub fn render(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::Syntax;
+
+    /// The flat path gives the general path's pixels and ray counts, bit for bit: the
+    /// seed's flat scene, its camera turned off the axes (no |d|² = 1 shortcut), with
+    /// sample counts that leave a remainder of the quads.
+    #[test]
+    fn the_flat_path_gives_the_general_path_s_image() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/seed/multiple-objects.toml"
+        ))
+        .unwrap();
+        let tilted = text.replace(
+            "type = \"orthographic\"",
+            "type = \"orthographic\"\neye = [3.0, 7.0, 100.0]\nlook_at = [0.5, -0.25, 0.0]",
+        );
+        assert_ne!(text, tilted);
+        for text in [&text, &tilted] {
+            let mut scene = Scene::parse(text, Syntax::Toml, "flat.toml").unwrap();
+            for spp in [4, 9, 16] {
+                scene.set_samples(spp).unwrap();
+                let AnyCamera::Orthographic(cam) = &scene.camera else {
+                    panic!("orthographic expected");
+                };
+                let tile = Tile {
+                    x0: 60,
+                    y0: 10,
+                    x1: 140,
+                    y1: 190,
+                };
+                let mut samples = Vec::new();
+                let mut runs = [true, false].map(|flat_path| {
+                    let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
+                    let stats = tile_with(&scene, cam, 7, tile, &mut out, &mut samples, flat_path);
+                    (out, stats)
+                });
+                let bits =
+                    |o: &[[f32; 3]]| o.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&runs[0].0), bits(&runs[1].0), "{spp} spp");
+                assert_eq!(runs[0].1, runs[1].1);
+                // Not a trivial image: all three objects and the background show.
+                runs[0].0.sort_by(|a, b| a.partial_cmp(b).unwrap());
+                runs[0].0.dedup();
+                assert!(runs[0].0.len() > 4, "{spp} spp");
+            }
+        }
+    }
 
     #[test]
     fn tiles_cover_the_image_once() {

@@ -8,8 +8,8 @@ use crate::hit::{Hit, SurfacePoint};
 use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
 use crate::math::{Aabb, Point3, Vec3};
-use crate::ray::{Ray, RayKind, RayStats, EPSILON};
-use wide::f64x2;
+use crate::ray::{Ray, RayKind, RayStats, Rays4, EPSILON};
+use wide::{f64x2, f64x4, CmpEq, CmpGe, CmpLe, CmpLt, CmpNe};
 
 /// One object of the scene: a shape and the index of its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -162,6 +162,24 @@ impl Index {
             index.bvh_prims = order.iter().map(|&k| prims[k as usize]).collect();
         }
         index
+    }
+}
+
+/// The nearest hits of four rays ([`World::nearest_t4`]), lane by lane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nearest4 {
+    /// The ray parameter of each hit (`t_max` for a miss).
+    pub t: [f64; 4],
+    /// The object each ray hit, `u32::MAX` for a miss.
+    pub object: [u32; 4],
+    /// The part of the object (a mesh's triangle, else 0).
+    pub part: [u32; 4],
+}
+
+impl Nearest4 {
+    /// Ray `k`'s hit as [`World::nearest_t`] gives it.
+    pub fn get(&self, k: usize) -> Option<(f64, usize, u32)> {
+        (self.object[k] != u32::MAX).then_some((self.t[k], self.object[k] as usize, self.part[k]))
     }
 }
 
@@ -344,6 +362,96 @@ impl World {
             self.nearest_rest(&rays[1], &mut best[1]);
         }
         best.map(|b| (b.object != u32::MAX).then_some((b.t, b.object as usize, b.part)))
+    }
+
+    /// [`World::nearest_t`] for four rays at once, with the same result for each as
+    /// alone, bit for bit: the spheres' and planes' arithmetic, and the choice of root
+    /// and of the nearest hit, run in four lanes without a branch per lane (a lane's
+    /// `if` in [`World::nearest_t2`] was a third of the flat seed scene's instructions);
+    /// the other shapes are then tested ray by ray. For the flat path of `render.rs`.
+    #[inline(always)]
+    pub fn nearest_t4(&self, rays: &Rays4, t_max: f64) -> Nearest4 {
+        let eps = f64x4::splat(self.epsilon);
+        let ix = &self.index;
+        let splat = f64x4::splat;
+        // The object index rides in a float lane (exact up to 2⁵³), so that one blend
+        // moves it with `t`; u32::MAX is "no hit yet".
+        let mut best_t = splat(t_max);
+        let mut best_i = splat(f64::from(u32::MAX));
+        // Best::offer, in lanes: nearer, or as near and earlier in the scene.
+        let offer = |take: f64x4, t: f64x4, i: f64x4, best_t: &mut f64x4, best_i: &mut f64x4| {
+            let take = take & (t.cmp_lt(*best_t) | (t.cmp_eq(*best_t) & i.cmp_lt(*best_i)));
+            *best_t = take.blend(t, *best_t);
+            *best_i = take.blend(i, *best_i);
+        };
+        let [ox, oy, oz] = rays.origin;
+        let [dx, dy, dz] = rays.direction;
+        // Sphere::roots and Sphere::hit_t, term by term in the same order, as in
+        // `nearest_t2`.
+        let a = dx * dx + dy * dy + dz * dz;
+        // With |d|² = 1 exactly (an axis-aligned orthographic camera's rays) the two
+        // divisions by `a` are exact no-ops, x / 1 = x, and are skipped: the divider is
+        // the busiest unit of this loop.
+        let unit = a.cmp_eq(splat(1.0)).all();
+        for (s, i) in &ix.spheres {
+            let r2 = splat(s.radius * s.radius);
+            let fx = ox - splat(s.center.x);
+            let fy = oy - splat(s.center.y);
+            let fz = oz - splat(s.center.z);
+            let b = fx * dx + fy * dy + fz * dz;
+            let k = if unit { b } else { b / a };
+            let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
+            let disc = a * (r2 - (px * px + py * py + pz * pz));
+            let hit = disc.cmp_ge(splat(0.0));
+            if !hit.any() {
+                continue;
+            }
+            let c = (fx * fx + fy * fy + fz * fz) - r2;
+            let q = (b + disc.sqrt().copysign(b)) ^ splat(-0.0);
+            let (t0, t1) = (c / q, if unit { q } else { q / a });
+            let ordered = t0.cmp_le(t1);
+            let zero = q.cmp_eq(splat(0.0));
+            let lo = zero.blend(splat(0.0), ordered.blend(t0, t1));
+            let hi = zero.blend(splat(0.0), ordered.blend(t1, t0));
+            let lo_ok = lo.cmp_ge(eps) & lo.cmp_le(best_t);
+            let hi_ok = hi.cmp_ge(eps) & hi.cmp_le(best_t);
+            let t = lo_ok.blend(lo, hi);
+            let i = splat(f64::from(*i));
+            offer(hit & (lo_ok | hi_ok), t, i, &mut best_t, &mut best_i);
+        }
+        // Plane::hit_t likewise; `t >= eps` already rules out NaN and −∞, so `t < ∞`
+        // is `t.is_finite()`.
+        for (p, i) in &ix.planes {
+            let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
+            let denom = dx * nx + dy * ny + dz * nz;
+            let t = ((splat(p.point.x) - ox) * nx
+                + (splat(p.point.y) - oy) * ny
+                + (splat(p.point.z) - oz) * nz)
+                / denom;
+            let ok = denom.cmp_ne(splat(0.0))
+                & t.cmp_ge(eps)
+                & t.cmp_le(best_t)
+                & t.cmp_lt(splat(f64::INFINITY));
+            offer(ok, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
+        }
+        let (t, i) = (best_t.to_array(), best_i.to_array());
+        let mut out = Nearest4 {
+            t,
+            object: i.map(|i| i as u32),
+            part: [0; 4],
+        };
+        if !ix.others.is_empty() || !ix.bvh_prims.is_empty() {
+            for k in 0..4 {
+                let mut best = Best {
+                    t: out.t[k],
+                    object: out.object[k],
+                    part: 0,
+                };
+                self.nearest_rest(&rays.get(k), &mut best);
+                (out.t[k], out.object[k], out.part[k]) = (best.t, best.object, best.part);
+            }
+        }
+        out
     }
 
     /// The rest of [`World::nearest_t`]: the other shapes, and the BVH.

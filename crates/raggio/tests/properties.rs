@@ -6,7 +6,7 @@ use raggio::color::Color;
 use raggio::geometry::{AaBox, Geometry, Plane, Shape, Sphere, Triangle};
 use raggio::material::{Flat, Material};
 use raggio::math::Vec3;
-use raggio::ray::{Ray, RayStats, EPSILON};
+use raggio::ray::{Ray, RayStats, Rays4, EPSILON};
 use raggio::world::{Object, World};
 
 fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
@@ -188,6 +188,34 @@ proptest! {
         // Bit for bit, NaN-free: compare the bits of t.
         let bits = |h: [Option<(f64, usize, u32)>; 2]| h.map(|o| o.map(|(t, i, p)| (t.to_bits(), i, p)));
         prop_assert_eq!(bits(pair), bits(alone));
+    }
+
+    /// Four rays traced together get exactly what each gets alone (the four-wide search
+    /// repeats the sphere and plane arithmetic, and the choice of root and of the
+    /// nearest, in SIMD lanes), also when they share a direction of unit length (its
+    /// shortcut past the divisions by |d|²) or an origin.
+    #[test]
+    fn four_rays_get_what_each_ray_gets_alone(
+        geoms in prop::collection::vec(mixed_geometry(), 0..14),
+        rays in prop::array::uniform4(ray_towards(Vec3::ZERO, 800.0)),
+        shared in 0..3u8,
+        t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
+    ) {
+        let world = World::new(
+            geoms.into_iter().map(|geometry| Object { geometry, material: 0 }).collect(),
+            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
+        );
+        let d = Vec3::new(0.0, 0.0, -1.0);
+        let rays = rays.map(|r| match shared {
+            1 => Ray::new(r.origin, d),
+            2 => Ray::new(rays[0].origin, r.direction),
+            _ => r,
+        });
+        let four = world.nearest_t4(&Rays4::new(&rays), t_max);
+        let bits = |h: Option<(f64, usize, u32)>| h.map(|(t, i, p)| (t.to_bits(), i, p));
+        for (k, ray) in rays.iter().enumerate() {
+            prop_assert_eq!(bits(four.get(k)), bits(world.nearest_t(ray, t_max)), "ray {}", k);
+        }
     }
 
     /// A shadow ray does not test the sphere it leaves outwards, nor the plane it starts

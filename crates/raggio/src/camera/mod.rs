@@ -18,7 +18,7 @@ pub use stereo::{Eye, Stereo, Viewing};
 pub use thin_lens::ThinLens;
 pub use view_plane::ViewPlane;
 
-use crate::ray::Ray;
+use crate::ray::{Ray, Rays4};
 
 /// One camera sample: which pixel, where inside it, and where on the lens.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,6 +50,32 @@ pub trait Camera: Send + Sync {
     /// Whether the camera uses the lens sample (so callers can skip drawing one).
     fn uses_lens(&self) -> bool {
         false
+    }
+
+    /// The rays of four samples of pixel `(col, row)` at `offsets`, with the lens at its
+    /// centre, as [`Camera::generate_ray`] makes them one by one (bit for bit), or
+    /// `None` when any of them sees nothing. Cameras whose rays are cheap to make in
+    /// SIMD lanes (orthographic) override it.
+    #[inline]
+    fn generate_rays4(
+        &self,
+        vp: &ViewPlane,
+        col: u32,
+        row: u32,
+        offsets: &[[f64; 2]; 4],
+    ) -> Option<Rays4> {
+        let ray = |k: usize| {
+            self.generate_ray(
+                vp,
+                &CameraSample {
+                    col,
+                    row,
+                    offset: offsets[k],
+                    lens: [0.5; 2],
+                },
+            )
+        };
+        Some(Rays4::new(&[ray(0)?, ray(1)?, ray(2)?, ray(3)?]))
     }
 }
 

@@ -2,7 +2,8 @@
 
 use super::{Camera, CameraSample, ViewPlane};
 use crate::math::{Point3, Vec3};
-use crate::ray::Ray;
+use crate::ray::{Ray, Rays4};
+use wide::f64x4;
 
 /// Parallel projection. The view plane lies through `eye`, perpendicular to the viewing
 /// direction `look_at − eye`; every ray leaves it along that direction.
@@ -55,6 +56,37 @@ impl Camera for Orthographic {
         let (x, y) = vp.point(s.col, s.row, s.offset[0], s.offset[1]);
         Some(self.ray_through(x, y))
     }
+
+    /// `ViewPlane::point` and [`Orthographic::ray_through`] in four lanes, operation
+    /// for operation: a quarter of the instructions of four calls.
+    #[inline]
+    fn generate_rays4(
+        &self,
+        vp: &ViewPlane,
+        col: u32,
+        row: u32,
+        offsets: &[[f64; 2]; 4],
+    ) -> Option<Rays4> {
+        let splat = f64x4::splat;
+        let s = vp.pixel_size;
+        let c = f64::from(col) - 0.5 * f64::from(vp.width);
+        let r = f64::from(vp.height - 1 - row) - 0.5 * f64::from(vp.height);
+        let sx = f64x4::from(offsets.map(|o| o[0]));
+        let sy = f64x4::from(offsets.map(|o| o[1]));
+        let x = splat(s) * (splat(c) + sx);
+        let y = splat(s) * (splat(r) + (splat(1.0) - sy));
+        // eye + u x + v y, coordinate by coordinate.
+        let along = |e: f64, u: f64, v: f64| splat(e) + splat(u) * x + splat(v) * y;
+        let (e, u, v, d) = (self.eye, self.u, self.v, self.direction);
+        Some(Rays4 {
+            origin: [
+                along(e.x, u.x, v.x),
+                along(e.y, u.y, v.y),
+                along(e.z, u.z, v.z),
+            ],
+            direction: [splat(d.x), splat(d.y), splat(d.z)],
+        })
+    }
 }
 
 #[cfg(test)]
@@ -67,6 +99,38 @@ mod tests {
         let r = cam.ray_through(-99.5, 37.5);
         assert_eq!(r.origin, Vec3::new(-99.5, 37.5, 100.0));
         assert_eq!(r.direction, Vec3::new(0.0, 0.0, -1.0));
+    }
+
+    #[test]
+    fn four_rays_at_once_are_the_rays_one_by_one() {
+        let vp = ViewPlane {
+            width: 37,
+            height: 21,
+            pixel_size: 0.37,
+        };
+        let offsets = [[0.0, 0.0], [0.999, 0.25], [0.5, 0.5], [0.123, 0.987]];
+        for cam in [
+            Orthographic::new(Vec3::new(0.0, 0.0, 100.0), Vec3::ZERO, Vec3::Y).unwrap(),
+            Orthographic::new(
+                Vec3::new(3.0, -7.0, 2.5),
+                Vec3::new(0.1, 0.2, -0.3),
+                Vec3::Y,
+            )
+            .unwrap(),
+        ] {
+            for (col, row) in [(0, 0), (36, 20), (17, 3)] {
+                let four = cam.generate_rays4(&vp, col, row, &offsets).unwrap();
+                for (k, &offset) in offsets.iter().enumerate() {
+                    let s = CameraSample {
+                        col,
+                        row,
+                        offset,
+                        lens: [0.5; 2],
+                    };
+                    assert_eq!(Some(four.get(k)), cam.generate_ray(&vp, &s));
+                }
+            }
+        }
     }
 
     #[test]
