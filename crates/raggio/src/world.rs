@@ -434,10 +434,12 @@ impl World {
                 & t.cmp_lt(splat(f64::INFINITY));
             offer(ok, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
         }
-        let (t, i) = (best_t.to_array(), best_i.to_array());
+        // The index's bits: an integer i < 2⁵² plus 2⁵² is exact, with i in the low bits
+        // of the mantissa (cheaper than four saturating `as u32`).
+        let i = (best_i + splat(4503599627370496.0)).to_array();
         let mut out = Nearest4 {
-            t,
-            object: i.map(|i| i as u32),
+            t: best_t.to_array(),
+            object: i.map(|i| i.to_bits() as u32),
             part: [0; 4],
         };
         if !ix.others.is_empty() || !ix.bvh_prims.is_empty() {
