@@ -76,7 +76,16 @@ impl Instance {
         // The object-space point and its error bound, carried to world space together
         // (pbrt-v4 §6.8.4): the world point then lies within the bound of the true
         // transformed surface, which is what the shadow-ray offset needs.
-        let (point, error) = self.transform.point_with_error(s.point, s.error);
+        //
+        // A ray leaving the point is carried back to object space for the next test, and
+        // that transform rounds again, by up to `back` per object axis. Counting `back`
+        // as error of the object-space point keeps an offset origin outside the surface
+        // after the round trip too: without it, a shadow ray leaving a far-off
+        // instance at a grazing angle could start inside it (proptest
+        // `shadow_rays_leave_transformed_surfaces_cleanly`).
+        let world = self.transform.point(s.point);
+        let (_, back) = self.transform.inverse().point_with_error(world, Vec3::ZERO);
+        let (point, error) = self.transform.point_with_error(s.point, s.error + back);
         // Normals by the inverse transpose (RTFGU §21.2.2), renormalised.
         let n = self.transform.normal(s.normal);
         let normal = n.try_normalize().unwrap_or(s.normal);
