@@ -2,7 +2,7 @@
 //! builds the accelerator on 2 threads and traces every ray on 1 thread.
 //!
 //! ```text
-//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh]
+//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh] [--no-avx2]
 //! ```
 //!
 //! A ray file is raw little-endian `f32`, six per ray: origin x y z, direction x y z
@@ -18,6 +18,9 @@
 //! - `trace`, per ray file and run: wall time and the tracing thread's own CPU time
 //!   (`/proc/thread-self/schedstat`; on a shared machine the wall time also counts the
 //!   other processes' turns, the thread's CPU time does not), Mrays/s of each, hits.
+//!
+//! `--no-avx2` makes `MeshAccel` take its SSE2 box test even where the CPU has AVX2 (for
+//! A/B measurements; the results are the same).
 //!
 //! With `--hits DIR`, each ray file's results are written to `DIR/NAME.hits`: `f64` t
 //! per ray (`+∞` for a miss), then `u32` triangle per ray (`u32::MAX` for a miss), so
@@ -145,6 +148,7 @@ struct Args {
     rays: Vec<PathBuf>,
     runs: usize,
     hits: Option<PathBuf>,
+    no_avx2: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -153,6 +157,7 @@ fn parse_args() -> Result<Args, String> {
     let mut runs = 1;
     let mut hits = None;
     let mut accel = "mesh".to_string();
+    let mut no_avx2 = false;
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -169,20 +174,44 @@ fn parse_args() -> Result<Args, String> {
                     .filter(|a| a == "mesh" || a == "bvh")
                     .ok_or("--accel needs mesh or bvh")?;
             }
+            "--no-avx2" => no_avx2 = true,
             "--hits" => hits = Some(PathBuf::from(it.next().ok_or("--hits needs a directory")?)),
             _ if mesh.is_none() => mesh = Some(PathBuf::from(a)),
             _ => rays.push(PathBuf::from(a)),
         }
     }
     let mesh = mesh
-        .ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh]")?;
+        .ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh] [--no-avx2]")?;
     Ok(Args {
         accel,
         mesh,
         rays,
         runs,
         hits,
+        no_avx2,
     })
+}
+
+/// Traces every ray of `rays` over `[0, ∞]`, storing `t` and the triangle of each hit;
+/// returns the number of hits. Not inlined, so that a profiler (`valgrind --tool=callgrind
+/// --toggle-collect='*trace_rays5trace*'`) can count the tracing alone.
+#[inline(never)]
+fn trace(
+    accel: &Accel,
+    mesh: &TriangleMesh,
+    rays: &[Ray],
+    ts: &mut [f64],
+    tris: &mut [u32],
+) -> usize {
+    let mut hits = 0usize;
+    for (i, ray) in rays.iter().enumerate() {
+        if let Some((t, tri, _)) = accel.nearest(mesh, ray, 0.0, f64::INFINITY) {
+            hits += 1;
+            ts[i] = t;
+            tris[i] = tri;
+        }
+    }
+    hits
 }
 
 fn main() -> ExitCode {
@@ -213,11 +242,15 @@ fn run() -> Result<(), String> {
         .build()
         .map_err(|e| e.to_string())?;
     let (c0, t0) = (process_cpu(), Instant::now());
-    let accel = pool.install(|| Accel::build(&args.accel, &mesh));
+    let mut accel = pool.install(|| Accel::build(&args.accel, &mesh));
     let (wall, cpu) = (t0.elapsed().as_secs_f64(), process_cpu() - c0);
+    let avx2 = match &mut accel {
+        Accel::Mesh(a) => a.set_avx2(!args.no_avx2),
+        Accel::Bvh(_) => false,
+    };
     let n = mesh.triangle_count() as f64;
     println!(
-        "build accel={} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
+        "build accel={} avx2={avx2} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
          mesh_bytes_per_tri={:.1} accel_bytes_per_tri={:.1} total_bytes_per_tri={:.1}",
         accel.name(),
         mesh.memory_bytes() as f64 / n,
@@ -234,14 +267,7 @@ fn run() -> Result<(), String> {
         let mut tris = vec![u32::MAX; rays.len()];
         for run in 0..args.runs {
             let (c0, t0) = (thread_cpu(), Instant::now());
-            let mut hits = 0usize;
-            for (i, ray) in rays.iter().enumerate() {
-                if let Some((t, tri, _)) = accel.nearest(&mesh, ray, 0.0, f64::INFINITY) {
-                    hits += 1;
-                    ts[i] = t;
-                    tris[i] = tri;
-                }
-            }
+            let hits = trace(&accel, &mesh, &rays, &mut ts, &mut tris);
             let (wall, cpu) = (t0.elapsed().as_secs_f64(), thread_cpu() - c0);
             let m = rays.len() as f64 * 1e-6;
             println!(

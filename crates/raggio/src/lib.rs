@@ -30,7 +30,10 @@
 //! assert_eq!(out.film.get(0, 0).r, 0.0); // the corner is background
 //! ```
 
-#![forbid(unsafe_code)]
+// `deny`, not `forbid`: exactly one call is allowed, the run-time-dispatched AVX2
+// traversal of `accel::MeshAccel` (calling a `#[target_feature]` function needs
+// `unsafe`; measured gain and safety argument at its call site in accel/mesh_accel.rs).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 // `!(x > 0.0)` is how raggio rejects NaN together with the out-of-range values: the
 // comparison is false for NaN, so the negation is true. That is the point, not a slip.

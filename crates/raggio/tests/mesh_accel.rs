@@ -2,7 +2,7 @@
 //! `t` bit for bit, a reported triangle that really hits there with the reported
 //! barycentrics, any-hit ⇔ nearest; watertightness (a million rays from inside an
 //! icosphere all hit); the conservative `f32` box test (four- and eight-wide nodes);
-//! determinism; memory.
+//! the AVX2 and SSE2 traversals bit for bit the same; determinism; memory.
 
 use proptest::prelude::*;
 use raggio::accel::wide::{Node4, Node8, RayBox4};
@@ -91,6 +91,36 @@ proptest! {
         }
     }
 
+    /// The AVX2 traversal (where the CPU has it) and the SSE2 one return the same
+    /// hits, bit for bit (`t`, triangle, barycentrics; `any` too): their box tests do
+    /// the same `f32` operations per lane, so they even visit the same nodes.
+    #[test]
+    fn avx2_and_sse2_traversals_agree_bit_for_bit(
+        coords in proptest::collection::vec(-2.0f32..2.0, 0..9 * 150),
+        level in 0u32..3,
+        rays in proptest::collection::vec(
+            (proptest::array::uniform3(-3.0f64..3.0), proptest::array::uniform3(component()),
+             prop_oneof![Just(f64::INFINITY), 0.0f64..4.0], prop_oneof![3 => Just(0.0), 1 => 0.0f64..2.0]),
+            40),
+    ) {
+        let m = soup(&coords, level);
+        let fast = MeshAccel::build(&m);
+        let mut sse2 = fast.clone();
+        prop_assert!(!sse2.set_avx2(false));
+        let bits = |h: Option<(f64, u32, [f64; 2])>| {
+            h.map(|(t, tri, b)| (t.to_bits(), tri, b.map(f64::to_bits)))
+        };
+        for (o, d, t_max, t_min) in rays {
+            let ray = Ray::new(o.into(), d.into());
+            prop_assert_eq!(
+                bits(fast.nearest(&ray, t_min, t_max)),
+                bits(sse2.nearest(&ray, t_min, t_max))
+            );
+            prop_assert_eq!(fast.any(&ray, t_min, t_max), sse2.any(&ray, t_min, t_max));
+            agree(&sse2, &m, &ray, t_min, t_max).map_err(TestCaseError::fail)?;
+        }
+    }
+
     /// Rays aimed exactly at vertices and edge midpoints of a closed mesh from
     /// outside: the accelerator finds exactly brute force's hit.
     #[test]
@@ -168,12 +198,17 @@ proptest! {
 
 /// The `tests/mesh.rs` watertightness test, through the accelerator: rays from inside
 /// a closed icosphere aimed exactly at vertices, at edge midpoints and anywhere all hit
-/// (`any` and `nearest`).
+/// (`any` and `nearest`), on the AVX2 traversal where the CPU has it and on the SSE2 one.
 #[test]
 fn a_million_rays_from_inside_an_icosphere_all_hit() {
-    for (level, n) in [(1u32, 1_000_000u32), (5, 300_000)] {
+    for (level, n, avx2) in [
+        (1u32, 1_000_000u32, true),
+        (5, 300_000, true),
+        (5, 300_000, false),
+    ] {
         let m = icosphere(level).unwrap();
-        let acc = MeshAccel::build(&m);
+        let mut acc = MeshAccel::build(&m);
+        acc.set_avx2(avx2);
         let n_vertices = m.positions().len() as u32;
         let mut edge_list: Vec<(u32, u32)> = m
             .indices()
@@ -212,7 +247,10 @@ fn a_million_rays_from_inside_an_icosphere_all_hit() {
                 misses += 1;
             }
         }
-        assert_eq!(misses, 0, "level {level}: rays escaped the closed mesh");
+        assert_eq!(
+            misses, 0,
+            "level {level} (avx2 {avx2}): rays escaped the closed mesh"
+        );
     }
 }
 

@@ -13,6 +13,8 @@
 
 use super::bvh::{round_up, Node, MAX_DEPTH};
 use super::wide::{RayBox4, WideNode, EMPTY};
+#[cfg(target_arch = "x86_64")]
+use super::wide_avx::RayBox8;
 use super::{Bvh, Primitive};
 use crate::math::{Aabb, Point3};
 use crate::mesh::{RayTri, TriangleMesh};
@@ -58,6 +60,8 @@ pub struct MeshAccel {
     len: usize,
     /// Whether the tree is too deep for [`SMALL_STACK`].
     deep: bool,
+    /// Whether queries take the AVX2 traversal ([`MeshAccel::set_avx2`]).
+    avx2: bool,
 }
 
 /// The most distinct vertices a leaf block holds.
@@ -116,6 +120,7 @@ impl MeshAccel {
             leaves,
             len: mesh.triangle_count(),
             deep: false,
+            avx2: avx2_available(),
         };
         // `any` may hold `WIDTH − 1` entries per level above a node plus its children.
         acc.deep = (WIDTH - 1) * acc.depth() + WIDTH > SMALL_STACK;
@@ -183,25 +188,43 @@ impl MeshAccel {
         offset + 1 + 3 * nv
     }
 
-    /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the barycentrics of vertices 1
-    /// and 2 (`b0 = 1 − b1 − b2`). `t` and the barycentrics are those of the `f64`
-    /// watertight test, bit for bit; on a tie (a ray through a shared edge) any of
-    /// the triangles at that `t` may be reported.
+    /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the
+    /// barycentrics of vertices 1 and 2 (`b0 = 1 − b1 − b2`). `t` and the barycentrics
+    /// are those of the `f64` watertight test, bit for bit; on a tie (a ray through a
+    /// shared edge) any of the triangles at that `t` may be reported.
     ///
     /// Near-first traversal: a node's hit children are sorted by entry distance, the
     /// farther ones pushed with it and skipped on pop once a nearer hit is known.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, [f64; 2])> {
-        if self.deep {
-            self.nearest_with::<STACK>(ray, t_min, t_max)
-        } else {
-            self.nearest_with::<SMALL_STACK>(ray, t_min, t_max)
-        }
+        self.query::<false>(ray, t_min, t_max)
     }
 
-    /// [`MeshAccel::nearest`] with a stack of `N` entries (enough for the tree).
+    /// Whether any triangle is hit in `[t_min, t_max]` (shadow rays): stops at the
+    /// first hit found, unordered.
+    #[inline]
+    pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.query::<true>(ray, t_min, t_max).is_some()
+    }
+
+    /// Whether queries take the AVX2 box test ([`super::wide_avx`]); on by default
+    /// when the CPU has it.
+    pub fn uses_avx2(&self) -> bool {
+        self.avx2
+    }
+
+    /// Chooses the AVX2 box test (when the CPU has it; returns whether it is now on)
+    /// or the SSE2 one. Both give the same results bit for bit, and visit the same
+    /// nodes; this is for tests and A/B measurements.
+    pub fn set_avx2(&mut self, on: bool) -> bool {
+        self.avx2 = on && avx2_available();
+        self.avx2
+    }
+
+    /// [`MeshAccel::nearest`], or with `ANY` [`MeshAccel::any`] (then the hit is some
+    /// hit, not the nearest): picks the box test and the stack size.
     #[inline(always)]
-    fn nearest_with<const N: usize>(
+    fn query<const ANY: bool>(
         &self,
         ray: &Ray,
         t_min: f64,
@@ -212,6 +235,55 @@ impl MeshAccel {
         }
         let rt = RayTri::new(ray)?;
         let rb = RayBox4::new(ray, t_min);
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 && !self.deep && rb.is_fast() {
+            // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time CPUID
+            // detection of every feature `traverse_avx2` enables) said yes.
+            // Why `unsafe` at all (calling a `#[target_feature]` function needs it): on
+            // the benchmark's coherent rays the AVX2 traversal runs 23 % fewer
+            // instructions (callgrind on 200 K of them: 2 540 against 3 330 per ray) and
+            // was 15 % faster per core (`examples/trace_rays` with and without
+            // `--no-avx2`, medians of 8 alternating runs: 3.70 against 3.21 Mrays/s);
+            // the only `unsafe` in the crate.
+            #[allow(unsafe_code)]
+            return unsafe { self.traverse_avx2::<ANY>(&rt, &rb, t_min, t_max) };
+        }
+        // One closure per call (a shared one was not inlined: 38 % more instructions).
+        if self.deep {
+            self.traverse::<STACK, ANY>(&rt, &rb, t_min, t_max, |n, t32, t| rb.test(n, t32, t))
+        } else {
+            self.traverse::<SMALL_STACK, ANY>(&rt, &rb, t_min, t_max, |n, t32, t| {
+                rb.test(n, t32, t)
+            })
+        }
+    }
+
+    /// The traversal compiled for AVX2, with the eight-lane box test in one register.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    fn traverse_avx2<const ANY: bool>(
+        &self,
+        rt: &RayTri,
+        rb: &RayBox4,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<(f64, u32, [f64; 2])> {
+        let r8 = RayBox8::new(rb);
+        self.traverse::<SMALL_STACK, ANY>(rt, rb, t_min, t_max, |n, t32, _| r8.test(n, t32))
+    }
+
+    /// The traversal with a stack of `N` entries (enough for the tree) and the box
+    /// test `test(node, round_up(t_max), t_max) -> (entries, hit mask)`. Nearest-hit
+    /// order, or with `ANY` the first hit found (children pushed unsorted).
+    #[inline(always)]
+    fn traverse<const N: usize, const ANY: bool>(
+        &self,
+        rt: &RayTri,
+        rb: &RayBox4,
+        t_min: f64,
+        t_max: f64,
+        test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
+    ) -> Option<(f64, u32, [f64; 2])> {
         let mut t_max = t_max;
         let mut t_max32 = round_up(t_max);
         let mut limit = rb.limit(t_max);
@@ -224,7 +296,7 @@ impl MeshAccel {
         loop {
             if count == 0 {
                 let node = &self.nodes[at as usize];
-                let (tn, mut mask) = rb.test(node, t_max32, t_max);
+                let (tn, mut mask) = test(node, t_max32, t_max);
                 let child = |l: u32| {
                     let l = l as usize;
                     (node.child[l], u32::from(node.count[l]), tn[l])
@@ -249,10 +321,20 @@ impl MeshAccel {
                     2 => {
                         let a = child(mask.trailing_zeros());
                         let b = child(31 - mask.leading_zeros());
-                        let (near, far) = if b.2 < a.2 { (b, a) } else { (a, b) };
+                        let (near, far) = if !ANY && b.2 < a.2 { (b, a) } else { (a, b) };
                         stack[sp] = far;
                         sp += 1;
                         (at, count, _) = near;
+                        continue;
+                    }
+                    _ if ANY => {
+                        (at, count, _) = child(mask.trailing_zeros());
+                        mask &= mask - 1;
+                        while mask != 0 {
+                            stack[sp] = child(mask.trailing_zeros());
+                            sp += 1;
+                            mask &= mask - 1;
+                        }
                         continue;
                     }
                     _ => {
@@ -280,12 +362,15 @@ impl MeshAccel {
                     }
                 }
             } else {
-                let tris = self.project_leaf(&rt, at as usize, &mut proj);
+                let tris = self.project_leaf(rt, at as usize, &mut proj);
                 for rec in self.leaves[tris..tris + 2 * count as usize].chunks_exact(2) {
                     let [a, b, c] = corners(rec[1]).map(|i| proj[i]);
                     if let Some(h) = rt.intersect_projected(a, b, c, t_min, t_max) {
                         t_max = h.t;
                         best = Some((h.t, rec[0], [h.b[1], h.b[2]]));
+                        if ANY {
+                            return best;
+                        }
                     }
                 }
                 if let Some((t, _, _)) = best {
@@ -306,61 +391,21 @@ impl MeshAccel {
             }
         }
     }
-
-    /// Whether any triangle is hit in `[t_min, t_max]` (shadow rays): stops
-    /// at the first hit found, unordered.
-    #[inline]
-    pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        if self.deep {
-            self.any_with::<STACK>(ray, t_min, t_max)
-        } else {
-            self.any_with::<SMALL_STACK>(ray, t_min, t_max)
-        }
-    }
-
-    /// [`MeshAccel::any`] with a stack of `N` entries (enough for the tree).
-    #[inline(always)]
-    fn any_with<const N: usize>(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        if self.nodes.is_empty() {
-            return false;
-        }
-        let Some(rt) = RayTri::new(ray) else {
-            return false;
-        };
-        let rb = RayBox4::new(ray, t_min);
-        let t_max32 = round_up(t_max);
-        let mut stack = [(0u32, 0u32); N];
-        let mut proj = [[0.0; 3]; LEAF_VERTICES];
-        let mut sp = 0usize;
-        let (mut at, mut count) = (0u32, 0u32);
-        loop {
-            if count == 0 {
-                let node = &self.nodes[at as usize];
-                let (_, mut mask) = rb.test(node, t_max32, t_max);
-                while mask != 0 {
-                    let l = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    stack[sp] = (node.child[l], u32::from(node.count[l]));
-                    sp += 1;
-                }
-            } else {
-                let tris = self.project_leaf(&rt, at as usize, &mut proj);
-                for rec in self.leaves[tris..tris + 2 * count as usize].chunks_exact(2) {
-                    let [a, b, c] = corners(rec[1]).map(|i| proj[i]);
-                    if rt.intersect_projected(a, b, c, t_min, t_max).is_some() {
-                        return true;
-                    }
-                }
-            }
-            if sp == 0 {
-                return false;
-            }
-            sp -= 1;
-            (at, count) = stack[sp];
-        }
-    }
 }
 
+/// Whether this CPU runs [`MeshAccel`]'s AVX2 traversal (run-time detection).
+fn avx2_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        is_x86_feature_detected!("avx2")
+            && is_x86_feature_detected!("fma")
+            && is_x86_feature_detected!("popcnt")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 /// The most triangles a leaf of the wide tree holds: a binary subtree with this many
 /// or fewer becomes one leaf (its triangles are contiguous in leaf order), which fills
 /// the wide nodes and cuts their number (memory, and cache misses while tracing).

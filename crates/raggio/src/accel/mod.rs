@@ -14,6 +14,8 @@ mod bvh;
 mod mesh_accel;
 mod tlas;
 pub mod wide;
+#[cfg(target_arch = "x86_64")]
+mod wide_avx;
 
 pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
 pub use mesh_accel::{MeshAccel, LEAF_MAX};

@@ -41,10 +41,10 @@ use super::bvh::{round_down, round_up, Node, RayBox};
 use crate::ray::Ray;
 
 /// The widening factor `W = 1 + 2⁻²⁰` of far distances (see the module notes).
-const WIDEN: f32 = 1.0 + 1.0 / 1_048_576.0;
+pub(crate) const WIDEN: f32 = 1.0 + 1.0 / 1_048_576.0;
 
 /// The absolute slack `S = 2⁻¹²⁵` for subnormal distances (see the module notes).
-const SLACK: f32 = 2.350_988_7e-38; // 2⁻¹²⁵
+pub(crate) const SLACK: f32 = 2.350_988_7e-38; // 2⁻¹²⁵
 
 /// Marks an empty child slot in [`WideNode::child`].
 pub const EMPTY: u32 = u32::MAX;
@@ -173,6 +173,20 @@ impl RayBox4 {
             exact: (!fast).then(|| RayBox::new(ray)),
             t_min64: t_min,
         }
+    }
+
+    /// Whether the ray is on the `f32` fast path (else every box goes through the
+    /// `f64` fallback).
+    #[inline]
+    pub fn is_fast(&self) -> bool {
+        self.exact.is_none()
+    }
+
+    /// The fast path's per-ray values: near-plane-is-upper per axis, the origin
+    /// rounded for near and for far planes, `1/d` and `t_min` in `f32`.
+    #[inline]
+    pub(crate) fn parts(&self) -> ([bool; 3], [f32; 3], [f32; 3], [f32; 3], f32) {
+        (self.neg, self.o_near, self.o_far, self.inv, self.t_min)
     }
 
     /// The far limit for `t_max`: `round_up(t_max)·W + S`, the value box entries are
