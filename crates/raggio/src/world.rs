@@ -522,28 +522,32 @@ impl World {
     /// planes first, in call-free loops, as in [`World::nearest_t`].
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
-        self.occluded_except(ray, t_max, u32::MAX)
+        self.occluded_except(*ray, t_max, u32::MAX)
     }
 
     /// [`World::occluded`] without testing the sphere or plane with index `skip` (one
     /// the ray provably cannot hit; see [`World::visible`]).
     #[inline(always)]
-    fn occluded_except(&self, ray: &Ray, t_max: f64, skip: u32) -> bool {
+    fn occluded_except(&self, ray: Ray, t_max: f64, skip: u32) -> bool {
         let eps = self.epsilon;
         let ix = &self.index;
         let a = ray.direction.dot(ray.direction);
         let inv_a = 1.0 / a;
         for (s, i) in &ix.spheres {
-            if *i != skip && s.occludes_segment(ray, a, inv_a, eps, t_max) {
+            if *i != skip && s.occludes_segment(&ray, a, inv_a, eps, t_max) {
                 return true;
             }
         }
         for (p, i) in &ix.planes {
-            if *i != skip && p.occludes(ray, eps, t_max) {
+            if *i != skip && p.occludes(&ray, eps, t_max) {
                 return true;
             }
         }
-        (!ix.others.is_empty() || !ix.bvh_prims.is_empty()) && self.occluded_rest(ray, t_max)
+        // A copy for the call: were `ray` itself passed by reference, it would live in
+        // memory, and the loops above would reload it from there, stalling on the
+        // stores that built it (store-to-load forwarding fails across their widths).
+        (!ix.others.is_empty() || !ix.bvh_prims.is_empty())
+            && self.occluded_rest(&Ray::new(ray.origin, ray.direction), t_max)
     }
 
     /// The rest of [`World::occluded`].
@@ -602,7 +606,7 @@ impl World {
         } else {
             t_max
         };
-        !self.occluded_except(&Ray::new(origin, wi), t_max, skip)
+        !self.occluded_except(Ray::new(origin, wi), t_max, skip)
     }
 
     /// The radiance of a ray that hits nothing: the environment's in its direction when
