@@ -307,13 +307,16 @@ impl World {
         // Sphere::roots, term by term in the same order (Ray Tracing Gems ch. 7); the
         // negation flips the sign bit, as `-x` does on an `f64`.
         let a = dx * dx + dy * dy + dz * dz;
+        // |d|² = 1 exactly: the divisions by `a` are exact no-ops and are skipped, as in
+        // `nearest_t4` (they were on the critical path of each sphere test).
+        let unit = a.cmp_eq(splat(1.0)).all();
         for (s, i) in &ix.spheres {
             let r2 = splat(s.radius * s.radius);
             let fx = ox - splat(s.center.x);
             let fy = oy - splat(s.center.y);
             let fz = oz - splat(s.center.z);
             let b = fx * dx + fy * dy + fz * dz;
-            let k = b / a;
+            let k = if unit { b } else { b / a };
             let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
             let disc = a * (r2 - (px * px + py * py + pz * pz));
             let d = disc.to_array();
@@ -322,7 +325,8 @@ impl World {
             }
             let c = (fx * fx + fy * fy + fz * fz) - r2;
             let q = (b + disc.sqrt().copysign(b)) ^ splat(-0.0);
-            let (q, t0, t1) = (q.to_array(), (c / q).to_array(), (q / a).to_array());
+            let t1 = if unit { q } else { q / a };
+            let (q, t0, t1) = (q.to_array(), (c / q).to_array(), t1.to_array());
             for l in 0..2 {
                 if !(d[l] >= 0.0) {
                     continue;
