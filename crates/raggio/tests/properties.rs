@@ -246,8 +246,9 @@ proptest! {
     }
 
     /// A shadow ray does not test the sphere it leaves outwards, nor the plane it starts
-    /// on: testing them too would never find a blocker (they are convex, and the
-    /// origin is offset off the surface), so the answer is the full query's.
+    /// on (they are convex: it cannot meet them again), and then starts at the hit point
+    /// itself, without the offset off the surface: the answer is still that of the full
+    /// query, which offsets the origin and tests every object.
     #[test]
     fn skipping_the_shadow_ray_s_own_sphere_or_plane_changes_nothing(
         geoms in prop::collection::vec(geometry(), 1..6),
