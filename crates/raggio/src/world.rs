@@ -581,7 +581,9 @@ impl World {
     /// shadow ray cannot hit that object again when it is a plane (the ray starts on
     /// its side of it) or a sphere it leaves outwards (`n·wi > 0`: |o + t·wi − c|² grows
     /// with t from the surface on, the sphere being convex), so that object is not
-    /// tested: a third of the lit seed scene's shadow-ray tests.
+    /// tested: a third of the lit seed scene's shadow-ray tests. The ray then starts at
+    /// the surface point itself: the offset off the surface ([`offset_ray_origin`]) only
+    /// keeps a ray from meeting the object it starts on.
     pub fn visible(
         &self,
         surface: &SurfacePoint,
