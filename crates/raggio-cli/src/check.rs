@@ -6,6 +6,7 @@ use raggio::color::Color;
 use raggio::film::Transfer;
 use raggio::filter::Reconstruct;
 use raggio::geometry::Geometry;
+use raggio::integrator::Integrator;
 use raggio::light::{Emitter, Falloff, Light};
 use raggio::material::Material;
 use raggio::math::Vec3;
@@ -223,5 +224,14 @@ fn summary(path: &Path, scene: &Scene) -> String {
     }
     out += &format!("  background  {}\n", c(w.background));
     out += &format!("  epsilon     {}\n", w.epsilon);
+    out += &format!("  integrator  {}\n", integrator(scene.integrator));
     out
+}
+
+/// The integrator, with its recursion depth where it has one.
+fn integrator(i: Integrator) -> String {
+    match i {
+        Integrator::RayCast => i.name().to_string(),
+        _ => format!("{}, max depth {}", i.name(), i.max_depth()),
+    }
 }

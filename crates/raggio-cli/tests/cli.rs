@@ -494,6 +494,19 @@ fn check_prints_a_summary() {
         run.stdout
     );
     assert!(run.stdout.contains("point at"), "{}", run.stdout);
+    // The integrator, with its depth where it recurses.
+    let book = repo().join("scenes/book");
+    let run = raggio(&[
+        "check".as_ref(),
+        book.join("materials-reflective.toml").as_os_str(),
+    ]);
+    assert!(
+        run.stdout.contains("  integrator  whitted, max depth 6\n"),
+        "{}",
+        run.stdout
+    );
+    let run = raggio(&["check".as_ref(), seed_scenes()[0].as_os_str()]);
+    assert!(run.stdout.contains("  integrator  "), "{}", run.stdout);
 }
 
 #[test]
