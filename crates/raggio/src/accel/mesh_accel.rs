@@ -19,6 +19,8 @@ use super::{Bvh, Primitive};
 use crate::math::{Aabb, Point3};
 use crate::mesh::{RayTri, TriangleMesh};
 use crate::ray::Ray;
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
 
 /// The branching factor of the tree.
 pub const WIDTH: usize = 8;
@@ -175,6 +177,34 @@ impl MeshAccel {
         deepest
     }
 
+    /// Starts fetching child `(index, count)` into the caches with `fetch` (one
+    /// cache line per call): an interior node's four lines, or the lines a leaf block
+    /// of `count` triangles typically spans.
+    ///
+    /// Random rays wait on memory (the same nodes and triangle tests per ray as
+    /// coherent ones, five times slower): a node's hit children are all requested at
+    /// once instead of one dependent miss after another.
+    #[inline(always)]
+    fn prefetch(&self, index: u32, count: u8, fetch: &impl Fn(*const u8)) {
+        // Pointers from `wrapping_add` are never dereferenced here: a prefetch is a
+        // hint and never faults, whatever the address.
+        let (start, len) = if count == 0 {
+            let p = self.nodes.as_ptr().wrapping_add(index as usize);
+            (p.cast::<u8>(), std::mem::size_of::<MeshNode>())
+        } else {
+            // The header, about `count + 2` vertices, two words per triangle.
+            let p = self.leaves.as_ptr().wrapping_add(index as usize);
+            let c = usize::from(count);
+            (p.cast::<u8>(), 4 * (1 + 3 * (c + 2) + 2 * c))
+        };
+        let skip = start as usize & 63;
+        let mut at = 0;
+        while at < skip + len {
+            fetch(start.wrapping_add(at).wrapping_sub(skip));
+            at += 64;
+        }
+    }
+
     /// Projects the vertices of the leaf block at `offset` into the ray's frame;
     /// returns where its triangle records start.
     #[inline(always)]
@@ -250,11 +280,23 @@ impl MeshAccel {
         }
         // One closure per call (a shared one was not inlined: 38 % more instructions).
         if self.deep {
-            self.traverse::<STACK, ANY>(&rt, &rb, t_min, t_max, |n, t32, t| rb.test(n, t32, t))
+            self.traverse::<STACK, ANY>(
+                &rt,
+                &rb,
+                t_min,
+                t_max,
+                |n, t32, t| rb.test(n, t32, t),
+                |_| {},
+            )
         } else {
-            self.traverse::<SMALL_STACK, ANY>(&rt, &rb, t_min, t_max, |n, t32, t| {
-                rb.test(n, t32, t)
-            })
+            self.traverse::<SMALL_STACK, ANY>(
+                &rt,
+                &rb,
+                t_min,
+                t_max,
+                |n, t32, t| rb.test(n, t32, t),
+                |_| {},
+            )
         }
     }
 
@@ -269,7 +311,9 @@ impl MeshAccel {
         t_max: f64,
     ) -> Option<(f64, u32, [f64; 2])> {
         let r8 = RayBox8::new(rb);
-        self.traverse::<SMALL_STACK, ANY>(rt, rb, t_min, t_max, |n, t32, _| r8.test(n, t32))
+        // `_mm_prefetch` is safe to call here (a function with its target features).
+        let fetch = |p: *const u8| _mm_prefetch::<_MM_HINT_T0>(p.cast());
+        self.traverse::<SMALL_STACK, ANY>(rt, rb, t_min, t_max, |n, t32, _| r8.test(n, t32), fetch)
     }
 
     /// The traversal with a stack of `N` entries (enough for the tree) and the box
@@ -283,6 +327,7 @@ impl MeshAccel {
         t_min: f64,
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
+        fetch: impl Fn(*const u8),
     ) -> Option<(f64, u32, [f64; 2])> {
         let mut t_max = t_max;
         let mut t_max32 = round_up(t_max);
@@ -303,6 +348,14 @@ impl MeshAccel {
                 };
                 // The number of hits, without `popcnt` (not in baseline x86-64).
                 let rest = mask & mask.wrapping_sub(1);
+                // Ask for every hit child's cache lines now, so that the misses of the
+                // siblings overlap with the work on the nearest one.
+                let mut m = mask;
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    self.prefetch(node.child[l], node.count[l], &fetch);
+                }
                 let hits = if mask == 0 {
                     0
                 } else if rest == 0 {
