@@ -177,31 +177,38 @@ impl MeshAccel {
         deepest
     }
 
-    /// Starts fetching child `(index, count)` into the caches with `fetch` (one
-    /// cache line per call): an interior node's four lines, or the lines a leaf block
-    /// of `count` triangles typically spans.
+    /// Starts fetching child `(index, count)` into the caches with `fetch` (a cache
+    /// line per call): an interior node's four lines, or the lines a leaf block of
+    /// `count` triangles typically spans; with `last_only` just the last of them.
     ///
     /// Random rays wait on memory (the same nodes and triangle tests per ray as
     /// coherent ones, five times slower): a node's hit children are all requested at
-    /// once instead of one dependent miss after another.
+    /// once instead of one dependent miss after another, and the line with a node's
+    /// child indices (which the traversal reads only after the box test) or a leaf's
+    /// triangle records (whose place depends on the vertex count) with the rest.
     #[inline(always)]
-    fn prefetch(&self, index: u32, count: u8, fetch: &impl Fn(*const u8)) {
+    fn prefetch(&self, index: u32, count: u32, last_only: bool, fetch: &impl Fn(*const u8)) {
         // Pointers from `wrapping_add` are never dereferenced here: a prefetch is a
         // hint and never faults, whatever the address.
         let (start, len) = if count == 0 {
             let p = self.nodes.as_ptr().wrapping_add(index as usize);
             (p.cast::<u8>(), std::mem::size_of::<MeshNode>())
         } else {
-            // The header, about `count + 2` vertices, two words per triangle.
+            // The header, about `count + 2` vertices, two words per triangle: at most
+            // 188 bytes for `LEAF_MAX` = 8.
             let p = self.leaves.as_ptr().wrapping_add(index as usize);
-            let c = usize::from(count);
+            let c = count as usize;
             (p.cast::<u8>(), 4 * (1 + 3 * (c + 2) + 2 * c))
         };
-        let skip = start as usize & 63;
-        let mut at = 0;
-        while at < skip + len {
-            fetch(start.wrapping_add(at).wrapping_sub(skip));
-            at += 64;
+        // A run of at most 256 bytes spans at most four lines: those of its first
+        // byte, of the bytes 64 and 128 further, and of its last byte. No loop and no
+        // branch (repeated lines cost next to nothing).
+        const { assert!(std::mem::size_of::<MeshNode>() <= 256 && 4 * (7 + 5 * LEAF_MAX) <= 256) };
+        fetch(start.wrapping_add(len - 1));
+        if !last_only {
+            fetch(start);
+            fetch(start.wrapping_add(64));
+            fetch(start.wrapping_add(128));
         }
     }
 
@@ -311,7 +318,12 @@ impl MeshAccel {
         t_max: f64,
     ) -> Option<(f64, u32, [f64; 2])> {
         let r8 = RayBox8::new(rb);
-        // `_mm_prefetch` is safe to call here (a function with its target features).
+        // `_mm_prefetch` is a safe function, callable without `unsafe` only from a
+        // function that enables its target feature (`sse`, implied by `avx2`), like
+        // this one; so the SSE2 traversal, for CPUs without AVX2, does not prefetch.
+        // On the benchmark's random rays prefetching gave +33 % per core (0.71 → 0.94
+        // Mrays/s, medians of 5 alternating runs of `examples/trace_rays`), coherent
+        // rays unchanged (3.55 both; 3.7 % more instructions, callgrind).
         let fetch = |p: *const u8| _mm_prefetch::<_MM_HINT_T0>(p.cast());
         self.traverse::<SMALL_STACK, ANY>(rt, rb, t_min, t_max, |n, t32, _| r8.test(n, t32), fetch)
     }
@@ -348,14 +360,12 @@ impl MeshAccel {
                 };
                 // The number of hits, without `popcnt` (not in baseline x86-64).
                 let rest = mask & mask.wrapping_sub(1);
-                // Ask for every hit child's cache lines now, so that the misses of the
-                // siblings overlap with the work on the nearest one.
-                let mut m = mask;
-                while m != 0 {
-                    let l = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    self.prefetch(node.child[l], node.count[l], &fetch);
-                }
+                // Every hit child's cache lines are asked for now, so that the misses
+                // of the siblings overlap with the work on the nearest one; of the
+                // child visited next only the last line (the others are loaded at
+                // once anyway).
+                let pf = |e: (u32, u32, f32)| self.prefetch(e.0, e.1, false, &fetch);
+                let pf_last = |e: (u32, u32, f32)| self.prefetch(e.0, e.1, true, &fetch);
                 let hits = if mask == 0 {
                     0
                 } else if rest == 0 {
@@ -368,23 +378,31 @@ impl MeshAccel {
                 match hits {
                     0 => {}
                     1 => {
-                        (at, count, _) = child(mask.trailing_zeros());
+                        let c = child(mask.trailing_zeros());
+                        pf_last(c);
+                        (at, count, _) = c;
                         continue;
                     }
                     2 => {
                         let a = child(mask.trailing_zeros());
                         let b = child(31 - mask.leading_zeros());
                         let (near, far) = if !ANY && b.2 < a.2 { (b, a) } else { (a, b) };
+                        pf_last(near);
+                        pf(far);
                         stack[sp] = far;
                         sp += 1;
                         (at, count, _) = near;
                         continue;
                     }
                     _ if ANY => {
-                        (at, count, _) = child(mask.trailing_zeros());
+                        let c = child(mask.trailing_zeros());
+                        pf_last(c);
+                        (at, count, _) = c;
                         mask &= mask - 1;
                         while mask != 0 {
-                            stack[sp] = child(mask.trailing_zeros());
+                            let c = child(mask.trailing_zeros());
+                            pf(c);
+                            stack[sp] = c;
                             sp += 1;
                             mask &= mask - 1;
                         }
@@ -397,6 +415,7 @@ impl MeshAccel {
                         let mut k = 0;
                         while mask != 0 {
                             let e = child(mask.trailing_zeros());
+                            pf(e);
                             mask &= mask - 1;
                             let mut j = k;
                             while j > 0 && order[j - 1].2 > e.2 {
