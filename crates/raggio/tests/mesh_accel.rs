@@ -70,6 +70,20 @@ fn component() -> impl Strategy<Value = f64> {
     prop_oneof![4 => -1.0f64..1.0, 1 => Just(0.0), 1 => Just(-0.0)]
 }
 
+/// Forty rays as (origin, direction, t_max, t_min): directions with exact zero
+/// components, infinite and finite ends, mostly t_min = 0.
+fn rays() -> impl Strategy<Value = Vec<([f64; 3], [f64; 3], f64, f64)>> {
+    proptest::collection::vec(
+        (
+            proptest::array::uniform3(-3.0f64..3.0),
+            proptest::array::uniform3(component()),
+            prop_oneof![Just(f64::INFINITY), 0.0f64..4.0],
+            prop_oneof![3 => Just(0.0), 1 => 0.0f64..2.0],
+        ),
+        40,
+    )
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -77,10 +91,7 @@ proptest! {
     fn nearest_and_any_equal_brute_force(
         coords in proptest::collection::vec(-2.0f32..2.0, 0..9 * 150),
         level in 0u32..3,
-        rays in proptest::collection::vec(
-            (proptest::array::uniform3(-3.0f64..3.0), proptest::array::uniform3(component()),
-             prop_oneof![Just(f64::INFINITY), 0.0f64..4.0], prop_oneof![3 => Just(0.0), 1 => 0.0f64..2.0]),
-            40),
+        rays in rays(),
     ) {
         let m = soup(&coords, level);
         let acc = MeshAccel::build(&m);
@@ -98,10 +109,7 @@ proptest! {
     fn avx2_and_sse2_traversals_agree_bit_for_bit(
         coords in proptest::collection::vec(-2.0f32..2.0, 0..9 * 150),
         level in 0u32..3,
-        rays in proptest::collection::vec(
-            (proptest::array::uniform3(-3.0f64..3.0), proptest::array::uniform3(component()),
-             prop_oneof![Just(f64::INFINITY), 0.0f64..4.0], prop_oneof![3 => Just(0.0), 1 => 0.0f64..2.0]),
-            40),
+        rays in rays(),
     ) {
         let m = soup(&coords, level);
         let fast = MeshAccel::build(&m);
