@@ -606,7 +606,9 @@ impl World {
         } else {
             surface.point
         };
-        // The offset moved the origin by at most |error|; shorten the segment to match.
+        // An offset moved the origin by at most |error|; the segment is shortened to
+        // match, and also without an offset, so that nothing at the light itself (an
+        // emitter's own surface) counts as blocking it.
         let t_max = if t_max.is_finite() {
             t_max * (1.0 - 1e-9)
         } else {

@@ -12,10 +12,8 @@ use raggio::sampling::mapping::uniform_sphere;
 use raggio::sampling::Pcg32;
 use std::collections::HashMap;
 
-fn vertex(m: &TriangleMesh, i: u32) -> Vec3 {
-    let p = m.positions()[i as usize];
-    Vec3::new(p[0].into(), p[1].into(), p[2].into())
-}
+mod support;
+use support::{edge_list, in_ball, rays_from_inside, vertex};
 
 /// Every undirected edge with the (two) triangles that use it.
 fn edges(m: &TriangleMesh) -> HashMap<(u32, u32), Vec<usize>> {
@@ -28,47 +26,12 @@ fn edges(m: &TriangleMesh) -> HashMap<(u32, u32), Vec<usize>> {
     e
 }
 
-/// A uniformly random point in the ball of radius `r` (rejection from the cube).
-fn in_ball(rng: &mut Pcg32, r: f64) -> Vec3 {
-    loop {
-        let p = Vec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()) * 2.0 - Vec3::splat(1.0);
-        if p.length_squared() <= 1.0 {
-            return p * r;
-        }
-    }
-}
-
 #[test]
 fn a_million_rays_from_inside_an_icosphere_all_hit() {
     let m = icosphere(1).unwrap();
-    let n_vertices = m.positions().len() as u32;
-    let edge_list: Vec<(u32, u32)> = edges(&m).into_keys().collect();
-    // Every vertex lies on the unit sphere; the level-1 icosphere's faces are at least
-    // 0.9 from the centre (its inradius is ≈ 0.934), so origins within 0.9 are inside.
-    let mut rng = Pcg32::new(2013, 1);
-    let mut misses = 0u32;
-    for i in 0..1_000_000u32 {
-        let o = if i % 10 == 0 {
-            Vec3::ZERO
-        } else {
-            in_ball(&mut rng, 0.9)
-        };
-        let target = match i % 3 {
-            // Exactly at a vertex (from the centre the direction is the vertex itself).
-            0 => vertex(&m, rng.next_u32() % n_vertices),
-            // Exactly at an edge's midpoint (exact in f64 for f32 endpoints).
-            1 => {
-                let (a, b) = edge_list[rng.next_u32() as usize % edge_list.len()];
-                (vertex(&m, a) + vertex(&m, b)) * 0.5
-            }
-            // Anywhere.
-            _ => o + uniform_sphere([rng.next_f64(), rng.next_f64()]),
-        };
-        let ray = Ray::new(o, target - o);
-        if !m.occludes_brute(&ray, 0.0, f64::INFINITY) {
-            misses += 1;
-        }
-    }
+    let misses = rays_from_inside(&m, 1_000_000)
+        .filter(|ray| !m.occludes_brute(ray, 0.0, f64::INFINITY))
+        .count();
     assert_eq!(misses, 0, "rays escaped the closed mesh");
 }
 
@@ -78,7 +41,7 @@ fn a_million_rays_from_inside_an_icosphere_all_hit() {
 #[test]
 fn the_leak_test_catches_a_non_watertight_intersector() {
     let m = icosphere(1).unwrap();
-    let edge_list: Vec<(u32, u32)> = edges(&m).into_keys().collect();
+    let edge_list: Vec<(u32, u32)> = edge_list(&m);
     let mut rng = Pcg32::new(2013, 2);
     let mut leaks = 0;
     for i in 0..20_000u32 {
@@ -105,7 +68,7 @@ fn rays_through_a_finer_icosphere_hit_at_the_surface() {
     // Level 3 (1280 triangles), fewer rays, checking t as well: the hit lies on the
     // mesh, between the inradius and the unit sphere.
     let m = icosphere(3).unwrap();
-    let edge_list: Vec<(u32, u32)> = edges(&m).into_keys().collect();
+    let edge_list: Vec<(u32, u32)> = edge_list(&m);
     let mut rng = Pcg32::new(7, 3);
     for i in 0..3000u32 {
         let o = in_ball(&mut rng, 0.95);

@@ -14,10 +14,8 @@ use raggio::ray::Ray;
 use raggio::sampling::mapping::uniform_sphere;
 use raggio::sampling::Pcg32;
 
-fn vertex(m: &TriangleMesh, i: u32) -> Vec3 {
-    let p = m.positions()[i as usize];
-    Vec3::new(p[0].into(), p[1].into(), p[2].into())
-}
+mod support;
+use support::{rays_from_inside, vertex};
 
 /// Checks one query against brute force.
 fn agree(
@@ -217,44 +215,11 @@ fn a_million_rays_from_inside_an_icosphere_all_hit() {
         let m = icosphere(level).unwrap();
         let mut acc = MeshAccel::build(&m);
         acc.set_avx2(avx2);
-        let n_vertices = m.positions().len() as u32;
-        let mut edge_list: Vec<(u32, u32)> = m
-            .indices()
-            .iter()
-            .flat_map(|&[a, b, c]| [(a, b), (b, c), (c, a)])
-            .map(|(p, q)| (p.min(q), p.max(q)))
-            .collect();
-        edge_list.sort_unstable();
-        edge_list.dedup();
-        let mut rng = Pcg32::new(2013, 1);
-        let mut misses = 0u32;
-        for i in 0..n {
-            // Inside the inscribed ball (inradius of a level-1 icosphere ≈ 0.934).
-            let o = if i % 10 == 0 {
-                Vec3::ZERO
-            } else {
-                loop {
-                    let p = Vec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()) * 2.0
-                        - Vec3::splat(1.0);
-                    if p.length_squared() <= 1.0 {
-                        break p * 0.9;
-                    }
-                }
-            };
-            let target = match i % 3 {
-                0 => vertex(&m, rng.next_u32() % n_vertices),
-                1 => {
-                    let (a, b) = edge_list[rng.next_u32() as usize % edge_list.len()];
-                    (vertex(&m, a) + vertex(&m, b)) * 0.5
-                }
-                _ => o + uniform_sphere([rng.next_f64(), rng.next_f64()]),
-            };
-            let ray = Ray::new(o, target - o);
-            if !acc.any(&ray, 0.0, f64::INFINITY) || acc.nearest(&ray, 0.0, f64::INFINITY).is_none()
-            {
-                misses += 1;
-            }
-        }
+        let misses = rays_from_inside(&m, n)
+            .filter(|ray| {
+                !acc.any(ray, 0.0, f64::INFINITY) || acc.nearest(ray, 0.0, f64::INFINITY).is_none()
+            })
+            .count();
         assert_eq!(
             misses, 0,
             "level {level} (avx2 {avx2}): rays escaped the closed mesh"
