@@ -11,7 +11,7 @@ use crate::color::Color;
 use crate::film::{Film, FilmError};
 use crate::filter::Reconstruct;
 use crate::integrator::Tracer;
-use crate::ray::{RayKind, RayStats};
+use crate::ray::{RayStats, Rays4};
 use crate::sampling::{Pcg32, Sampler};
 use crate::scene::Scene;
 use crate::world::World;
@@ -19,6 +19,10 @@ use rayon::prelude::*;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use wide::f64x4;
+
+mod lit_quads;
+
+use lit_quads::LitQuads;
 
 /// The default side of a square tile, in pixels.
 pub const DEFAULT_TILE_SIZE: u32 = 32;
@@ -153,8 +157,9 @@ pub fn render_tile(
     }
 }
 
-/// [`render_tile`] with the scene's camera `camera`, of a concrete type; `flat_path`
-/// allows the flat path (`FlatColors`), which the tests turn off to compare.
+/// [`render_tile`] with the scene's camera `camera`, of a concrete type; `quad_paths`
+/// allows the paths that trace four rays at a time (`Quads`), which the tests turn off
+/// to compare.
 fn tile_with<C: Camera>(
     scene: &Scene,
     camera: &C,
@@ -162,7 +167,7 @@ fn tile_with<C: Camera>(
     tile: Tile,
     out: &mut [[f32; 3]],
     samples: &mut Vec<[f64; 2]>,
-    flat_path: bool,
+    quad_paths: bool,
 ) -> RayStats {
     let vp = scene.view_plane();
     let (film_width, _) = scene.film_size();
@@ -177,9 +182,9 @@ fn tile_with<C: Camera>(
     let spread = spp > 1 && !filter.is_pixel_box();
     let weighted = spread && !filter.equal_weights();
     let uses_lens = camera.uses_lens();
-    // Every object flat, no environment, the box filter and no lens: the flat path.
-    let flat = (flat_path && !uses_lens && !weighted && spp >= 4)
-        .then(|| FlatColors::new(&scene.world))
+    // The box filter and no lens: a quad path, if the world is one of theirs.
+    let quads = (quad_paths && !uses_lens && !weighted && spp >= 4)
+        .then(|| Quads::new(&scene.world))
         .flatten();
     let mut stats = RayStats::default();
     let mut i = 0;
@@ -226,34 +231,32 @@ fn tile_with<C: Camera>(
             // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
             // the same image, bit for bit.
             let mut paired = 0;
-            if let Some(colors) = &flat {
-                // The flat path: four rays at a time, a colour by object (see
-                // `FlatColors`), summed in sample order in the lanes r, g, b of one
-                // register. The same sums, bit for bit, as `add` below.
+            if let Some(quads) = &quads {
+                // A quad path: four rays at a time (see `Quads`), their colours summed in
+                // sample order in the lanes r, g, b of one register. The same sums, bit
+                // for bit, as `add` below.
                 let mut sum4 = f64x4::ZERO;
-                let quads = samples.chunks_exact(4);
-                let rest = quads.remainder();
-                for quad in quads {
-                    let offsets: &[[f64; 2]; 4] = quad.try_into().expect("four samples");
-                    if let Some(rays) = camera.generate_rays4(&vp, col, row, offsets) {
-                        let hits = scene.world.nearest_t4(&rays, f64::INFINITY);
-                        for o in hits.object {
-                            tracer.stats.count(RayKind::Primary);
-                            sum4 += colors.get(o);
-                        }
-                    } else {
-                        for &offset in offsets {
-                            let l = ray_at(offset, [0.5; 2])
-                                .map_or(scene.world.background, |r| tracer.trace_primary(&r));
-                            sum4 += FlatColors::lanes(l);
-                        }
-                    }
-                }
-                for &offset in rest {
+                let general = |tracer: &mut Tracer, offset, sum4: &mut f64x4| {
                     let l = ray_at(offset, [0.5; 2])
                         .map_or(scene.world.background, |r| tracer.trace_primary(&r));
-                    sum4 += FlatColors::lanes(l);
+                    *sum4 += FlatColors::lanes(l);
+                };
+                let chunks = samples.chunks_exact(4);
+                let rest = chunks.remainder();
+                for quad in chunks {
+                    let offsets: &[[f64; 2]; 4] = quad.try_into().expect("four samples");
+                    let lanes = camera
+                        .generate_rays4(&vp, col, row, offsets)
+                        .and_then(|rays| quads.shade4(&scene.world, &rays, tracer.stats));
+                    match lanes {
+                        Some(lanes) => lanes.into_iter().for_each(|l| sum4 += l),
+                        None => offsets
+                            .iter()
+                            .for_each(|&o| general(&mut tracer, o, &mut sum4)),
+                    }
                 }
+                rest.iter()
+                    .for_each(|&o| general(&mut tracer, o, &mut sum4));
                 let c = (sum4 / f64x4::splat(spp as f64)).to_array();
                 out[i] = [c[0] as f32, c[1] as f32, c[2] as f32];
                 i += 1;
@@ -309,6 +312,42 @@ fn tile_with<C: Camera>(
         }
     }
     stats
+}
+
+/// The paths that trace and shade four camera rays at a time, for the worlds they know,
+/// with the general path's colours and ray counts, bit for bit.
+// One per tile, on the stack: the variants' sizes cost nothing there (a box would be an
+// allocation per tile).
+#[allow(clippy::large_enum_variant)]
+enum Quads {
+    /// Every object unlit: a colour by object.
+    Flat(FlatColors),
+    /// Matte spheres and planes under point and directional lights (`lit_quads.rs`).
+    Lit(LitQuads),
+}
+
+impl Quads {
+    /// The quad path for `world`, if it has one: the flat one first (it does less).
+    fn new(world: &World) -> Option<Quads> {
+        FlatColors::new(world)
+            .map(Quads::Flat)
+            .or_else(|| LitQuads::new(world).map(Quads::Lit))
+    }
+
+    /// The radiance along four camera rays, one `[r, g, b, 0]` register per ray, with
+    /// their rays counted in `stats`; `None`, with nothing counted, when the general
+    /// path must trace them.
+    #[inline(always)]
+    fn shade4(&self, world: &World, rays: &Rays4, stats: &mut RayStats) -> Option<[f64x4; 4]> {
+        match self {
+            Quads::Flat(colors) => {
+                let hits = world.nearest_t4(rays, f64::INFINITY);
+                stats.primary += 4;
+                Some(hits.object.map(|o| colors.get(o)))
+            }
+            Quads::Lit(lit) => lit.shade4(world, rays, stats),
+        }
+    }
 }
 
 /// The colour of every object of a world whose materials are all unlit
@@ -422,50 +461,118 @@ mod tests {
     use super::*;
     use crate::scene::Syntax;
 
+    /// A seed scene's text, from `scenes/seed/`.
+    fn seed_scene(name: &str) -> String {
+        let path = format!("{}/../../scenes/seed/{name}", env!("CARGO_MANIFEST_DIR"));
+        std::fs::read_to_string(path).unwrap()
+    }
+
+    /// `text` with its orthographic camera at `eye` looking at `look_at`.
+    fn with_camera(text: &str, eye: &str, look_at: &str) -> String {
+        let moved = text.replace(
+            "type = \"orthographic\"",
+            &format!("type = \"orthographic\"\neye = {eye}\nlook_at = {look_at}"),
+        );
+        assert_ne!(text, moved);
+        moved
+    }
+
+    /// Renders a tile of `text` at 4, 9 and 16 samples per pixel (quads with and
+    /// without a remainder) with the quad paths and without, and asserts the same
+    /// pixels and ray counts, bit for bit. `lit` says which quad path the scene takes.
+    fn assert_quad_path_matches(text: &str, lit: bool) {
+        let mut scene = Scene::parse(text, Syntax::Toml, "quads.toml").unwrap();
+        let path = Quads::new(&scene.world).expect("a quad path");
+        assert_eq!(matches!(path, Quads::Lit(_)), lit);
+        for spp in [4, 9, 16] {
+            scene.set_samples(spp).unwrap();
+            let AnyCamera::Orthographic(cam) = &scene.camera else {
+                panic!("orthographic expected");
+            };
+            let tile = Tile {
+                x0: 60,
+                y0: 10,
+                x1: 140,
+                y1: 190,
+            };
+            let mut samples = Vec::new();
+            let mut runs = [true, false].map(|quads| {
+                let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
+                let stats = tile_with(&scene, cam, 7, tile, &mut out, &mut samples, quads);
+                (out, stats)
+            });
+            let bits = |o: &[[f32; 3]]| o.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&runs[0].0), bits(&runs[1].0), "{spp} spp");
+            assert_eq!(runs[0].1, runs[1].1);
+            assert_eq!(runs[0].1.shadow > 0, lit);
+            // Not a trivial image: many colours show.
+            runs[0].0.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            runs[0].0.dedup();
+            assert!(runs[0].0.len() > 4, "{spp} spp");
+        }
+    }
+
     /// The flat path gives the general path's pixels and ray counts, bit for bit: the
-    /// seed's flat scene, its camera turned off the axes (no |d|² = 1 shortcut), with
-    /// sample counts that leave a remainder of the quads.
+    /// seed's flat scene, and with its camera turned off the axes (no |d|² = 1
+    /// shortcut).
     #[test]
     fn the_flat_path_gives_the_general_path_s_image() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenes/seed/multiple-objects.toml"
-        ))
-        .unwrap();
-        let tilted = text.replace(
-            "type = \"orthographic\"",
-            "type = \"orthographic\"\neye = [3.0, 7.0, 100.0]\nlook_at = [0.5, -0.25, 0.0]",
+        let text = seed_scene("multiple-objects.toml");
+        assert_quad_path_matches(&text, false);
+        assert_quad_path_matches(
+            &with_camera(&text, "[3.0, 7.0, 100.0]", "[0.5, -0.25, 0.0]"),
+            false,
         );
-        assert_ne!(text, tilted);
-        for text in [&text, &tilted] {
-            let mut scene = Scene::parse(text, Syntax::Toml, "flat.toml").unwrap();
-            for spp in [4, 9, 16] {
-                scene.set_samples(spp).unwrap();
-                let AnyCamera::Orthographic(cam) = &scene.camera else {
-                    panic!("orthographic expected");
-                };
-                let tile = Tile {
-                    x0: 60,
-                    y0: 10,
-                    x1: 140,
-                    y1: 190,
-                };
-                let mut samples = Vec::new();
-                let mut runs = [true, false].map(|flat_path| {
-                    let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
-                    let stats = tile_with(&scene, cam, 7, tile, &mut out, &mut samples, flat_path);
-                    (out, stats)
-                });
-                let bits =
-                    |o: &[[f32; 3]]| o.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&runs[0].0), bits(&runs[1].0), "{spp} spp");
-                assert_eq!(runs[0].1, runs[1].1);
-                // Not a trivial image: all three objects and the background show.
-                runs[0].0.sort_by(|a, b| a.partial_cmp(b).unwrap());
-                runs[0].0.dedup();
-                assert!(runs[0].0.len() > 4, "{spp} spp");
-            }
-        }
+    }
+
+    /// The lit path gives the general path's pixels and ray counts, bit for bit: the
+    /// seed's lit scene; with its camera turned off the axes; with an ambient light, a
+    /// flat sphere, a directional light and a point light without falloff or shadows;
+    /// and with the camera inside a sphere, whose shadow rays the general path traces.
+    #[test]
+    fn the_lit_path_gives_the_general_path_s_image() {
+        let text = seed_scene("multiple-objects-direct.toml");
+        assert_quad_path_matches(&text, true);
+        assert_quad_path_matches(
+            &with_camera(&text, "[3.0, 7.0, 100.0]", "[0.5, -0.25, 0.0]"),
+            true,
+        );
+        let rich = text.replace("kd = 1.0", "kd = 0.8\nka = 0.5")
+            + r#"
+[materials.white]
+type = "flat"
+color = [1.0, 1.0, 1.0]
+
+[[objects]]
+type = "sphere"
+center = [60.0, 60.0, 40.0]
+radius = 15.0
+material = "white"
+
+[[lights]]
+type = "ambient"
+intensity = 0.2
+
+[[lights]]
+type = "directional"
+direction = [1.0, -1.0, -0.5]
+intensity = 0.7
+
+[[lights]]
+type = "point"
+position = [-100.0, 20.0, 150.0]
+intensity = 0.4
+falloff = "none"
+shadows = false
+"#;
+        assert_quad_path_matches(&rich, true);
+        // The light inside the sphere too, so that its inside is lit.
+        let inside = with_camera(&text, "[0.0, -25.0, 0.0]", "[0.0, -25.0, -1.0]").replace(
+            "position = [100.0, 100.0, 200.0]",
+            "position = [20.0, -5.0, 30.0]",
+        );
+        assert_ne!(inside.matches("20.0, -5.0").count(), 0);
+        assert_quad_path_matches(&inside, true);
     }
 
     #[test]

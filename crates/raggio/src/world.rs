@@ -9,7 +9,7 @@ use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
 use crate::math::{Aabb, Point3, Vec3};
 use crate::ray::{Ray, RayKind, RayStats, Rays4, EPSILON};
-use wide::{f64x2, f64x4, CmpEq, CmpGe, CmpLe, CmpLt, CmpNe};
+use wide::{f64x2, f64x4, CmpEq, CmpGe, CmpGt, CmpLe, CmpLt, CmpNe};
 
 /// One object of the scene: a shape and the index of its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -181,6 +181,15 @@ impl Nearest4 {
     pub fn get(&self, k: usize) -> Option<(f64, usize, u32)> {
         (self.object[k] != u32::MAX).then_some((self.t[k], self.object[k] as usize, self.part[k]))
     }
+}
+
+/// The object each of four shadow rays does not test ([`World::occluded4`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Skip {
+    /// Object `i` in every lane.
+    One(u32),
+    /// An object index per lane, as a float (as in [`World::nearest_t4`]).
+    Lanes(f64x4),
 }
 
 /// The running nearest hit: distance, object and part. `object == u32::MAX` until a hit.
@@ -552,6 +561,90 @@ impl World {
         // stores that built it (store-to-load forwarding fails across their widths).
         (!ix.others.is_empty() || !ix.bvh_prims.is_empty())
             && self.occluded_rest(&Ray::new(ray.origin, ray.direction), t_max)
+    }
+
+    /// Whether every object is a sphere or a plane: the shapes the four-lane queries
+    /// test themselves (those of [`World::occluded4`] test nothing else).
+    pub(crate) fn only_spheres_and_planes(&self) -> bool {
+        self.index.others.is_empty() && self.index.bvh_prims.is_empty()
+    }
+
+    /// [`World::occluded_except`] for the four shadow rays of the lanes of `active`,
+    /// each with its own `t_max` and object to skip: the lanes that are blocked, with the same answer, bit for
+    /// bit, as each ray's own query. The spheres' and planes' arithmetic is that of
+    /// [`Sphere::occludes_segment`] and [`Plane::hit_t`], term by term in the same
+    /// order, its branches turned into lane selections. Only spheres and planes are
+    /// tested: the caller checks [`World::only_spheres_and_planes`]. For the lit path of
+    /// `render.rs`.
+    #[inline(always)]
+    pub(crate) fn occluded4(
+        &self,
+        origin: [f64x4; 3],
+        direction: [f64x4; 3],
+        t_max: f64x4,
+        skip: Skip,
+        active: f64x4,
+    ) -> f64x4 {
+        let splat = f64x4::splat;
+        let zero = f64x4::ZERO;
+        let ix = &self.index;
+        let eps = splat(self.epsilon);
+        let [ox, oy, oz] = origin;
+        let [dx, dy, dz] = direction;
+        let a = dx * dx + dy * dy + dz * dz;
+        let inv_a = splat(1.0) / a;
+        let (min_a, max_a) = (eps * a, t_max * a);
+        // A ray grazing a sphere at its origin (q = 0, the double root t = 0).
+        let graze = eps.cmp_le(zero) & zero.cmp_le(t_max);
+        // The lanes that test object `i`.
+        let testing = |i: u32, blocked: f64x4| match skip {
+            Skip::Lanes(skip) => skip.cmp_ne(splat(f64::from(i))) & active & !blocked,
+            Skip::One(_) => active & !blocked,
+        };
+        let mut blocked = zero;
+        for (s, i) in &ix.spheres {
+            if skip == Skip::One(*i) {
+                continue;
+            }
+            let fx = ox - splat(s.center.x);
+            let fy = oy - splat(s.center.y);
+            let fz = oz - splat(s.center.z);
+            let b_half = fx * dx + fy * dy + fz * dz;
+            let k = b_half * inv_a;
+            let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
+            let r2 = splat(s.radius * s.radius);
+            let disc = a * (r2 - (px * px + py * py + pz * pz));
+            let test = disc.cmp_ge(zero) & testing(*i, blocked);
+            if !test.any() {
+                continue;
+            }
+            let c = (fx * fx + fy * fy + fz * fz) - r2;
+            let q = (b_half + disc.sqrt().copysign(b_half)) ^ splat(-0.0);
+            let far = q.cmp_ge(min_a) & q.cmp_le(max_a);
+            let (min_q, max_q) = (eps * q, t_max * q);
+            let near = q.cmp_gt(zero).blend(
+                c.cmp_ge(min_q) & c.cmp_le(max_q),
+                c.cmp_le(min_q) & c.cmp_ge(max_q),
+            );
+            blocked |= test & q.cmp_eq(zero).blend(graze, far | near);
+        }
+        for (p, i) in &ix.planes {
+            if skip == Skip::One(*i) {
+                continue;
+            }
+            let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
+            let denom = dx * nx + dy * ny + dz * nz;
+            let t = ((splat(p.point.x) - ox) * nx
+                + (splat(p.point.y) - oy) * ny
+                + (splat(p.point.z) - oz) * nz)
+                / denom;
+            blocked |= denom.cmp_ne(zero)
+                & t.cmp_ge(eps)
+                & t.cmp_le(t_max)
+                & t.cmp_lt(splat(f64::INFINITY))
+                & testing(*i, zero);
+        }
+        blocked
     }
 
     /// The rest of [`World::occluded`].
