@@ -460,6 +460,7 @@ pub fn render(
 mod tests {
     use super::*;
     use crate::scene::Syntax;
+    use proptest::prelude::*;
 
     /// A seed scene's text, from `scenes/seed/`.
     fn seed_scene(name: &str) -> String {
@@ -486,30 +487,86 @@ mod tests {
         assert_eq!(matches!(path, Quads::Lit(_)), lit);
         for spp in [4, 9, 16] {
             scene.set_samples(spp).unwrap();
-            let AnyCamera::Orthographic(cam) = &scene.camera else {
-                panic!("orthographic expected");
-            };
             let tile = Tile {
                 x0: 60,
                 y0: 10,
                 x1: 140,
                 y1: 190,
             };
-            let mut samples = Vec::new();
-            let mut runs = [true, false].map(|quads| {
-                let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
-                let stats = tile_with(&scene, cam, 7, tile, &mut out, &mut samples, quads);
-                (out, stats)
-            });
-            let bits = |o: &[[f32; 3]]| o.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&runs[0].0), bits(&runs[1].0), "{spp} spp");
-            assert_eq!(runs[0].1, runs[1].1);
-            assert_eq!(runs[0].1.shadow > 0, lit);
+            let [mut quads, general] = both_paths(&scene, tile);
+            assert_eq!(bits(&quads.0), bits(&general.0), "{spp} spp");
+            assert_eq!(quads.1, general.1);
+            assert_eq!(quads.1.shadow > 0, lit);
             // Not a trivial image: many colours show.
-            runs[0].0.sort_by(|a, b| a.partial_cmp(b).unwrap());
-            runs[0].0.dedup();
-            assert!(runs[0].0.len() > 4, "{spp} spp");
+            quads.0.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            quads.0.dedup();
+            assert!(quads.0.len() > 4, "{spp} spp");
         }
+    }
+
+    /// `tile` of `scene` (with an orthographic camera) rendered with the quad paths
+    /// and without: pixels and ray counts.
+    fn both_paths(scene: &Scene, tile: Tile) -> [(Vec<[f32; 3]>, RayStats); 2] {
+        let AnyCamera::Orthographic(cam) = &scene.camera else {
+            panic!("orthographic expected");
+        };
+        let mut samples = Vec::new();
+        [true, false].map(|quads| {
+            let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
+            let stats = tile_with(scene, cam, 7, tile, &mut out, &mut samples, quads);
+            (out, stats)
+        })
+    }
+
+    /// Asserts that the quad path gives each camera ray of `tile` (four samples per
+    /// pixel) the general path's radiance in `f64`, bit for bit (the image, in `f32`,
+    /// would hide a difference of an ulp or two), with the same ray counts, for every
+    /// quad it takes; returns how many it took.
+    fn assert_quads_match_rays(scene: &Scene, tile: Tile) -> usize {
+        let AnyCamera::Orthographic(cam) = &scene.camera else {
+            panic!("orthographic expected");
+        };
+        let quads = Quads::new(&scene.world).expect("a quad path");
+        let vp = scene.view_plane();
+        let mut taken = 0;
+        for row in tile.y0..tile.y1 {
+            for col in tile.x0..tile.x1 {
+                let mut rng = Pcg32::new(3, u64::from(row * 1000 + col));
+                let mut offsets = [[0.0; 2]; 4];
+                scene.image.sampler.pixel_samples(&mut rng, &mut offsets);
+                let rays4 = cam.generate_rays4(&vp, col, row, &offsets).unwrap();
+                let mut quad_stats = RayStats::default();
+                let Some(lanes) = quads.shade4(&scene.world, &rays4, &mut quad_stats) else {
+                    assert_eq!(quad_stats, RayStats::default());
+                    continue;
+                };
+                taken += 1;
+                let mut stats = RayStats::default();
+                for (k, lane) in lanes.iter().enumerate() {
+                    let mut tracer = Tracer {
+                        world: &scene.world,
+                        integrator: scene.integrator,
+                        depth: 0,
+                        rng: &mut rng,
+                        stats: &mut stats,
+                    };
+                    let l = tracer.trace_primary(&rays4.get(k));
+                    let lane = lane.to_array();
+                    assert_eq!(
+                        [l.r, l.g, l.b, 0.0].map(f64::to_bits),
+                        lane.map(f64::to_bits),
+                        "pixel ({col}, {row}), sample {k}"
+                    );
+                }
+                assert_eq!(quad_stats, stats);
+            }
+        }
+        taken
+    }
+
+    /// The bits of a tile's pixels.
+    fn bits(pixels: &[[f32; 3]]) -> Vec<u32> {
+        pixels.iter().flatten().map(|v| v.to_bits()).collect()
     }
 
     /// The flat path gives the general path's pixels and ray counts, bit for bit: the
@@ -573,6 +630,109 @@ shadows = false
         );
         assert_ne!(inside.matches("20.0, -5.0").count(), 0);
         assert_quad_path_matches(&inside, true);
+        for text in [&text, &rich, &inside] {
+            let mut scene = Scene::parse(text, Syntax::Toml, "lit.toml").unwrap();
+            scene.set_samples(4).unwrap();
+            let tile = Tile {
+                x0: 60,
+                y0: 10,
+                x1: 140,
+                y1: 190,
+            };
+            assert!(assert_quads_match_rays(&scene, tile) > 0);
+        }
+    }
+
+    /// A vector in the scene format.
+    fn vec3(v: [f64; 3]) -> String {
+        format!("[{}, {}, {}]", v[0], v[1], v[2])
+    }
+
+    /// A point in `[-r, r]³`.
+    fn point(r: f64) -> impl Strategy<Value = [f64; 3]> {
+        [-r..r, -r..r, -r..r]
+    }
+
+    /// A random world the lit path takes, as a scene file: matte (and one flat) spheres
+    /// and planes, point and directional lights with and without shadows and falloff,
+    /// an ambient light, under a tilted orthographic camera.
+    fn lit_scene() -> impl Strategy<Value = String> {
+        let sphere = (point(80.0), 5.0..60.0f64, 0..4usize);
+        let plane = (point(40.0), point(1.0), 0..4usize);
+        let light = (any::<bool>(), point(250.0), any::<bool>(), any::<bool>());
+        let material = ([0.0..1.0f64, 0.0..1.0, 0.0..1.0], 0.0..1.0f64, 0.0..1.0f64);
+        (
+            prop::collection::vec(sphere, 1..5),
+            prop::collection::vec(plane, 0..3),
+            prop::collection::vec(light, 1..4),
+            prop::collection::vec(material, 3),
+            (point(60.0), point(20.0), 2.0..12.0f64, 0.0..0.5f64),
+        )
+            .prop_map(|(spheres, planes, lights, materials, (eye, at, size, ambient))| {
+                let mut t = format!(
+                    "[image]\nwidth = 24\nheight = 16\npixel_size = {size}\nsamples = 4\n\n\
+                     [camera]\ntype = \"orthographic\"\neye = {}\nlook_at = {}\n\n\
+                     [materials.m3]\ntype = \"flat\"\ncolor = [0.5, 0.25, 1.0]\n",
+                    vec3([eye[0], eye[1], 150.0 + eye[2]]),
+                    vec3(at),
+                );
+                for (k, (cd, kd, ka)) in materials.iter().enumerate() {
+                    t += &format!(
+                        "[materials.m{k}]\ntype = \"matte\"\ncolor = {}\nkd = {kd}\nka = {ka}\n",
+                        vec3(*cd)
+                    );
+                }
+                for (c, r, m) in spheres {
+                    t += &format!(
+                        "[[objects]]\ntype = \"sphere\"\ncenter = {}\nradius = {r}\nmaterial = \"m{m}\"\n",
+                        vec3(c)
+                    );
+                }
+                for (p, n, m) in planes {
+                    let n = [n[0], n[1] + 1.5, n[2] + 0.5];
+                    t += &format!(
+                        "[[objects]]\ntype = \"plane\"\npoint = {}\nnormal = {}\nmaterial = \"m{m}\"\n",
+                        vec3(p),
+                        vec3(n)
+                    );
+                }
+                t += &format!("[[lights]]\ntype = \"ambient\"\nintensity = {ambient}\n");
+                for (point_light, p, falloff, shadows) in lights {
+                    t += &if point_light {
+                        let falloff = if falloff { "inverse_square" } else { "none" };
+                        let intensity = if falloff == "none" { 1.0 } else { 40000.0 };
+                        format!(
+                            "[[lights]]\ntype = \"point\"\nposition = {}\nintensity = {intensity}\nfalloff = \"{falloff}\"\nshadows = {shadows}\n",
+                            vec3(p)
+                        )
+                    } else {
+                        let d = [p[0], p[1] - 300.0, p[2]];
+                        format!(
+                            "[[lights]]\ntype = \"directional\"\ndirection = {}\nshadows = {shadows}\n",
+                            vec3(d)
+                        )
+                    };
+                }
+                t
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// The lit path (and the flat one) gives the general path's pixels and ray
+        /// counts, bit for bit, on random worlds of its kind.
+        #[test]
+        fn the_lit_path_agrees_with_the_general_path_on_random_worlds(text in lit_scene()) {
+            let scene = Scene::parse(&text, Syntax::Toml, "random.toml").unwrap();
+            // A quad path (the flat one when every object drawn is flat).
+            prop_assert!(Quads::new(&scene.world).is_some());
+            let tile = Tile { x0: 0, y0: 0, x1: 24, y1: 16 };
+            let [quads, general] = both_paths(&scene, tile);
+            prop_assert_eq!(bits(&quads.0), bits(&general.0), "{}", text);
+            prop_assert_eq!(quads.1, general.1);
+            prop_assert!(assert_quads_match_rays(&scene, tile) > 0);
+        }
     }
 
     #[test]
