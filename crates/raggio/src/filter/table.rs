@@ -5,7 +5,7 @@
 const BINS: usize = 64;
 
 /// A piecewise-constant density `p` proportional to the mean of `|f₁|` over each of
-/// [`BINS`] equal bins of `[−r, r]`, and its inverse CDF. Sampling `x ~ p` and weighing
+/// `BINS` equal bins of `[−r, r]`, and its inverse CDF. Sampling `x ~ p` and weighing
 /// the sample by `f₁(x)/p(x)` estimates `∫ f₁ g` without bias for any `g`; since `p`
 /// follows `|f₁|` closely the weights are nearly constant (± 1 for filters with negative
 /// lobes), which is what makes the pixel estimate less noisy than uniform sampling.

@@ -4,7 +4,7 @@ use super::longitude;
 use crate::math::Point3;
 
 /// `(u, v)` on the cylinder of axis +y through the texture origin: `u` the longitude of
-/// `p` about the axis ([`longitude`]), `v = (y + 1)/2`, so the image covers the height
+/// `p` about the axis (`longitude`), `v = (y + 1)/2`, so the image covers the height
 /// `−1 ≤ y ≤ 1` of texture space (its top and bottom rows repeat beyond).
 #[inline]
 pub fn cylindrical(p: Point3) -> [f64; 2] {

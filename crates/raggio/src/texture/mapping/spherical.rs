@@ -4,7 +4,7 @@ use super::longitude;
 use crate::math::Point3;
 
 /// `(u, v)` of the direction of `p` from the texture origin: `u` its longitude about +y
-/// ([`longitude`]), `v = 1 − θ/π` with θ the polar angle from +y (so `v = 1` at the north
+/// (`longitude`), `v = 1 − θ/π` with θ the polar angle from +y (so `v = 1` at the north
 /// pole, `½` on the equator, `0` at the south pole). The origin itself maps to `(½, ½)`.
 #[inline]
 pub fn spherical(p: Point3) -> [f64; 2] {
