@@ -504,18 +504,32 @@ mod tests {
         }
     }
 
-    /// `tile` of `scene` (with an orthographic camera) rendered with the quad paths
-    /// and without: pixels and ray counts.
+    /// `tile` of `scene` (with an orthographic or pinhole camera) rendered with the
+    /// quad paths and without: pixels and ray counts.
     fn both_paths(scene: &Scene, tile: Tile) -> [(Vec<[f32; 3]>, RayStats); 2] {
-        let AnyCamera::Orthographic(cam) = &scene.camera else {
-            panic!("orthographic expected");
-        };
         let mut samples = Vec::new();
         [true, false].map(|quads| {
             let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
-            let stats = tile_with(scene, cam, 7, tile, &mut out, &mut samples, quads);
+            let (o, s) = (&mut out, &mut samples);
+            let stats = match &scene.camera {
+                AnyCamera::Orthographic(c) => tile_with(scene, c, 7, tile, o, s, quads),
+                AnyCamera::Pinhole(c) => tile_with(scene, c, 7, tile, o, s, quads),
+                _ => panic!("orthographic or pinhole expected"),
+            };
             (out, stats)
         })
+    }
+
+    /// The four camera rays of pixel (`col`, `row`) at `offsets`, from an orthographic
+    /// or pinhole camera.
+    fn rays4(scene: &Scene, col: u32, row: u32, offsets: &[[f64; 2]; 4]) -> Rays4 {
+        let vp = scene.view_plane();
+        match &scene.camera {
+            AnyCamera::Orthographic(c) => c.generate_rays4(&vp, col, row, offsets),
+            AnyCamera::Pinhole(c) => c.generate_rays4(&vp, col, row, offsets),
+            _ => panic!("orthographic or pinhole expected"),
+        }
+        .expect("four rays")
     }
 
     /// Asserts that the quad path gives each camera ray of `tile` (four samples per
@@ -523,18 +537,14 @@ mod tests {
     /// would hide a difference of an ulp or two), with the same ray counts, for every
     /// quad it takes; returns how many it took.
     fn assert_quads_match_rays(scene: &Scene, tile: Tile) -> usize {
-        let AnyCamera::Orthographic(cam) = &scene.camera else {
-            panic!("orthographic expected");
-        };
         let quads = Quads::new(&scene.world).expect("a quad path");
-        let vp = scene.view_plane();
         let mut taken = 0;
         for row in tile.y0..tile.y1 {
             for col in tile.x0..tile.x1 {
                 let mut rng = Pcg32::new(3, u64::from(row * 1000 + col));
                 let mut offsets = [[0.0; 2]; 4];
                 scene.image.sampler.pixel_samples(&mut rng, &mut offsets);
-                let rays4 = cam.generate_rays4(&vp, col, row, &offsets).unwrap();
+                let rays4 = rays4(scene, col, row, &offsets);
                 let mut quad_stats = RayStats::default();
                 let Some(lanes) = quads.shade4(&scene.world, &rays4, &mut quad_stats) else {
                     assert_eq!(quad_stats, RayStats::default());
@@ -655,7 +665,7 @@ shadows = false
 
     /// A random world the lit path takes, as a scene file: matte (and one flat) spheres
     /// and planes, point and directional lights with and without shadows and falloff,
-    /// an ambient light, under a tilted orthographic camera.
+    /// an ambient light, under a tilted orthographic or pinhole camera.
     fn lit_scene() -> impl Strategy<Value = String> {
         let sphere = (point(80.0), 5.0..60.0f64, 0..4usize);
         let plane = (point(40.0), point(1.0), 0..4usize);
@@ -666,12 +676,17 @@ shadows = false
             prop::collection::vec(plane, 0..3),
             prop::collection::vec(light, 1..4),
             prop::collection::vec(material, 3),
-            (point(60.0), point(20.0), 2.0..12.0f64, 0.0..0.5f64),
+            (point(60.0), point(20.0), 2.0..12.0f64, 0.0..0.5f64, any::<bool>()),
         )
-            .prop_map(|(spheres, planes, lights, materials, (eye, at, size, ambient))| {
+            .prop_map(|(spheres, planes, lights, materials, (eye, at, size, ambient, pinhole))| {
+                let camera = if pinhole {
+                    "type = \"pinhole\"\nfov = 60.0"
+                } else {
+                    "type = \"orthographic\""
+                };
                 let mut t = format!(
                     "[image]\nwidth = 24\nheight = 16\npixel_size = {size}\nsamples = 4\n\n\
-                     [camera]\ntype = \"orthographic\"\neye = {}\nlook_at = {}\n\n\
+                     [camera]\n{camera}\neye = {}\nlook_at = {}\n\n\
                      [materials.m3]\ntype = \"flat\"\ncolor = [0.5, 0.25, 1.0]\n",
                     vec3([eye[0], eye[1], 150.0 + eye[2]]),
                     vec3(at),
