@@ -12,6 +12,8 @@
 //! collapse is a sequential pass over it, so the result is too.
 
 use super::bvh::{round_up, Node, MAX_DEPTH};
+#[cfg(target_arch = "x86_64")]
+use super::tri_avx::{Quad, RayTri4};
 use super::wide::{RayBox4, WideNode, EMPTY};
 #[cfg(target_arch = "x86_64")]
 use super::wide_avx::RayBox8;
@@ -44,14 +46,21 @@ const SMALL_STACK: usize = 64;
 ///
 /// # Leaves
 ///
-/// A leaf child `(offset, count)` of a [`MeshNode`] is a block of `leaves` starting at
-/// `offset`: the number `v` of distinct vertices of its `count` triangles, their
-/// positions (`3v` words, the mesh's `f32` bits), then per triangle its number in the
-/// mesh and its three corners as byte indices into the block's vertices. A shared
-/// vertex is thus stored and projected into the ray's frame once per leaf, and a leaf
-/// is one contiguous run of memory (two or three cache lines) instead of an index
-/// triple plus three scattered vertex reads per triangle. The copies carry the mesh's
-/// exact `f32` bits, so the intersection, and watertightness, are unchanged.
+/// A leaf child `(offset, count)` of a [`MeshNode`] is a run of *tables* in `leaves`
+/// starting at `offset`, which hold its `count` triangles in leaf order. A table is
+/// consecutive triangles over at most [`TABLE_VERTICES`] = 8 distinct vertices, in
+/// *quads* of up to [`QUAD_LANES`] = 4 (all full but the last): per quad three corner
+/// words (word `j`, byte `k`: the vertex of corner `j` of triangle `k`, in the byte's
+/// low three bits) and its triangles' numbers in the mesh; then the vertices' positions
+/// as three rows (`v` x, `v` y, `v` z: the mesh's exact `f32` bits). The table's
+/// triangle and vertex counts live in the spare high bits of its first corner word
+/// ([`table_header`]). A shared vertex is thus stored once per table, and a leaf is one
+/// contiguous run of memory (two or three cache lines) instead of an index triple plus
+/// three scattered vertex reads per triangle; the AVX2 traversal tests a quad's four
+/// triangles at once ([`super::tri_avx`]), gathering their corners from the rows with
+/// one permutation each. The copies carry the mesh's exact `f32` bits, so the
+/// intersection, and watertightness, are unchanged. `leaves` ends with [`ROW_PAD`]
+/// spare words, so that a row can always be read as eight words.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshAccel {
     /// The nodes, root first.
@@ -66,8 +75,37 @@ pub struct MeshAccel {
     avx2: bool,
 }
 
-/// The most distinct vertices a leaf block holds.
-const LEAF_VERTICES: usize = 3 * LEAF_MAX as usize;
+/// The most triangles a quad of a leaf table holds (the four `f64` lanes of an AVX2
+/// register).
+pub const QUAD_LANES: usize = 4;
+
+/// The most distinct vertices a leaf table holds (the eight `f32` lanes one `vpermps`
+/// gathers from).
+pub const TABLE_VERTICES: usize = 8;
+
+/// The most triangles a leaf table holds (four bits of its header).
+const TABLE_TRIANGLES: usize = 16;
+
+/// The spare words at the end of `leaves`: a table's last row, read as eight words,
+/// reaches at most seven past its end.
+const ROW_PAD: usize = TABLE_VERTICES - 1;
+
+/// The triangles and vertices of the leaf table whose first word is `w`: bits 3–6 hold
+/// the triangles − 1 and bits 11–13 the vertices − 1 (bits 3–7 of the first two corner
+/// bytes, which the permutation ignores and the scalar test masks off).
+#[inline(always)]
+fn table_header(w: u32) -> (usize, usize) {
+    (((w >> 3) & 15) as usize + 1, ((w >> 11) & 7) as usize + 1)
+}
+
+/// The words of a table of `n` triangles over `nv` vertices.
+#[inline(always)]
+fn table_words(n: usize, nv: usize) -> usize {
+    3 * n.div_ceil(QUAD_LANES) + n + 3 * nv
+}
+
+/// A hit as the queries return it: `t`, the triangle, barycentrics 1 and 2.
+type Hit = (f64, u32, [f64; 2]);
 
 /// A triangle as the binary build sees it: its number and the mesh, which give its box
 /// and centroid on demand (16 bytes a triangle instead of a 72-byte copy of both, i.e.
@@ -116,6 +154,7 @@ impl MeshAccel {
         }
         nodes.shrink_to_fit();
         let mut leaves = c.leaves;
+        leaves.extend([0; ROW_PAD]);
         leaves.shrink_to_fit();
         let mut acc = MeshAccel {
             nodes,
@@ -141,9 +180,18 @@ impl MeshAccel {
 
     /// The triangle numbers of the leaf block at `offset` with `count` triangles.
     pub fn leaf_triangles(&self, offset: u32, count: u8) -> impl Iterator<Item = u32> + '_ {
-        let o = offset as usize;
-        let tris = o + 1 + 3 * self.leaves[o] as usize;
-        (0..usize::from(count)).map(move |k| self.leaves[tris + 2 * k])
+        let mut g = offset as usize;
+        let mut left = usize::from(count);
+        std::iter::from_fn(move || {
+            (left > 0).then(|| {
+                let (n, nv) = table_header(self.leaves[g]);
+                let t = g;
+                left = left.saturating_sub(n);
+                g += table_words(n, nv);
+                (0..n).map(move |k| self.leaves[t + 7 * (k / 4) + 3 + k % 4])
+            })
+        })
+        .flatten()
     }
 
     /// The nodes, root first.
@@ -194,16 +242,16 @@ impl MeshAccel {
             let p = self.nodes.as_ptr().wrapping_add(index as usize);
             (p.cast::<u8>(), std::mem::size_of::<MeshNode>())
         } else {
-            // The header, about `count + 2` vertices, two words per triangle: at most
-            // 188 bytes for `LEAF_MAX` = 8.
+            // Per quad three words, a number per triangle and typically `c + 2`
+            // vertices, at most eight per table: 160 bytes for `LEAF_MAX` = 8.
             let p = self.leaves.as_ptr().wrapping_add(index as usize);
             let c = count as usize;
-            (p.cast::<u8>(), 4 * (1 + 3 * (c + 2) + 2 * c))
+            (p.cast::<u8>(), leaf_bytes(c))
         };
         // A run of at most 256 bytes spans at most four lines: those of its first
         // byte, of the bytes 64 and 128 further, and of its last byte. No loop and no
         // branch (repeated lines cost next to nothing).
-        const { assert!(std::mem::size_of::<MeshNode>() <= 256 && 4 * (7 + 5 * LEAF_MAX) <= 256) };
+        const { assert!(std::mem::size_of::<MeshNode>() <= 256 && leaf_bytes(LEAF_MAX as usize) <= 256) };
         fetch(start.wrapping_add(len - 1));
         if !last_only {
             fetch(start);
@@ -212,17 +260,110 @@ impl MeshAccel {
         }
     }
 
-    /// Projects the vertices of the leaf block at `offset` into the ray's frame;
-    /// returns where its triangle records start.
+    /// Tests the triangles of the leaf table at `g` one by one (each vertex projected
+    /// into the ray's frame once), in order, against `[t_min, *t_max]`; a hit shrinks
+    /// `t_max` and becomes `best`. Returns whether there was a hit (with `ANY`, stops at
+    /// the first).
     #[inline(always)]
-    fn project_leaf(&self, rt: &RayTri, offset: usize, p: &mut [[f64; 3]; LEAF_VERTICES]) -> usize {
-        let nv = self.leaves[offset] as usize;
-        let verts = &self.leaves[offset + 1..offset + 1 + 3 * nv];
-        for (q, v) in p.iter_mut().zip(verts.chunks_exact(3)) {
-            let w = |i: usize| f64::from(f32::from_bits(v[i]));
+    fn table_scalar<const ANY: bool>(
+        &self,
+        rt: &RayTri,
+        g: usize,
+        t_min: f64,
+        t_max: &mut f64,
+        best: &mut Option<Hit>,
+    ) -> bool {
+        let (n, nv) = table_header(self.leaves[g]);
+        let mut p = [[0.0; 3]; TABLE_VERTICES];
+        let at = g + table_words(n, 0);
+        let rows = &self.leaves[at..at + 3 * nv];
+        for (i, q) in p[..nv].iter_mut().enumerate() {
+            let w = |a: usize| f64::from(f32::from_bits(rows[a * nv + i]));
             *q = rt.project(Point3::new(w(0), w(1), w(2)));
         }
-        offset + 1 + 3 * nv
+        let mut found = false;
+        for k in 0..n {
+            let quad = g + 7 * (k / QUAD_LANES);
+            let lane = 8 * (k % QUAD_LANES);
+            // `& 7` drops the header bits and keeps the index in bounds.
+            let at = |j: usize| p[((self.leaves[quad + j] >> lane) & 7) as usize];
+            if let Some(h) = rt.intersect_projected(at(0), at(1), at(2), t_min, *t_max) {
+                *t_max = h.t;
+                *best = Some((
+                    h.t,
+                    self.leaves[quad + 3 + k % QUAD_LANES],
+                    [h.b[1], h.b[2]],
+                ));
+                found = true;
+                if ANY {
+                    return true;
+                }
+            }
+        }
+        found
+    }
+
+    /// [`MeshAccel::table_scalar`] with the four-lane AVX2 test per quad: the same
+    /// hits, bit for bit, in the same order.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn table_avx2<const ANY: bool>(
+        &self,
+        rt: &RayTri,
+        r4: &RayTri4,
+        g: usize,
+        t_min: f64,
+        t_max: &mut f64,
+        best: &mut Option<Hit>,
+    ) -> bool {
+        let (n, nv) = table_header(self.leaves[g]);
+        let rows = g + table_words(n, 0);
+        let row = |a: usize| -> &[u32; 8] {
+            let r = rows + a * nv;
+            self.leaves[r..r + 8]
+                .try_into()
+                .expect("ROW_PAD spare words")
+        };
+        let [kx, ky, kz] = r4.axes();
+        let r = r4.rows([row(kx), row(ky), row(kz)]);
+        let mut found = false;
+        let mut quad = g;
+        let mut left = n;
+        loop {
+            let lanes = left.min(QUAD_LANES);
+            let corners = [
+                self.leaves[quad],
+                self.leaves[quad + 1],
+                self.leaves[quad + 2],
+            ];
+            match r4.test(&r, corners, (1 << lanes) - 1) {
+                Quad::Miss => {}
+                // Rare (an edge function of zero): the whole table again, one by one,
+                // which is what this loop would have found.
+                Quad::Scalar => return self.table_scalar::<ANY>(rt, g, t_min, t_max, best),
+                Quad::Pass { mut mask, e, z } => {
+                    while mask != 0 {
+                        let k = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let lane = |v: &[[f64; 4]; 3]| [v[0][k], v[1][k], v[2][k]];
+                        if let Some(h) = rt.solve(lane(&e), lane(&z), t_min, *t_max) {
+                            *t_max = h.t;
+                            *best = Some((h.t, self.leaves[quad + 3 + k], [h.b[1], h.b[2]]));
+                            found = true;
+                            if ANY {
+                                return true;
+                            }
+                        }
+                    }
+                }
+            }
+            if left <= QUAD_LANES {
+                return found;
+            }
+            left -= QUAD_LANES;
+            quad += 3 + QUAD_LANES;
+        }
     }
 
     /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the
@@ -286,23 +427,18 @@ impl MeshAccel {
             return unsafe { self.traverse_avx2::<ANY>(&rt, &rb, t_min, t_max) };
         }
         // One closure per call (a shared one was not inlined: 38 % more instructions).
+        let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
+            self.table_scalar::<ANY>(&rt, g, t_min, t_max, best)
+        };
         if self.deep {
-            self.traverse::<STACK, ANY>(
-                &rt,
-                &rb,
-                t_min,
-                t_max,
-                |n, t32, t| rb.test(n, t32, t),
-                |_| {},
-            )
+            self.traverse::<STACK, ANY>(&rb, t_max, |n, t32, t| rb.test(n, t32, t), |_| {}, group)
         } else {
             self.traverse::<SMALL_STACK, ANY>(
-                &rt,
                 &rb,
-                t_min,
                 t_max,
                 |n, t32, t| rb.test(n, t32, t),
                 |_| {},
+                group,
             )
         }
     }
@@ -325,27 +461,31 @@ impl MeshAccel {
         // Mrays/s, medians of 5 alternating runs of `examples/trace_rays`), coherent
         // rays unchanged (3.55 both; 3.7 % more instructions, callgrind).
         let fetch = |p: *const u8| _mm_prefetch::<_MM_HINT_T0>(p.cast());
-        self.traverse::<SMALL_STACK, ANY>(rt, rb, t_min, t_max, |n, t32, _| r8.test(n, t32), fetch)
+        let r4 = RayTri4::new(rt);
+        let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
+            self.table_avx2::<ANY>(rt, &r4, g, t_min, t_max, best)
+        };
+        self.traverse::<SMALL_STACK, ANY>(rb, t_max, |n, t32, _| r8.test(n, t32), fetch, group)
     }
 
-    /// The traversal with a stack of `N` entries (enough for the tree) and the box
-    /// test `test(node, round_up(t_max), t_max) -> (entries, hit mask)`. Nearest-hit
-    /// order, or with `ANY` the first hit found (children pushed unsorted).
+    /// The traversal with a stack of `N` entries (enough for the tree), the box test
+    /// `test(node, round_up(t_max), t_max) -> (entries, hit mask)` and the leaf table
+    /// test `table(offset, &mut t_max, &mut best) -> hit` (which shrinks `t_max` to a
+    /// hit's `t`). Nearest-hit order, or with `ANY` the first hit
+    /// found (children pushed unsorted).
     #[inline(always)]
     fn traverse<const N: usize, const ANY: bool>(
         &self,
-        rt: &RayTri,
         rb: &RayBox4,
-        t_min: f64,
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
         fetch: impl Fn(*const u8),
+        table: impl Fn(usize, &mut f64, &mut Option<Hit>) -> bool,
     ) -> Option<(f64, u32, [f64; 2])> {
         let mut t_max = t_max;
         let mut t_max32 = round_up(t_max);
         let mut limit = rb.limit(t_max);
-        let mut best: Option<(f64, u32, [f64; 2])> = None;
-        let mut proj = [[0.0; 3]; LEAF_VERTICES];
+        let mut best: Option<Hit> = None;
         // (child, count, entry): count 0 is an interior node.
         let mut stack = [(0u32, 0u32, 0f32); N];
         let mut sp = 0usize;
@@ -434,16 +574,19 @@ impl MeshAccel {
                     }
                 }
             } else {
-                let tris = self.project_leaf(rt, at as usize, &mut proj);
-                for rec in self.leaves[tris..tris + 2 * count as usize].chunks_exact(2) {
-                    let [a, b, c] = corners(rec[1]).map(|i| proj[i]);
-                    if let Some(h) = rt.intersect_projected(a, b, c, t_min, t_max) {
-                        t_max = h.t;
-                        best = Some((h.t, rec[0], [h.b[1], h.b[2]]));
-                        if ANY {
-                            return best;
-                        }
+                let mut g = at as usize;
+                let mut left = count as usize;
+                loop {
+                    if table(g, &mut t_max, &mut best) && ANY {
+                        return best;
                     }
+                    let (n, nv) = table_header(self.leaves[g]);
+                    // `n ≥ 1`, and the tables hold exactly `count` triangles.
+                    left = left.saturating_sub(n);
+                    if left == 0 {
+                        break;
+                    }
+                    g += table_words(n, nv);
                 }
                 if let Some((t, _, _)) = best {
                     t_max32 = round_up(t);
@@ -497,14 +640,10 @@ struct Collapse<'a> {
     leaves: Vec<u32>,
 }
 
-/// The byte-packed corners of a leaf triangle record.
-#[inline(always)]
-fn corners(packed: u32) -> [usize; 3] {
-    [
-        (packed & 0xff) as usize,
-        ((packed >> 8) & 0xff) as usize,
-        ((packed >> 16) & 0xff) as usize,
-    ]
+/// The bytes a leaf of `c` triangles typically spans (for prefetching): per quad
+/// three words, a number per triangle and about `c + 2` vertices.
+const fn leaf_bytes(c: usize) -> usize {
+    4 * (3 * c.div_ceil(QUAD_LANES) + c + 3 * (c + 2))
 }
 
 impl<'a> Collapse<'a> {
@@ -532,32 +671,60 @@ impl<'a> Collapse<'a> {
         }
     }
 
-    /// Writes the leaf block of the binary subtree `c`; returns its offset.
+    /// Writes the leaf tables of the binary subtree `c`; returns the first's offset.
+    /// Each table takes the next triangles in leaf order while they have at most
+    /// [`TABLE_VERTICES`] distinct vertices.
     fn write_leaf(&mut self, c: usize) -> u32 {
         let offset = self.leaves.len();
         let (first, count) = (self.first[c] as usize, self.count[c] as usize);
-        let tris = &self.order[first..first + count];
-        // Distinct vertices in first-use order (a leaf has at most 3·LEAF_MAX).
-        let mut verts = [0u32; LEAF_VERTICES];
-        let mut nv = 0;
-        let mut packed = [0u32; LEAF_MAX as usize];
-        for (&t, p) in tris.iter().zip(&mut packed) {
-            for (j, &v) in self.mesh.indices()[t as usize].iter().enumerate() {
-                let local = verts[..nv].iter().position(|&w| w == v).unwrap_or_else(|| {
-                    verts[nv] = v;
-                    nv += 1;
-                    nv - 1
-                });
-                *p |= (local as u32) << (8 * j);
+        let mut tris = &self.order[first..first + count];
+        let indices = self.mesh.indices();
+        while !tris.is_empty() {
+            // Distinct vertices in first-use order, and each triangle's corners.
+            let mut verts = [0u32; TABLE_VERTICES];
+            let mut nv = 0;
+            let mut local = [[0u32; 3]; TABLE_TRIANGLES];
+            let mut n = 0;
+            while n < TABLE_TRIANGLES && n < tris.len() {
+                let tri = indices[tris[n] as usize];
+                let mut new = [0u32; 3];
+                let mut k = 0;
+                for &v in &tri {
+                    if !verts[..nv].contains(&v) && !new[..k].contains(&v) {
+                        new[k] = v;
+                        k += 1;
+                    }
+                }
+                if nv + k > TABLE_VERTICES {
+                    break;
+                }
+                verts[nv..nv + k].copy_from_slice(&new[..k]);
+                nv += k;
+                for (j, &v) in tri.iter().enumerate() {
+                    local[n][j] = verts[..nv].iter().position(|&w| w == v).expect("added") as u32;
+                }
+                n += 1;
             }
-        }
-        self.leaves.push(nv as u32);
-        for &v in &verts[..nv] {
-            let p = self.mesh.positions()[v as usize];
-            self.leaves.extend(p.map(f32::to_bits));
-        }
-        for (&t, &p) in tris.iter().zip(&packed) {
-            self.leaves.extend([t, p]);
+            for q in 0..n.div_ceil(QUAD_LANES) {
+                let lanes = q * QUAD_LANES..n.min((q + 1) * QUAD_LANES);
+                let mut corners = [0u32; 3];
+                for (k, l) in local[lanes.clone()].iter().enumerate() {
+                    for (c, &v) in corners.iter_mut().zip(l) {
+                        *c |= v << (8 * k);
+                    }
+                }
+                if q == 0 {
+                    corners[0] |= ((n as u32 - 1) << 3) | ((nv as u32 - 1) << 11);
+                }
+                self.leaves.extend(corners);
+                self.leaves.extend(&tris[lanes]);
+            }
+            let positions = self.mesh.positions();
+            for a in [0, 1, 2] {
+                let row = verts[..nv].iter().map(|&v| positions[v as usize][a]);
+                self.leaves.extend(row.map(f32::to_bits));
+            }
+            tris = &tris[n..];
         }
         u32::try_from(offset).expect("leaf blocks beyond 2³² words")
     }

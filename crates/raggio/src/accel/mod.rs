@@ -13,6 +13,8 @@
 mod bvh;
 mod mesh_accel;
 mod tlas;
+#[cfg(target_arch = "x86_64")]
+mod tri_avx;
 pub mod wide;
 #[cfg(target_arch = "x86_64")]
 mod wide_avx;

@@ -172,12 +172,22 @@ impl RayTri {
         if ((u < 0.0) | (v < 0.0) | (w < 0.0)) & ((u > 0.0) | (v > 0.0) | (w > 0.0)) {
             return None;
         }
+        self.solve([u, v, w], [a[2], b[2], c[2]], t_min, t_max)
+    }
+
+    /// The end of [`RayTri::intersect_projected`], once the edge functions `e = [u, v,
+    /// w]` (none zero, or all exact) have passed the sign test: the distance from them
+    /// and the vertices' unscaled `z`, checked against `[t_min, t_max]`. Shared with
+    /// the four-lane test of the AVX2 traversal, so that both give the same bits.
+    #[inline(always)]
+    pub fn solve(&self, e: [f64; 3], z: [f64; 3], t_min: f64, t_max: f64) -> Option<TriHit> {
+        let [u, v, w] = e;
         let det = u + v + w;
         if det == 0.0 {
             return None;
         }
         // Scaled hit distance: t·det, compared against the interval without dividing.
-        let tz = u * (self.sz * a[2]) + v * (self.sz * b[2]) + w * (self.sz * c[2]);
+        let tz = u * (self.sz * z[0]) + v * (self.sz * z[1]) + w * (self.sz * z[2]);
         let inv = 1.0 / det;
         let t = tz * inv;
         if !(t >= t_min && t <= t_max) {
