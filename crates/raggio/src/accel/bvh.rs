@@ -123,6 +123,24 @@ pub(crate) fn round_up(x: f64) -> f32 {
     }
 }
 
+/// `(round_down(x), round_up(x))` with one conversion: the nearest `f32` is one of
+/// the two and the other is its neighbour or itself (`RayBox4::new` rounds the origin
+/// both ways per ray; two separate roundings cost two conversions and four branches).
+#[inline]
+pub(crate) fn round_out(x: f64) -> (f32, f32) {
+    let f = x as f32;
+    let back = f64::from(f);
+    if back == x {
+        (f, f)
+    } else if x.is_nan() {
+        (f32::NEG_INFINITY, f32::INFINITY)
+    } else if back > x {
+        (f.next_down(), f)
+    } else {
+        (f, f.next_up())
+    }
+}
+
 /// A ray prepared for many box tests: the reciprocal direction and its signs
 /// (pbrt-v4 §6.8.2).
 #[derive(Clone, Copy, Debug)]
@@ -828,6 +846,19 @@ mod tests {
         // Tight: an inexact value is bracketed by adjacent f32s.
         for x in [0.1, -0.1, 1.0 / 3.0, 1e-300] {
             assert_eq!(round_down(x).next_up(), round_up(x), "{x}");
+        }
+    }
+
+    proptest::proptest! {
+        /// `round_out` is `(round_down, round_up)` bit for bit: on any bits (NaN,
+        /// ±∞, subnormals, beyond the `f32` range) and on the `f32` values themselves.
+        #[test]
+        fn round_out_is_both_roundings(bits in proptest::num::u64::ANY, g in proptest::num::f32::ANY) {
+            for x in [f64::from_bits(bits), f64::from(g)] {
+                let (lo, hi) = round_out(x);
+                proptest::prop_assert_eq!(lo.to_bits(), round_down(x).to_bits(), "{}", x);
+                proptest::prop_assert_eq!(hi.to_bits(), round_up(x).to_bits(), "{}", x);
+            }
         }
     }
 

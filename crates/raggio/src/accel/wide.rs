@@ -37,7 +37,7 @@
 //! Rays outside that domain take the same traversal with every box tested in `f64` by
 //! pbrt's test ([`super::RayBox`]) instead: slow, rare and still conservative.
 
-use super::bvh::{round_down, round_up, Node, RayBox};
+use super::bvh::{round_down, round_out, round_up, Node, RayBox};
 use crate::ray::Ray;
 
 /// The widening factor `W = 1 + 2⁻²⁰` of far distances (see the module notes).
@@ -148,7 +148,7 @@ impl RayBox4 {
             let i = 1.0 / d[a];
             // −0 gives −∞ and counts as negative, as in `RayBox`.
             let neg = i < 0.0;
-            let (lo, hi) = (round_down(o[a]), round_up(o[a]));
+            let (lo, hi) = round_out(o[a]);
             negs[a] = neg;
             if neg {
                 // Near plane is the max row; t = (b − o)·inv with inv < 0 shrinks as

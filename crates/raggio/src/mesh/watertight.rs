@@ -69,7 +69,9 @@ pub struct TriHit {
 
 impl RayTri {
     /// The per-ray precomputation. `None` for a ray whose direction is zero or not finite.
-    #[inline]
+    // Always inlined: as a call (which LLVM chose for the mesh traversal) it returned
+    // the 72-byte `Option` through memory, 108 instructions a ray in all.
+    #[inline(always)]
     pub fn new(ray: &Ray) -> Option<RayTri> {
         let d = ray.direction;
         if !d.is_finite() || !ray.origin.is_finite() {
