@@ -46,15 +46,17 @@ const SMALL_STACK: usize = 64;
 ///
 /// # Leaves
 ///
-/// A leaf child `(offset, count)` of a [`MeshNode`] is a run of *tables* in `leaves`
-/// starting at `offset`, which hold its `count` triangles in leaf order. A table is
+/// A leaf child `(offset, shape)` of a [`MeshNode`] is a run of *tables* in `leaves`
+/// starting at `offset`, which hold its triangles in leaf order. A table is
 /// consecutive triangles over at most [`TABLE_VERTICES`] = 8 distinct vertices, in
 /// *quads* of up to [`QUAD_LANES`] = 4 (all full but the last): per quad three corner
 /// words (word `j`, byte `k`: the vertex of corner `j` of triangle `k`, in the byte's
 /// low three bits) and its triangles' numbers in the mesh; then the vertices' positions
 /// as three rows (`v` x, `v` y, `v` z: the mesh's exact `f32` bits). The table's
-/// triangle and vertex counts live in the spare high bits of its first corner word
-/// ([`table_header`]). A shared vertex is thus stored once per table, and a leaf is one
+/// triangle and vertex counts and whether it is the leaf's last live in the spare high
+/// bits of its first corner word ([`table_header`]), and those of the first table also
+/// in the node's `count` byte ([`leaf_shape`]), so that the traversal can load the
+/// first table's rows without waiting for its first word. A shared vertex is thus stored once per table, and a leaf is one
 /// contiguous run of memory (two or three cache lines) instead of an index triple plus
 /// three scattered vertex reads per triangle; the AVX2 traversal tests a quad's four
 /// triangles at once ([`super::tri_avx`]), gathering their corners from the rows with
@@ -90,17 +92,34 @@ const TABLE_TRIANGLES: usize = 16;
 /// reaches at most seven past its end.
 const ROW_PAD: usize = TABLE_VERTICES - 1;
 
-/// The triangles and vertices of the leaf table whose first word is `w`: bits 3–6 hold
-/// the triangles − 1 and bits 11–13 the vertices − 1 (bits 3–7 of the first two corner
-/// bytes, which the permutation ignores and the scalar test masks off).
+/// The triangles and vertices of the leaf table whose first word is `w`, and whether
+/// it is the leaf's last: bits 3–6 hold the triangles − 1, bits 11–13 the vertices − 1,
+/// bit 19 the last flag (spare high bits of the first three corner bytes, which the
+/// permutation ignores and the scalar test masks off).
 #[inline(always)]
-fn table_header(w: u32) -> (usize, usize) {
-    (((w >> 3) & 15) as usize + 1, ((w >> 11) & 7) as usize + 1)
+fn table_header(w: u32) -> (usize, usize, bool) {
+    (
+        ((w >> 3) & 15) as usize + 1,
+        ((w >> 11) & 7) as usize + 1,
+        w & (1 << 19) != 0,
+    )
+}
+
+/// The first table's [`table_header`] from a leaf child's `count` byte: bits 0–2 the
+/// triangles − 1 (a leaf has at most [`LEAF_MAX`] = 8), bits 3–5 the vertices − 1, bit
+/// 6 the last flag; bit 7 is always set, so that a leaf's byte is never 0.
+#[inline(always)]
+fn leaf_shape(b: u8) -> (usize, usize, bool) {
+    (
+        usize::from(b & 7) + 1,
+        usize::from((b >> 3) & 7) + 1,
+        b & 64 != 0,
+    )
 }
 
 /// The words of a table of `n` triangles over `nv` vertices.
 #[inline(always)]
-fn table_words(n: usize, nv: usize) -> usize {
+const fn table_words(n: usize, nv: usize) -> usize {
     3 * n.div_ceil(QUAD_LANES) + n + 3 * nv
 }
 
@@ -178,18 +197,19 @@ impl MeshAccel {
         self.len == 0
     }
 
-    /// The triangle numbers of the leaf block at `offset` with `count` triangles.
+    /// The triangle numbers of the leaf child `(offset, count)` of a node (`count` is
+    /// the node's non-zero `count` byte, which encodes the leaf's first table).
     pub fn leaf_triangles(&self, offset: u32, count: u8) -> impl Iterator<Item = u32> + '_ {
-        let mut g = offset as usize;
-        let mut left = usize::from(count);
+        let mut g = Some(offset as usize);
+        let mut shape = leaf_shape(count);
         std::iter::from_fn(move || {
-            (left > 0).then(|| {
-                let (n, nv) = table_header(self.leaves[g]);
-                let t = g;
-                left = left.saturating_sub(n);
-                g += table_words(n, nv);
-                (0..n).map(move |k| self.leaves[t + 7 * (k / 4) + 3 + k % 4])
-            })
+            let t = g?;
+            let (n, nv, last) = shape;
+            g = (!last).then(|| t + table_words(n, nv));
+            if let Some(next) = g {
+                shape = table_header(self.leaves[next]);
+            }
+            Some((0..n).map(move |k| self.leaves[t + 7 * (k / 4) + 3 + k % 4]))
         })
         .flatten()
     }
@@ -242,16 +262,27 @@ impl MeshAccel {
             let p = self.nodes.as_ptr().wrapping_add(index as usize);
             (p.cast::<u8>(), std::mem::size_of::<MeshNode>())
         } else {
-            // Per quad three words, a number per triangle and typically `c + 2`
-            // vertices, at most eight per table: 160 bytes for `LEAF_MAX` = 8.
+            // A lone table exactly, with the seven words its last row may be read
+            // beyond; else about what `LEAF_MAX` = 8 triangles take.
             let p = self.leaves.as_ptr().wrapping_add(index as usize);
-            let c = count as usize;
-            (p.cast::<u8>(), leaf_bytes(c))
+            let (n, nv, last) = leaf_shape(count as u8);
+            let len = if last {
+                4 * (table_words(n, nv) + ROW_PAD)
+            } else {
+                leaf_bytes(LEAF_MAX as usize)
+            };
+            (p.cast::<u8>(), len)
         };
         // A run of at most 256 bytes spans at most four lines: those of its first
         // byte, of the bytes 64 and 128 further, and of its last byte. No loop and no
         // branch (repeated lines cost next to nothing).
-        const { assert!(std::mem::size_of::<MeshNode>() <= 256 && leaf_bytes(LEAF_MAX as usize) <= 256) };
+        const {
+            assert!(
+                std::mem::size_of::<MeshNode>() <= 256
+                    && leaf_bytes(LEAF_MAX as usize) <= 256
+                    && 4 * (table_words(LEAF_MAX as usize, TABLE_VERTICES) + ROW_PAD) <= 256
+            )
+        };
         fetch(start.wrapping_add(len - 1));
         if !last_only {
             fetch(start);
@@ -260,20 +291,20 @@ impl MeshAccel {
         }
     }
 
-    /// Tests the triangles of the leaf table at `g` one by one (each vertex projected
+    /// Tests the `n` triangles over `nv` vertices of the leaf table at `g` one by one (each vertex projected
     /// into the ray's frame once), in order, against `[t_min, *t_max]`; a hit shrinks
     /// `t_max` and becomes `best`. Returns whether there was a hit (with `ANY`, stops at
     /// the first).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn table_scalar<const ANY: bool>(
         &self,
         rt: &RayTri,
-        g: usize,
+        (g, n, nv): (usize, usize, usize),
         t_min: f64,
         t_max: &mut f64,
         best: &mut Option<Hit>,
     ) -> bool {
-        let (n, nv) = table_header(self.leaves[g]);
         let mut p = [[0.0; 3]; TABLE_VERTICES];
         let at = g + table_words(n, 0);
         let rows = &self.leaves[at..at + 3 * nv];
@@ -312,12 +343,11 @@ impl MeshAccel {
         &self,
         rt: &RayTri,
         r4: &RayTri4,
-        g: usize,
+        (g, n, nv): (usize, usize, usize),
         t_min: f64,
         t_max: &mut f64,
         best: &mut Option<Hit>,
     ) -> bool {
-        let (n, nv) = table_header(self.leaves[g]);
         let rows = g + table_words(n, 0);
         let row = |a: usize| -> &[u32; 8] {
             let r = rows + a * nv;
@@ -341,7 +371,9 @@ impl MeshAccel {
                 Quad::Miss => {}
                 // Rare (an edge function of zero): the whole table again, one by one,
                 // which is what this loop would have found.
-                Quad::Scalar => return self.table_scalar::<ANY>(rt, g, t_min, t_max, best),
+                Quad::Scalar => {
+                    return self.table_scalar::<ANY>(rt, (g, n, nv), t_min, t_max, best)
+                }
                 Quad::Pass { mut mask, e, z } => {
                     while mask != 0 {
                         let k = mask.trailing_zeros() as usize;
@@ -470,8 +502,8 @@ impl MeshAccel {
 
     /// The traversal with a stack of `N` entries (enough for the tree), the box test
     /// `test(node, round_up(t_max), t_max) -> (entries, hit mask)` and the leaf table
-    /// test `table(offset, &mut t_max, &mut best) -> hit` (which shrinks `t_max` to a
-    /// hit's `t`). Nearest-hit order, or with `ANY` the first hit
+    /// test `table((offset, triangles, vertices), &mut t_max, &mut best) -> hit` (which
+    /// shrinks `t_max` to a hit's `t`). Nearest-hit order, or with `ANY` the first hit
     /// found (children pushed unsorted).
     #[inline(always)]
     fn traverse<const N: usize, const ANY: bool>(
@@ -480,7 +512,7 @@ impl MeshAccel {
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
         fetch: impl Fn(*const u8),
-        table: impl Fn(usize, &mut f64, &mut Option<Hit>) -> bool,
+        table: impl Fn((usize, usize, usize), &mut f64, &mut Option<Hit>) -> bool,
     ) -> Option<(f64, u32, [f64; 2])> {
         let mut t_max = t_max;
         let mut t_max32 = round_up(t_max);
@@ -574,19 +606,19 @@ impl MeshAccel {
                     }
                 }
             } else {
+                // The first table's shape comes with the node, later ones' with the
+                // table before.
                 let mut g = at as usize;
-                let mut left = count as usize;
+                let (mut n, mut nv, mut last) = leaf_shape(count as u8);
                 loop {
-                    if table(g, &mut t_max, &mut best) && ANY {
+                    if table((g, n, nv), &mut t_max, &mut best) && ANY {
                         return best;
                     }
-                    let (n, nv) = table_header(self.leaves[g]);
-                    // `n ≥ 1`, and the tables hold exactly `count` triangles.
-                    left = left.saturating_sub(n);
-                    if left == 0 {
+                    if last {
                         break;
                     }
                     g += table_words(n, nv);
+                    (n, nv, last) = table_header(self.leaves[g]);
                 }
                 if let Some((t, _, _)) = best {
                     t_max32 = round_up(t);
@@ -671,14 +703,16 @@ impl<'a> Collapse<'a> {
         }
     }
 
-    /// Writes the leaf tables of the binary subtree `c`; returns the first's offset.
+    /// Writes the leaf tables of the binary subtree `c`; returns the first's offset and
+    /// the node's `count` byte for it ([`leaf_shape`]).
     /// Each table takes the next triangles in leaf order while they have at most
     /// [`TABLE_VERTICES`] distinct vertices.
-    fn write_leaf(&mut self, c: usize) -> u32 {
+    fn write_leaf(&mut self, c: usize) -> (u32, u8) {
         let offset = self.leaves.len();
         let (first, count) = (self.first[c] as usize, self.count[c] as usize);
         let mut tris = &self.order[first..first + count];
         let indices = self.mesh.indices();
+        let mut first_shape = None;
         while !tris.is_empty() {
             // Distinct vertices in first-use order, and each triangle's corners.
             let mut verts = [0u32; TABLE_VERTICES];
@@ -714,7 +748,12 @@ impl<'a> Collapse<'a> {
                     }
                 }
                 if q == 0 {
-                    corners[0] |= ((n as u32 - 1) << 3) | ((nv as u32 - 1) << 11);
+                    let last = u32::from(n == tris.len());
+                    corners[0] |= ((n as u32 - 1) << 3) | ((nv as u32 - 1) << 11) | (last << 19);
+                    if first_shape.is_none() {
+                        let (n, nv) = (n as u8 - 1, nv as u8 - 1);
+                        first_shape = Some(128 | (last as u8) << 6 | nv << 3 | n);
+                    }
                 }
                 self.leaves.extend(corners);
                 self.leaves.extend(&tris[lanes]);
@@ -726,7 +765,8 @@ impl<'a> Collapse<'a> {
             }
             tris = &tris[n..];
         }
-        u32::try_from(offset).expect("leaf blocks beyond 2³² words")
+        let offset = u32::try_from(offset).expect("leaf blocks beyond 2³² words");
+        (offset, first_shape.expect("a leaf has a triangle"))
     }
 
     /// Whether binary node `i` becomes a leaf of the wide tree.
@@ -743,8 +783,7 @@ impl<'a> Collapse<'a> {
             n.bounds[2 * a + 1][i] = b.max[a];
         }
         if self.is_leaf(c) {
-            n.child[i] = self.write_leaf(c);
-            n.count[i] = self.count[c] as u8; // ≤ LEAF_MAX
+            (n.child[i], n.count[i]) = self.write_leaf(c);
         } else {
             n.child[i] = index;
             n.count[i] = 0;
