@@ -61,8 +61,9 @@ const SMALL_STACK: usize = 64;
 /// three scattered vertex reads per triangle; the AVX2 traversal tests a quad's four
 /// triangles at once ([`super::tri_avx`]), gathering their corners from the rows with
 /// one permutation each. The copies carry the mesh's exact `f32` bits, so the
-/// intersection, and watertightness, are unchanged. `leaves` ends with [`ROW_PAD`]
-/// spare words, so that a row can always be read as eight words.
+/// intersection, and watertightness, are unchanged. `leaves` ends with [`TABLE_SPAN`]
+/// spare words, so that a row can always be read as eight words and a table as
+/// `TABLE_SPAN`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshAccel {
     /// The nodes, root first.
@@ -88,9 +89,13 @@ pub const TABLE_VERTICES: usize = 8;
 /// The most triangles a leaf table holds (four bits of its header).
 const TABLE_TRIANGLES: usize = 16;
 
-/// The spare words at the end of `leaves`: a table's last row, read as eight words,
-/// reaches at most seven past its end.
+/// The words a table's last row, read as eight words, reaches past the table's end.
 const ROW_PAD: usize = TABLE_VERTICES - 1;
+
+/// The spare words at the end of `leaves`, and the span the AVX2 path reads a table
+/// as: at least the largest table (`table_words(TABLE_TRIANGLES, TABLE_VERTICES)` =
+/// 52 words) and its `ROW_PAD`.
+const TABLE_SPAN: usize = 64;
 
 /// The triangles and vertices of the leaf table whose first word is `w`, and whether
 /// it is the leaf's last: bits 3–6 hold the triangles − 1, bits 11–13 the vertices − 1,
@@ -173,7 +178,8 @@ impl MeshAccel {
         }
         nodes.shrink_to_fit();
         let mut leaves = c.leaves;
-        leaves.extend([0; ROW_PAD]);
+        const { assert!(table_words(TABLE_TRIANGLES, TABLE_VERTICES) + ROW_PAD <= TABLE_SPAN) };
+        leaves.extend([0; TABLE_SPAN]);
         leaves.shrink_to_fit();
         let mut acc = MeshAccel {
             nodes,
@@ -348,25 +354,29 @@ impl MeshAccel {
         t_max: &mut f64,
         best: &mut Option<Hit>,
     ) -> bool {
-        let rows = g + table_words(n, 0);
+        // One bounds check for the table (at most 59 words, `leaves` ends with
+        // `TABLE_SPAN` spare words) instead of one per word read; the offsets within
+        // it are masked or clamped, which never changes one that is in the table.
+        let tab: &[u32; TABLE_SPAN] = self.leaves[g..g + TABLE_SPAN]
+            .try_into()
+            .expect("TABLE_SPAN spare words");
+        let word = |i: usize| tab[i % TABLE_SPAN];
+        let rows = table_words(n, 0);
         let row = |a: usize| -> &[u32; 8] {
-            let r = rows + a * nv;
-            self.leaves[r..r + 8]
-                .try_into()
-                .expect("ROW_PAD spare words")
+            let r = (rows + a * nv).min(TABLE_SPAN - 8);
+            tab[r..r + 8].try_into().expect("eight words")
         };
         let [kx, ky, kz] = r4.axes();
         let r = r4.rows([row(kx), row(ky), row(kz)]);
-        let mut found = false;
-        let mut quad = g;
+        // Local copies, kept in registers (through the references they were stored
+        // and reloaded for every quad).
+        let mut tm = *t_max;
+        let mut hit = None;
+        let mut quad = 0;
         let mut left = n;
         loop {
             let lanes = left.min(QUAD_LANES);
-            let corners = [
-                self.leaves[quad],
-                self.leaves[quad + 1],
-                self.leaves[quad + 2],
-            ];
+            let corners = [word(quad), word(quad + 1), word(quad + 2)];
             match r4.test(&r, corners, (1 << lanes) - 1) {
                 Quad::Miss => {}
                 // Rare (an edge function of zero): the whole table again, one by one,
@@ -379,23 +389,28 @@ impl MeshAccel {
                         let k = mask.trailing_zeros() as usize;
                         mask &= mask - 1;
                         let lane = |v: &[[f64; 4]; 3]| [v[0][k], v[1][k], v[2][k]];
-                        if let Some(h) = rt.solve(lane(&e), lane(&z), t_min, *t_max) {
-                            *t_max = h.t;
-                            *best = Some((h.t, self.leaves[quad + 3 + k], [h.b[1], h.b[2]]));
-                            found = true;
+                        if let Some(h) = rt.solve(lane(&e), lane(&z), t_min, tm) {
+                            tm = h.t;
+                            hit = Some((h.t, word(quad + 3 + k), [h.b[1], h.b[2]]));
                             if ANY {
-                                return true;
+                                break;
                             }
                         }
                     }
                 }
             }
-            if left <= QUAD_LANES {
-                return found;
+            if left <= QUAD_LANES || (ANY && hit.is_some()) {
+                break;
             }
             left -= QUAD_LANES;
             quad += 3 + QUAD_LANES;
         }
+        if hit.is_some() {
+            *t_max = tm;
+            *best = hit;
+            return true;
+        }
+        false
     }
 
     /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the
