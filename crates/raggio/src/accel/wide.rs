@@ -64,7 +64,9 @@ pub struct WideNode<const W: usize> {
     pub bounds: [[f32; W]; 6],
     /// Node index or first triangle, per child.
     pub child: [u32; W],
-    /// Triangle count of a leaf child, 0 for an interior child or an empty slot.
+    /// Non-zero for a leaf child: its triangle count, or in [`super::MeshAccel`]'s
+    /// nodes its first leaf table's shape (see `MeshAccel::leaf_triangles`); 0 for an
+    /// interior child or an empty slot.
     pub count: [u8; W],
 }
 
