@@ -48,20 +48,20 @@ const SMALL_STACK: usize = 64;
 ///
 /// A leaf child `(offset, shape)` of a [`MeshNode`] is a run of *tables* in `leaves`
 /// starting at `offset`, which hold its triangles in leaf order. A table is
-/// consecutive triangles over at most [`TABLE_VERTICES`] = 8 distinct vertices, in
-/// *quads* of up to [`QUAD_LANES`] = 4 (all full but the last): per quad three corner
+/// consecutive triangles over at most `TABLE_VERTICES` = 8 distinct vertices, in
+/// *quads* of up to `QUAD_LANES` = 4 (all full but the last): per quad three corner
 /// words (word `j`, byte `k`: the vertex of corner `j` of triangle `k`, in the byte's
 /// low three bits) and its triangles' numbers in the mesh; then the vertices' positions
 /// as three rows (`v` x, `v` y, `v` z: the mesh's exact `f32` bits). The table's
 /// triangle and vertex counts and whether it is the leaf's last live in the spare high
-/// bits of its first corner word ([`table_header`]), and those of the first table also
-/// in the node's `count` byte ([`leaf_shape`]), so that the traversal can load the
+/// bits of its first corner word (`table_header`), and those of the first table also
+/// in the node's `count` byte (`leaf_shape`), so that the traversal can load the
 /// first table's rows without waiting for its first word. A shared vertex is thus stored once per table, and a leaf is one
 /// contiguous run of memory (two or three cache lines) instead of an index triple plus
 /// three scattered vertex reads per triangle; the AVX2 traversal tests a quad's four
 /// triangles at once ([`super::tri_avx`]), gathering their corners from the rows with
 /// one permutation each. The copies carry the mesh's exact `f32` bits, so the
-/// intersection, and watertightness, are unchanged. `leaves` ends with [`TABLE_SPAN`]
+/// intersection, and watertightness, are unchanged. `leaves` ends with `TABLE_SPAN`
 /// spare words, so that a row can always be read as eight words and a table as
 /// `TABLE_SPAN`.
 #[derive(Clone, Debug, Default, PartialEq)]
