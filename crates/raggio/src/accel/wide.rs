@@ -37,7 +37,7 @@
 //! Rays outside that domain take the same traversal with every box tested in `f64` by
 //! pbrt's test ([`super::RayBox`]) instead: slow, rare and still conservative.
 
-use super::bvh::{round_down, round_up, Node, RayBox};
+use super::bvh::{round_down, round_out, round_up, Node, RayBox};
 use crate::ray::Ray;
 
 /// The widening factor `W = 1 + 2⁻²⁰` of far distances (see the module notes).
@@ -64,7 +64,9 @@ pub struct WideNode<const W: usize> {
     pub bounds: [[f32; W]; 6],
     /// Node index or first triangle, per child.
     pub child: [u32; W],
-    /// Triangle count of a leaf child, 0 for an interior child or an empty slot.
+    /// Non-zero for a leaf child: its triangle count, or in [`super::MeshAccel`]'s
+    /// nodes its first leaf table's shape (see `MeshAccel::leaf_triangles`); 0 for an
+    /// interior child or an empty slot.
     pub count: [u8; W],
 }
 
@@ -148,7 +150,7 @@ impl RayBox4 {
             let i = 1.0 / d[a];
             // −0 gives −∞ and counts as negative, as in `RayBox`.
             let neg = i < 0.0;
-            let (lo, hi) = (round_down(o[a]), round_up(o[a]));
+            let (lo, hi) = round_out(o[a]);
             negs[a] = neg;
             if neg {
                 // Near plane is the max row; t = (b − o)·inv with inv < 0 shrinks as
