@@ -570,12 +570,12 @@ impl World {
     }
 
     /// [`World::occluded_except`] for the four shadow rays of the lanes of `active`,
-    /// each with its own `t_max` and object to skip: the lanes that are blocked, with the same answer, bit for
-    /// bit, as each ray's own query. The spheres' and planes' arithmetic is that of
-    /// [`Sphere::occludes_segment`] and [`Plane::hit_t`], term by term in the same
-    /// order, its branches turned into lane selections. Only spheres and planes are
-    /// tested: the caller checks [`World::only_spheres_and_planes`]. For the lit path of
-    /// `render.rs`.
+    /// each with its own `t_max` and object to skip: the lanes that are blocked, with the
+    /// same answer, bit for bit, as each ray's own query. The spheres' and planes'
+    /// arithmetic is that of [`Sphere::occludes_segment`] and [`Plane::hit_t`], term by
+    /// term in the same order, its branches turned into lane selections. Only spheres
+    /// and planes are tested: the caller checks [`World::only_spheres_and_planes`]. For
+    /// the lit path of `render.rs`.
     #[inline(always)]
     pub(crate) fn occluded4(
         &self,

@@ -46,7 +46,7 @@ const SMALL_STACK: usize = 64;
 ///
 /// # Leaves
 ///
-/// A leaf child `(offset, shape)` of a [`MeshNode`] is a run of *tables* in `leaves`
+/// A leaf child `(offset, shape)` of a `MeshNode` is a run of *tables* in `leaves`
 /// starting at `offset`, which hold its triangles in leaf order. A table is
 /// consecutive triangles over at most `TABLE_VERTICES` = 8 distinct vertices, in
 /// *quads* of up to `QUAD_LANES` = 4 (all full but the last): per quad three corner
@@ -56,11 +56,12 @@ const SMALL_STACK: usize = 64;
 /// triangle and vertex counts and whether it is the leaf's last live in the spare high
 /// bits of its first corner word (`table_header`), and those of the first table also
 /// in the node's `count` byte (`leaf_shape`), so that the traversal can load the
-/// first table's rows without waiting for its first word. A shared vertex is thus stored once per table, and a leaf is one
-/// contiguous run of memory (two or three cache lines) instead of an index triple plus
-/// three scattered vertex reads per triangle; the AVX2 traversal tests a quad's four
-/// triangles at once ([`super::tri_avx`]), gathering their corners from the rows with
-/// one permutation each. The copies carry the mesh's exact `f32` bits, so the
+/// first table's rows without waiting for its first word. A shared vertex is thus
+/// stored once per table, and a leaf is one contiguous run of memory (two or three
+/// cache lines) instead of an index triple plus three scattered vertex reads per
+/// triangle; the AVX2 traversal tests a quad's four triangles at once
+/// (`accel/tri_avx.rs`), gathering their corners from the rows with one permutation
+/// each. The copies carry the mesh's exact `f32` bits, so the
 /// intersection, and watertightness, are unchanged. `leaves` ends with `TABLE_SPAN`
 /// spare words, so that a row can always be read as eight words and a table as
 /// `TABLE_SPAN`.
@@ -297,10 +298,10 @@ impl MeshAccel {
         }
     }
 
-    /// Tests the `n` triangles over `nv` vertices of the leaf table at `g` one by one (each vertex projected
-    /// into the ray's frame once), in order, against `[t_min, *t_max]`; a hit shrinks
-    /// `t_max` and becomes `best`. Returns whether there was a hit (with `ANY`, stops at
-    /// the first).
+    /// Tests the `n` triangles over `nv` vertices of the leaf table at `g` one by one
+    /// (each vertex projected into the ray's frame once), in order, against
+    /// `[t_min, *t_max]`; a hit shrinks `t_max` and becomes `best`. Returns whether
+    /// there was a hit (with `ANY`, stops at the first).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn table_scalar<const ANY: bool>(
@@ -432,7 +433,7 @@ impl MeshAccel {
         self.query::<true>(ray, t_min, t_max).is_some()
     }
 
-    /// Whether queries take the AVX2 box test ([`super::wide_avx`]); on by default
+    /// Whether queries take the AVX2 box test (`accel/wide_avx.rs`); on by default
     /// when the CPU has it.
     pub fn uses_avx2(&self) -> bool {
         self.avx2

@@ -203,8 +203,9 @@ impl RayBox4 {
         }
     }
 
-    /// Tests the `W` children (a multiple of four) of `node` against `[t_min, t_max]`, where `t_max32 =
-    /// round_up(t_max)` and `t_max` is the `f64` bound (used by the fallback only).
+    /// Tests the `W` children (a multiple of four) of `node` against `[t_min, t_max]`,
+    /// where `t_max32 = round_up(t_max)` and `t_max` is the `f64` bound (used by the
+    /// fallback only).
     /// Returns the entry distances and a bit mask of the children hit; an entry is
     /// never above the true one by more than the test's widening, and a hit child's
     /// entry is at most `limit(t_max)`.
