@@ -97,6 +97,44 @@ impl Hit4<'_> {
     }
 }
 
+/// A lane mask with whether it is uniform, found once: most quads lie inside one
+/// object's silhouette, where a mask is all set or all clear and a selection by it is no
+/// work at all (a blend is three operations per register pair on SSE2).
+#[derive(Clone, Copy)]
+struct Lanes {
+    /// The mask.
+    mask: f64x4,
+    /// Every lane set.
+    all: bool,
+    /// No lane set.
+    none: bool,
+}
+
+impl Lanes {
+    /// `mask`, with its uniformity.
+    #[inline(always)]
+    fn of(mask: f64x4) -> Lanes {
+        let bits = mask.move_mask();
+        Lanes {
+            mask,
+            all: bits == 0b1111,
+            none: bits == 0,
+        }
+    }
+
+    /// `t`'s lanes where the mask is set, `f`'s elsewhere.
+    #[inline(always)]
+    fn pick(self, t: f64x4, f: f64x4) -> f64x4 {
+        if self.all {
+            t
+        } else if self.none {
+            f
+        } else {
+            self.mask.blend(t, f)
+        }
+    }
+}
+
 impl LitQuads {
     /// The most objects the lit path takes (more go through the general path, whose
     /// nearest-hit search then dominates anyway).
@@ -216,21 +254,22 @@ impl LitQuads {
             let (fx, fy, fz) = ((ox - ax) + dx * t, (oy - ay) + dy * t, (oz - az) + dz * t);
             let len = (fx * fx + fy * fy + fz * fz).sqrt();
             let scale = r / len;
-            let scaled = len.cmp_gt(zero);
-            gx = sphere.blend(fx / r, gx);
-            gy = sphere.blend(fy / r, gy);
-            gz = sphere.blend(fz / r, gz);
-            px = sphere.blend(ax + scaled.blend(fx * scale, fx), px);
-            py = sphere.blend(ay + scaled.blend(fy * scale, fy), py);
-            pz = sphere.blend(az + scaled.blend(fz * scale, fz), pz);
+            let scaled = Lanes::of(len.cmp_gt(zero));
+            let sphere = Lanes::of(sphere);
+            gx = sphere.pick(fx / r, gx);
+            gy = sphere.pick(fy / r, gy);
+            gz = sphere.pick(fz / r, gz);
+            px = sphere.pick(ax + scaled.pick(fx * scale, fx), px);
+            py = sphere.pick(ay + scaled.pick(fy * scale, fy), py);
+            pz = sphere.pick(az + scaled.pick(fz * scale, fz), pz);
         }
         // Hit::facing_normal: the normal turned to face the viewer.
-        let flip = (gx * dx + gy * dy + gz * dz).cmp_gt(zero);
+        let flip = Lanes::of((gx * dx + gy * dy + gz * dz).cmp_gt(zero));
         let neg = splat(-0.0);
         let (nx, ny, nz) = (
-            flip.blend(gx ^ neg, gx),
-            flip.blend(gy ^ neg, gy),
-            flip.blend(gz ^ neg, gz),
+            flip.pick(gx ^ neg, gx),
+            flip.pick(gy ^ neg, gy),
+            flip.pick(gz ^ neg, gz),
         );
         let (fr, fg, fb) = (s.get(|s| s.f[0]), s.get(|s| s.f[1]), s.get(|s| s.f[2]));
         let skip = if s.uniform {
@@ -297,18 +336,20 @@ impl LitQuads {
                 on &= !blocked;
             }
             // f · E · cos θ, summed over the lights in order.
-            lr += on.blend((fr * ir) * cos, zero);
-            lg += on.blend((fg * ig) * cos, zero);
-            lb += on.blend((fb * ib) * cos, zero);
+            // A mask's lanes are all ones or all zeros: `on & c` is `c` or +0.
+            lr += on & ((fr * ir) * cos);
+            lg += on & ((fg * ig) * cos);
+            lb += on & ((fb * ib) * cos);
         }
         let (br, bg, bb) = (
             s.get(|s| s.base[0]),
             s.get(|s| s.base[1]),
             s.get(|s| s.base[2]),
         );
-        let r = lit.blend(br + lr, br).to_array();
-        let g = lit.blend(bg + lg, bg).to_array();
-        let b = lit.blend(bb + lb, bb).to_array();
+        let lit = Lanes::of(lit);
+        let r = lit.pick(br + lr, br).to_array();
+        let g = lit.pick(bg + lg, bg).to_array();
+        let b = lit.pick(bb + lb, bb).to_array();
         stats.primary += 4;
         stats.shadow += u64::from(shadow_rays);
         Some([0, 1, 2, 3].map(|k| f64x4::from([r[k], g[k], b[k], 0.0])))
