@@ -480,20 +480,15 @@ mod tests {
 
     /// Renders a tile of `text` at 4, 9 and 16 samples per pixel (quads with and
     /// without a remainder) with the quad paths and without, and asserts the same
-    /// pixels and ray counts, bit for bit. `lit` says which quad path the scene takes.
+    /// pixels and ray counts, bit for bit, and the same radiance ray by ray in `f64`.
+    /// `lit` says which quad path the scene takes.
     fn assert_quad_path_matches(text: &str, lit: bool) {
         let mut scene = Scene::parse(text, Syntax::Toml, "quads.toml").unwrap();
         let path = Quads::new(&scene.world).expect("a quad path");
         assert_eq!(matches!(path, Quads::Lit(_)), lit);
         for spp in [4, 9, 16] {
             scene.set_samples(spp).unwrap();
-            let tile = Tile {
-                x0: 60,
-                y0: 10,
-                x1: 140,
-                y1: 190,
-            };
-            let [mut quads, general] = both_paths(&scene, tile);
+            let [mut quads, general] = both_paths(&scene, TILE);
             assert_eq!(bits(&quads.0), bits(&general.0), "{spp} spp");
             assert_eq!(quads.1, general.1);
             assert_eq!(quads.1.shadow > 0, lit);
@@ -502,7 +497,17 @@ mod tests {
             quads.0.dedup();
             assert!(quads.0.len() > 4, "{spp} spp");
         }
+        scene.set_samples(4).unwrap();
+        assert!(assert_quads_match_rays(&scene, TILE) > 0);
     }
+
+    /// The tile the hand-made scenes are compared on: most of the seed scenes' image.
+    const TILE: Tile = Tile {
+        x0: 60,
+        y0: 10,
+        x1: 140,
+        y1: 190,
+    };
 
     /// `tile` of `scene` (with an orthographic or pinhole camera) rendered with the
     /// quad paths and without: pixels and ray counts.
@@ -640,17 +645,6 @@ shadows = false
         );
         assert_ne!(inside.matches("20.0, -5.0").count(), 0);
         assert_quad_path_matches(&inside, true);
-        for text in [&text, &rich, &inside] {
-            let mut scene = Scene::parse(text, Syntax::Toml, "lit.toml").unwrap();
-            scene.set_samples(4).unwrap();
-            let tile = Tile {
-                x0: 60,
-                y0: 10,
-                x1: 140,
-                y1: 190,
-            };
-            assert!(assert_quads_match_rays(&scene, tile) > 0);
-        }
     }
 
     /// A vector in the scene format.
