@@ -227,10 +227,6 @@ fn tile_with<C: Camera>(
                     },
                 )
             };
-            // Without a lens no random number is drawn between two samples' rays, so
-            // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
-            // the same image, bit for bit.
-            let mut paired = 0;
             if let Some(quads) = &quads {
                 // A quad path: four rays at a time (see `Quads`), their colours summed in
                 // sample order in the lanes r, g, b of one register. The same sums, bit
@@ -262,6 +258,10 @@ fn tile_with<C: Camera>(
                 i += 1;
                 continue;
             }
+            // Without a lens no random number is drawn between two samples' rays, so
+            // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
+            // the same image, bit for bit.
+            let mut paired = 0;
             if !uses_lens {
                 for pair in samples.chunks_exact(2) {
                     let (a, b) = (pair[0], pair[1]);
@@ -478,6 +478,12 @@ mod tests {
         moved
     }
 
+    /// `text` with its orthographic camera turned off the axes, so that its rays'
+    /// |d|² is not exactly 1 (the four-ray search's shortcut for it is then off).
+    fn tilted(text: &str) -> String {
+        with_camera(text, "[3.0, 7.0, 100.0]", "[0.5, -0.25, 0.0]")
+    }
+
     /// Renders a tile of `text` at 4, 9 and 16 samples per pixel (quads with and
     /// without a remainder) with the quad paths and without, and asserts the same
     /// pixels and ray counts, bit for bit, and the same radiance ray by ray in `f64`.
@@ -591,10 +597,7 @@ mod tests {
     fn the_flat_path_gives_the_general_path_s_image() {
         let text = seed_scene("multiple-objects.toml");
         assert_quad_path_matches(&text, false);
-        assert_quad_path_matches(
-            &with_camera(&text, "[3.0, 7.0, 100.0]", "[0.5, -0.25, 0.0]"),
-            false,
-        );
+        assert_quad_path_matches(&tilted(&text), false);
     }
 
     /// The lit path gives the general path's pixels and ray counts, bit for bit: the
@@ -605,10 +608,7 @@ mod tests {
     fn the_lit_path_gives_the_general_path_s_image() {
         let text = seed_scene("multiple-objects-direct.toml");
         assert_quad_path_matches(&text, true);
-        assert_quad_path_matches(
-            &with_camera(&text, "[3.0, 7.0, 100.0]", "[0.5, -0.25, 0.0]"),
-            true,
-        );
+        assert_quad_path_matches(&tilted(&text), true);
         let rich = text.replace("kd = 1.0", "kd = 0.8\nka = 0.5")
             + r#"
 [materials.white]
