@@ -32,6 +32,16 @@ cargo build --release --quiet -p raggio --example write_icosphere --example trac
     --example world_scaling
 target="${CARGO_TARGET_DIR:-$root/target}/release"
 
+# The four-lane paths run in AVX2 registers only if every lane operation was inlined
+# into the AVX2 function (see crates/raggio/src/math/lanes.rs); a call left to an AVX
+# intrinsic means one was not, and the renders would be many times slower.
+if command -v objdump >/dev/null; then
+    calls="$(objdump -d --no-show-raw-insn "$target/raggio" | grep -c 'call.*core_arch.*avx' || true)"
+    if [ "$calls" != 0 ]; then
+        echo "run.sh: WARNING: $calls calls to AVX intrinsics in $target/raggio (not inlined)" >&2
+    fi
+fi
+
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/raggio-bench.XXXXXX")"
 if [ -n "${KEEP:-}" ]; then
     echo "run.sh: scratch directory kept: $tmp" >&2

@@ -1,5 +1,6 @@
 //! The ray: an infinite half-line `p(t) = o + t d` (seed §2).
 
+use crate::math::lanes::Lanes4;
 use crate::math::{Point3, Vec3};
 use wide::f64x4;
 
@@ -35,39 +36,45 @@ impl Ray {
 
 /// Four rays, coordinate by coordinate (lane `k` of each is ray `k`): the layout the
 /// four-wide nearest-hit search ([`crate::world::World::nearest_t4`]) computes in, so
-/// that a camera can write its rays straight into SIMD lanes.
+/// that a camera can write its rays straight into SIMD lanes (of type `V`: see
+/// [`crate::math::lanes`]).
 #[derive(Clone, Copy, Debug)]
-pub struct Rays4 {
+pub struct Rays4<V = f64x4> {
     /// The origins' x, y and z.
-    pub origin: [f64x4; 3],
+    pub origin: [V; 3],
     /// The directions' x, y and z.
-    pub direction: [f64x4; 3],
+    pub direction: [V; 3],
 }
 
-impl Rays4 {
+impl<V: Lanes4> Rays4<V> {
     /// Packs four rays.
-    #[inline]
-    pub fn new(rays: &[Ray; 4]) -> Rays4 {
-        let lane = |f: fn(&Ray) -> f64| f64x4::from(rays.each_ref().map(f));
+    #[inline(always)]
+    pub fn new(rays: &[Ray; 4]) -> Rays4<V> {
+        // Lane operations only in `#[inline(always)]` functions: see `math/lanes.rs`.
+        #[inline(always)]
+        fn lane<V: Lanes4>(rays: &[Ray; 4], f: fn(&Ray) -> f64) -> V {
+            V::from(rays.each_ref().map(f))
+        }
         Rays4 {
             origin: [
-                lane(|r| r.origin.x),
-                lane(|r| r.origin.y),
-                lane(|r| r.origin.z),
+                lane(rays, |r| r.origin.x),
+                lane(rays, |r| r.origin.y),
+                lane(rays, |r| r.origin.z),
             ],
             direction: [
-                lane(|r| r.direction.x),
-                lane(|r| r.direction.y),
-                lane(|r| r.direction.z),
+                lane(rays, |r| r.direction.x),
+                lane(rays, |r| r.direction.y),
+                lane(rays, |r| r.direction.z),
             ],
         }
     }
 
     /// Ray `k` (0 to 3) on its own.
-    #[inline]
+    #[inline(always)]
     pub fn get(&self, k: usize) -> Ray {
-        let [ox, oy, oz] = self.origin.map(|c| c.to_array()[k]);
-        let [dx, dy, dz] = self.direction.map(|c| c.to_array()[k]);
+        let [o, d] = [self.origin, self.direction];
+        let [ox, oy, oz] = [o[0].to_array()[k], o[1].to_array()[k], o[2].to_array()[k]];
+        let [dx, dy, dz] = [d[0].to_array()[k], d[1].to_array()[k], d[2].to_array()[k]];
         Ray::new(Point3::new(ox, oy, oz), Vec3::new(dx, dy, dz))
     }
 }

@@ -9,16 +9,16 @@
 use crate::camera::{AnyCamera, Camera, CameraSample};
 use crate::color::Color;
 use crate::film::{Film, FilmError};
-use crate::filter::Reconstruct;
+use crate::filter::{Filter, Reconstruct};
 use crate::integrator::Tracer;
+use crate::math::lanes::{dispatch, Lanes4, WithLanes};
 use crate::ray::{RayStats, Rays4};
-use crate::sampling::{Pcg32, Sampler};
+use crate::sampling::{Pcg32, Sampler, SamplerKind};
 use crate::scene::Scene;
 use crate::world::World;
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use wide::f64x4;
 
 mod lit_quads;
 
@@ -148,18 +148,29 @@ pub fn render_tile(
     // Dispatch on the camera once per tile, not once per sample: each camera gets its own
     // copy of the sample loop, with its ray generation inlined.
     match &scene.camera {
-        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples, true),
-        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples, true),
-        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples, true),
-        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples, true),
-        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples, true),
-        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples, true),
+        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
+        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
+        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
+        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
+        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
+        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
     }
 }
 
-/// [`render_tile`] with the scene's camera `camera`, of a concrete type; `quad_paths`
-/// allows the paths that trace four rays at a time (`Quads`), which the tests turn off
-/// to compare.
+/// The paths a tile may take: the tests compare them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Paths {
+    /// A quad path where one applies, in the widest lanes the CPU has ([`dispatch`]).
+    Any,
+    /// A quad path where one applies, in the portable `wide::f64x4` lanes (which the
+    /// tests compare with the others on a CPU that has AVX2).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Portable,
+    /// The general path only.
+    General,
+}
+
+/// [`render_tile`] with the scene's camera `camera`, of a concrete type, on `paths`.
 fn tile_with<C: Camera>(
     scene: &Scene,
     camera: &C,
@@ -167,38 +178,39 @@ fn tile_with<C: Camera>(
     tile: Tile,
     out: &mut [[f32; 3]],
     samples: &mut Vec<[f64; 2]>,
-    quad_paths: bool,
+    paths: Paths,
 ) -> RayStats {
     let vp = scene.view_plane();
-    let (film_width, _) = scene.film_size();
     let spp = scene.image.samples as usize;
     samples.resize(spp, [0.0; 2]);
-    let sampler = scene.image.sampler;
+    let pixels = PixelSamples::new(scene, seed);
     let filter = scene.image.filter;
-    // The box over the pixel (the default) takes the samples as they are and averages
-    // them: no per-sample work beyond the seed's. Other filters spread the samples over
-    // their support (one sample stays the pixel centre); those that are not sampled in
-    // proportion to themselves also weigh each sample (see `crate::filter`).
-    let spread = spp > 1 && !filter.is_pixel_box();
-    let weighted = spread && !filter.equal_weights();
+    let weighted = pixels.spread && !filter.equal_weights();
     let uses_lens = camera.uses_lens();
     // The box filter and no lens: a quad path, if the world is one of theirs.
-    let quads = (quad_paths && !uses_lens && !weighted && spp >= 4)
+    let quads = (paths != Paths::General && !uses_lens && !weighted && spp >= 4)
         .then(|| Quads::new(&scene.world))
         .flatten();
+    if let Some(quads) = &quads {
+        let quad_tile = QuadTile {
+            scene,
+            camera,
+            quads,
+            pixels,
+            tile,
+            out,
+            samples,
+        };
+        return match paths {
+            Paths::Portable => quad_tile.run::<wide::f64x4>(),
+            _ => dispatch(quad_tile),
+        };
+    }
     let mut stats = RayStats::default();
     let mut i = 0;
     for row in tile.y0..tile.y1 {
         for col in tile.x0..tile.x1 {
-            let index = u64::from(row) * u64::from(film_width) + u64::from(col);
-            let mut rng = Pcg32::new(seed, index);
-            sampler.pixel_samples(&mut rng, samples);
-            if spread {
-                for s in samples.iter_mut() {
-                    let p = filter.sample(*s);
-                    *s = [0.5 + p[0], 0.5 + p[1]];
-                }
-            }
+            let mut rng = pixels.fill(col, row, samples);
             let mut tracer = Tracer {
                 world: &scene.world,
                 integrator: scene.integrator,
@@ -227,37 +239,6 @@ fn tile_with<C: Camera>(
                     },
                 )
             };
-            if let Some(quads) = &quads {
-                // A quad path: four rays at a time (see `Quads`), their colours summed in
-                // sample order in the lanes r, g, b of one register. The same sums, bit
-                // for bit, as `add` below.
-                let mut sum4 = f64x4::ZERO;
-                let general = |tracer: &mut Tracer, offset, sum4: &mut f64x4| {
-                    let l = ray_at(offset, [0.5; 2])
-                        .map_or(scene.world.background, |r| tracer.trace_primary(&r));
-                    *sum4 += FlatColors::lanes(l);
-                };
-                let chunks = samples.chunks_exact(4);
-                let rest = chunks.remainder();
-                for quad in chunks {
-                    let offsets: &[[f64; 2]; 4] = quad.try_into().expect("four samples");
-                    let lanes = camera
-                        .generate_rays4(&vp, col, row, offsets)
-                        .and_then(|rays| quads.shade4(&scene.world, &rays, tracer.stats));
-                    match lanes {
-                        Some(lanes) => lanes.into_iter().for_each(|l| sum4 += l),
-                        None => offsets
-                            .iter()
-                            .for_each(|&o| general(&mut tracer, o, &mut sum4)),
-                    }
-                }
-                rest.iter()
-                    .for_each(|&o| general(&mut tracer, o, &mut sum4));
-                let c = (sum4 / f64x4::splat(spp as f64)).to_array();
-                out[i] = [c[0] as f32, c[1] as f32, c[2] as f32];
-                i += 1;
-                continue;
-            }
             // Without a lens no random number is drawn between two samples' rays, so
             // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
             // the same image, bit for bit.
@@ -314,6 +295,144 @@ fn tile_with<C: Camera>(
     stats
 }
 
+/// What every pixel of a tile starts with: its random stream, seeded from the pixel's
+/// index, and its samples' positions in the pixel.
+#[derive(Clone, Copy)]
+struct PixelSamples {
+    seed: u64,
+    film_width: u32,
+    sampler: SamplerKind,
+    filter: Filter,
+    /// Whether the filter spreads the samples over its support.
+    spread: bool,
+}
+
+impl PixelSamples {
+    /// The pixels of `scene`'s image under `seed`.
+    fn new(scene: &Scene, seed: u64) -> PixelSamples {
+        let filter = scene.image.filter;
+        PixelSamples {
+            seed,
+            film_width: scene.film_size().0,
+            sampler: scene.image.sampler,
+            filter,
+            // The box over the pixel (the default) takes the samples as they are and
+            // averages them: no per-sample work beyond the seed's. Other filters spread
+            // the samples over their support (one sample stays the pixel centre); those
+            // that are not sampled in proportion to themselves also weigh each sample
+            // (see `crate::filter`).
+            spread: scene.image.samples > 1 && !filter.is_pixel_box(),
+        }
+    }
+
+    /// Fills `samples` with pixel `(col, row)`'s sample positions and returns its
+    /// random stream, as the samples left it.
+    #[inline(always)]
+    fn fill(&self, col: u32, row: u32, samples: &mut [[f64; 2]]) -> Pcg32 {
+        let index = u64::from(row) * u64::from(self.film_width) + u64::from(col);
+        let mut rng = Pcg32::new(self.seed, index);
+        self.sampler.pixel_samples(&mut rng, samples);
+        if self.spread {
+            for s in samples.iter_mut() {
+                let p = self.filter.sample(*s);
+                *s = [0.5 + p[0], 0.5 + p[1]];
+            }
+        }
+        rng
+    }
+}
+
+/// A tile on a quad path ([`Quads`]): four rays at a time, their colours summed in
+/// sample order in the lanes r, g, b of one register; the same sums, bit for bit, as the
+/// general path's. Run by [`dispatch`], so in the widest lanes the CPU has.
+struct QuadTile<'a, C> {
+    scene: &'a Scene,
+    camera: &'a C,
+    quads: &'a Quads,
+    pixels: PixelSamples,
+    tile: Tile,
+    out: &'a mut [[f32; 3]],
+    samples: &'a mut [[f64; 2]],
+}
+
+impl<C: Camera> WithLanes for QuadTile<'_, C> {
+    type Output = RayStats;
+
+    #[inline(always)]
+    fn run<V: Lanes4>(self) -> RayStats {
+        let QuadTile {
+            scene,
+            camera,
+            quads,
+            pixels,
+            tile,
+            out,
+            samples,
+        } = self;
+        let vp = scene.view_plane();
+        let spp = V::splat(samples.len() as f64);
+        let mut stats = RayStats::default();
+        let mut i = 0;
+        for row in tile.y0..tile.y1 {
+            for col in tile.x0..tile.x1 {
+                let mut rng = pixels.fill(col, row, samples);
+                let mut tracer = Tracer {
+                    world: &scene.world,
+                    integrator: scene.integrator,
+                    depth: 0,
+                    rng: &mut rng,
+                    stats: &mut stats,
+                };
+                let mut sum4 = V::zero();
+                // The general path, for the quads this one hands back and the samples
+                // left over.
+                let general = |tracer: &mut Tracer, offset| {
+                    let sample = CameraSample {
+                        col,
+                        row,
+                        offset,
+                        lens: [0.5; 2],
+                    };
+                    let l = camera
+                        .generate_ray(&vp, &sample)
+                        .map_or(scene.world.background, |r| tracer.trace_primary(&r));
+                    [l.r, l.g, l.b, 0.0]
+                };
+                // No lane operation in a closure (see `math/lanes.rs`): loops here.
+                let chunks = samples.chunks_exact(4);
+                let rest = chunks.remainder();
+                for quad in chunks {
+                    let offsets: &[[f64; 2]; 4] = quad.try_into().expect("four samples");
+                    let lanes = match camera.generate_rays4::<V>(&vp, col, row, offsets) {
+                        Some(rays) => quads.shade4(&scene.world, &rays, tracer.stats),
+                        None => None,
+                    };
+                    match lanes {
+                        Some(lanes) => {
+                            for l in lanes {
+                                sum4 += l;
+                            }
+                        }
+                        None => {
+                            for &o in offsets {
+                                sum4 += V::from(general(&mut tracer, o));
+                            }
+                        }
+                    }
+                }
+                for &o in rest {
+                    sum4 += V::from(general(&mut tracer, o));
+                }
+                // The box filter: the mean of the pixel's samples (RTFGU §4.1).
+                let c = (sum4 / spp).to_array();
+                out[i] = [c[0] as f32, c[1] as f32, c[2] as f32];
+                i += 1;
+            }
+        }
+        stats
+    }
+}
+
 /// The paths that trace and shade four camera rays at a time, for the worlds they know,
 /// with the general path's colours and ray counts, bit for bit.
 // One per tile, on the stack: the variants' sizes cost nothing there (a box would be an
@@ -338,12 +457,23 @@ impl Quads {
     /// their rays counted in `stats`; `None`, with nothing counted, when the general
     /// path must trace them.
     #[inline(always)]
-    fn shade4(&self, world: &World, rays: &Rays4, stats: &mut RayStats) -> Option<[f64x4; 4]> {
+    fn shade4<V: Lanes4>(
+        &self,
+        world: &World,
+        rays: &Rays4<V>,
+        stats: &mut RayStats,
+    ) -> Option<[V; 4]> {
         match self {
             Quads::Flat(colors) => {
                 let hits = world.nearest_t4(rays, f64::INFINITY);
                 stats.primary += 4;
-                Some(hits.object.map(|o| colors.get(o)))
+                let [a, b, c, d] = hits.object;
+                Some([
+                    V::from(colors.get(a)),
+                    V::from(colors.get(b)),
+                    V::from(colors.get(c)),
+                    V::from(colors.get(d)),
+                ])
             }
             Quads::Lit(lit) => lit.shade4(world, rays, stats),
         }
@@ -358,7 +488,7 @@ impl Quads {
 /// spend their time in the nearest-hit search anyway.
 struct FlatColors {
     /// Entry `i` is object `i`'s colour; entry `len` the background.
-    colors: [f64x4; FlatColors::MAX + 1],
+    colors: [[f64; 4]; FlatColors::MAX + 1],
     /// The number of objects.
     len: usize,
 }
@@ -387,13 +517,13 @@ impl FlatColors {
 
     /// A colour as lanes.
     #[inline(always)]
-    fn lanes(c: Color) -> f64x4 {
-        f64x4::from([c.r, c.g, c.b, 0.0])
+    fn lanes(c: Color) -> [f64; 4] {
+        [c.r, c.g, c.b, 0.0]
     }
 
     /// The colour of a camera ray that hit `object` (`u32::MAX`: nothing).
     #[inline(always)]
-    fn get(&self, object: u32) -> f64x4 {
+    fn get(&self, object: u32) -> [f64; 4] {
         self.colors[(object as usize).min(self.len)]
     }
 }
@@ -485,8 +615,9 @@ mod tests {
     }
 
     /// Renders a tile of `text` at 4, 9 and 16 samples per pixel (quads with and
-    /// without a remainder) with the quad paths and without, and asserts the same
-    /// pixels and ray counts, bit for bit, and the same radiance ray by ray in `f64`.
+    /// without a remainder) with the quad paths, in both lane types, and without, and
+    /// asserts the same pixels and ray counts, bit for bit, and the same radiance ray
+    /// by ray in `f64`.
     /// `lit` says which quad path the scene takes.
     fn assert_quad_path_matches(text: &str, lit: bool) {
         let mut scene = Scene::parse(text, Syntax::Toml, "quads.toml").unwrap();
@@ -494,9 +625,11 @@ mod tests {
         assert_eq!(matches!(path, Quads::Lit(_)), lit);
         for spp in [4, 9, 16] {
             scene.set_samples(spp).unwrap();
-            let [mut quads, general] = both_paths(&scene, TILE);
+            let [mut quads, portable, general] = all_paths(&scene, TILE);
             assert_eq!(bits(&quads.0), bits(&general.0), "{spp} spp");
+            assert_eq!(bits(&portable.0), bits(&general.0), "{spp} spp");
             assert_eq!(quads.1, general.1);
+            assert_eq!(portable.1, general.1);
             assert_eq!(quads.1.shadow > 0, lit);
             // Not a trivial image: many colours show.
             quads.0.sort_by(|a, b| a.partial_cmp(b).unwrap());
@@ -515,11 +648,12 @@ mod tests {
         y1: 190,
     };
 
-    /// `tile` of `scene` (with an orthographic or pinhole camera) rendered with the
-    /// quad paths and without: pixels and ray counts.
-    fn both_paths(scene: &Scene, tile: Tile) -> [(Vec<[f32; 3]>, RayStats); 2] {
+    /// `tile` of `scene` (with an orthographic or pinhole camera) rendered on each of
+    /// [`Paths::Any`], [`Paths::Portable`] and [`Paths::General`]: pixels and ray
+    /// counts.
+    fn all_paths(scene: &Scene, tile: Tile) -> [(Vec<[f32; 3]>, RayStats); 3] {
         let mut samples = Vec::new();
-        [true, false].map(|quads| {
+        [Paths::Any, Paths::Portable, Paths::General].map(|quads| {
             let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
             let (o, s) = (&mut out, &mut samples);
             let stats = match &scene.camera {
@@ -737,9 +871,11 @@ shadows = false
             // A quad path (the flat one when every object drawn is flat).
             prop_assert!(Quads::new(&scene.world).is_some());
             let tile = Tile { x0: 0, y0: 0, x1: 24, y1: 16 };
-            let [quads, general] = both_paths(&scene, tile);
+            let [quads, portable, general] = all_paths(&scene, tile);
             prop_assert_eq!(bits(&quads.0), bits(&general.0), "{}", text);
+            prop_assert_eq!(bits(&portable.0), bits(&general.0), "{}", text);
             prop_assert_eq!(quads.1, general.1);
+            prop_assert_eq!(portable.1, general.1);
             prop_assert!(assert_quads_match_rays(&scene, tile) > 0);
         }
     }

@@ -7,9 +7,10 @@ use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
 use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
+use crate::math::lanes::Lanes4;
 use crate::math::{Aabb, Point3, Vec3};
 use crate::ray::{Ray, RayKind, RayStats, Rays4, EPSILON};
-use wide::{f64x2, f64x4, CmpEq, CmpGe, CmpGt, CmpLe, CmpLt, CmpNe};
+use wide::{f64x2, CmpEq};
 
 /// One object of the scene: a shape and the index of its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -184,12 +185,39 @@ impl Nearest4 {
 }
 
 /// The object each of four shadow rays does not test ([`World::occluded4`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Skip {
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Skip<V> {
     /// Object `i` in every lane.
     One(u32),
     /// An object index per lane, as a float (as in [`World::nearest_t4`]).
-    Lanes(f64x4),
+    Lanes(V),
+}
+
+impl<V: Lanes4> Skip<V> {
+    /// Whether every lane skips object `i`.
+    #[inline(always)]
+    fn all(&self, i: u32) -> bool {
+        matches!(*self, Skip::One(j) if j == i)
+    }
+
+    /// The lanes of `active` that test object `i` (for [`Skip::One`], the caller has
+    /// already passed over the object it skips).
+    #[inline(always)]
+    fn testing(&self, i: u32, active: V) -> V {
+        match *self {
+            Skip::Lanes(skip) => skip.cmp_ne(V::splat(f64::from(i))) & active,
+            Skip::One(_) => active,
+        }
+    }
+}
+
+/// [`Best::offer`] in lanes, where `take` is set: nearer, or as near and earlier in the
+/// scene. (A function, not a closure: see the note in `math/lanes.rs`.)
+#[inline(always)]
+fn offer4<V: Lanes4>(take: V, t: V, i: V, best_t: &mut V, best_i: &mut V) {
+    let take = take & (t.cmp_lt(*best_t) | (t.cmp_eq(*best_t) & i.cmp_lt(*best_i)));
+    *best_t = take.blend(t, *best_t);
+    *best_i = take.blend(i, *best_i);
 }
 
 /// The running nearest hit: distance, object and part. `object == u32::MAX` until a hit.
@@ -383,20 +411,14 @@ impl World {
     /// `if` in [`World::nearest_t2`] was a third of the flat seed scene's instructions);
     /// the other shapes are then tested ray by ray. For the flat path of `render.rs`.
     #[inline(always)]
-    pub fn nearest_t4(&self, rays: &Rays4, t_max: f64) -> Nearest4 {
-        let eps = f64x4::splat(self.epsilon);
+    pub fn nearest_t4<V: Lanes4>(&self, rays: &Rays4<V>, t_max: f64) -> Nearest4 {
+        let eps = V::splat(self.epsilon);
         let ix = &self.index;
-        let splat = f64x4::splat;
+        let splat = V::splat;
         // The object index rides in a float lane (exact up to 2⁵³), so that one blend
         // moves it with `t`; u32::MAX is "no hit yet".
         let mut best_t = splat(t_max);
         let mut best_i = splat(f64::from(u32::MAX));
-        // Best::offer, in lanes: nearer, or as near and earlier in the scene.
-        let offer = |take: f64x4, t: f64x4, i: f64x4, best_t: &mut f64x4, best_i: &mut f64x4| {
-            let take = take & (t.cmp_lt(*best_t) | (t.cmp_eq(*best_t) & i.cmp_lt(*best_i)));
-            *best_t = take.blend(t, *best_t);
-            *best_i = take.blend(i, *best_i);
-        };
         let [ox, oy, oz] = rays.origin;
         let [dx, dy, dz] = rays.direction;
         // Sphere::roots and Sphere::hit_t, term by term in the same order, as in
@@ -430,7 +452,7 @@ impl World {
             let hi_ok = hi.cmp_ge(eps) & hi.cmp_le(best_t);
             let t = lo_ok.blend(lo, hi);
             let i = splat(f64::from(*i));
-            offer(hit & (lo_ok | hi_ok), t, i, &mut best_t, &mut best_i);
+            offer4(hit & (lo_ok | hi_ok), t, i, &mut best_t, &mut best_i);
         }
         // Plane::hit_t likewise; `t >= eps` already rules out NaN and −∞, so `t < ∞`
         // is `t.is_finite()`.
@@ -445,7 +467,7 @@ impl World {
                 & t.cmp_ge(eps)
                 & t.cmp_le(best_t)
                 & t.cmp_lt(splat(f64::INFINITY));
-            offer(ok, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
+            offer4(ok, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
         }
         // The index's bits: an integer i < 2⁵² plus 2⁵² is exact, with i in the low bits
         // of the mantissa (cheaper than four saturating `as u32`).
@@ -577,16 +599,16 @@ impl World {
     /// and planes are tested: the caller checks [`World::only_spheres_and_planes`]. For
     /// the lit path of `render.rs`.
     #[inline(always)]
-    pub(crate) fn occluded4(
+    pub(crate) fn occluded4<V: Lanes4>(
         &self,
-        origin: [f64x4; 3],
-        direction: [f64x4; 3],
-        t_max: f64x4,
-        skip: Skip,
-        active: f64x4,
-    ) -> f64x4 {
-        let splat = f64x4::splat;
-        let zero = f64x4::ZERO;
+        origin: [V; 3],
+        direction: [V; 3],
+        t_max: V,
+        skip: Skip<V>,
+        active: V,
+    ) -> V {
+        let splat = V::splat;
+        let zero = V::zero();
         let ix = &self.index;
         let eps = splat(self.epsilon);
         let [ox, oy, oz] = origin;
@@ -596,14 +618,9 @@ impl World {
         let (min_a, max_a) = (eps * a, t_max * a);
         // A ray grazing a sphere at its origin (q = 0, the double root t = 0).
         let graze = eps.cmp_le(zero) & zero.cmp_le(t_max);
-        // The lanes that test object `i`.
-        let testing = |i: u32, blocked: f64x4| match skip {
-            Skip::Lanes(skip) => skip.cmp_ne(splat(f64::from(i))) & active & !blocked,
-            Skip::One(_) => active & !blocked,
-        };
         let mut blocked = zero;
         for (s, i) in &ix.spheres {
-            if skip == Skip::One(*i) {
+            if skip.all(*i) {
                 continue;
             }
             let fx = ox - splat(s.center.x);
@@ -614,7 +631,7 @@ impl World {
             let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
             let r2 = splat(s.radius * s.radius);
             let disc = a * (r2 - (px * px + py * py + pz * pz));
-            let test = disc.cmp_ge(zero) & testing(*i, blocked);
+            let test = disc.cmp_ge(zero) & skip.testing(*i, active & !blocked);
             if !test.any() {
                 continue;
             }
@@ -629,7 +646,7 @@ impl World {
             blocked |= test & q.cmp_eq(zero).blend(graze, far | near);
         }
         for (p, i) in &ix.planes {
-            if skip == Skip::One(*i) {
+            if skip.all(*i) {
                 continue;
             }
             let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
@@ -642,7 +659,7 @@ impl World {
                 & t.cmp_ge(eps)
                 & t.cmp_le(t_max)
                 & t.cmp_lt(splat(f64::INFINITY))
-                & testing(*i, zero);
+                & skip.testing(*i, active);
         }
         blocked
     }

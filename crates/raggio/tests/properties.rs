@@ -238,7 +238,10 @@ proptest! {
             2 => Ray::new(rays[0].origin, r.direction),
             _ => r,
         });
-        let four = world.nearest_t4(&Rays4::new(&rays), t_max);
+        // The portable lanes (`Rays4`'s default); the AVX2 ones are checked against
+        // them in `math::lanes` and on whole images in `render`.
+        let rays4: Rays4 = Rays4::new(&rays);
+        let four = world.nearest_t4(&rays4, t_max);
         let bits = |h: Option<(f64, usize, u32)>| h.map(|(t, i, p)| (t.to_bits(), i, p));
         for (k, ray) in rays.iter().enumerate() {
             prop_assert_eq!(bits(four.get(k)), bits(world.nearest_t(ray, t_max)), "ray {}", k);

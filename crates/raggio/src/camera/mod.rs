@@ -18,6 +18,7 @@ pub use stereo::{Eye, Stereo, Viewing};
 pub use thin_lens::ThinLens;
 pub use view_plane::ViewPlane;
 
+use crate::math::lanes::Lanes4;
 use crate::ray::{Ray, Rays4};
 
 /// One camera sample: which pixel, where inside it, and where on the lens.
@@ -56,14 +57,14 @@ pub trait Camera: Send + Sync {
     /// centre, as [`Camera::generate_ray`] makes them one by one (bit for bit), or
     /// `None` when any of them sees nothing. Cameras whose rays are cheap to make in
     /// SIMD lanes (orthographic) override it.
-    #[inline]
-    fn generate_rays4(
+    #[inline(always)]
+    fn generate_rays4<V: Lanes4>(
         &self,
         vp: &ViewPlane,
         col: u32,
         row: u32,
         offsets: &[[f64; 2]; 4],
-    ) -> Option<Rays4> {
+    ) -> Option<Rays4<V>> {
         let ray = |k: usize| {
             self.generate_ray(
                 vp,

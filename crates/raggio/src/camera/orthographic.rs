@@ -1,9 +1,9 @@
 //! The orthographic camera: parallel rays from the view plane (seed §4; RTFGU ch. 3).
 
 use super::{Camera, CameraSample, ViewPlane};
+use crate::math::lanes::Lanes4;
 use crate::math::{Point3, Vec3};
 use crate::ray::{Ray, Rays4};
-use wide::f64x4;
 
 /// Parallel projection. The view plane lies through `eye`, perpendicular to the viewing
 /// direction `look_at − eye`; every ray leaves it along that direction.
@@ -59,30 +59,34 @@ impl Camera for Orthographic {
 
     /// `ViewPlane::point` and [`Orthographic::ray_through`] in four lanes, operation
     /// for operation: a quarter of the instructions of four calls.
-    #[inline]
-    fn generate_rays4(
+    #[inline(always)]
+    fn generate_rays4<V: Lanes4>(
         &self,
         vp: &ViewPlane,
         col: u32,
         row: u32,
         offsets: &[[f64; 2]; 4],
-    ) -> Option<Rays4> {
-        let splat = f64x4::splat;
+    ) -> Option<Rays4<V>> {
+        let splat = V::splat;
         let s = vp.pixel_size;
         let c = f64::from(col) - 0.5 * f64::from(vp.width);
         let r = f64::from(vp.height - 1 - row) - 0.5 * f64::from(vp.height);
-        let sx = f64x4::from(offsets.map(|o| o[0]));
-        let sy = f64x4::from(offsets.map(|o| o[1]));
+        let sx = V::from(offsets.map(|o| o[0]));
+        let sy = V::from(offsets.map(|o| o[1]));
         let x = splat(s) * (splat(c) + sx);
         let y = splat(s) * (splat(r) + (splat(1.0) - sy));
         // eye + u x + v y, coordinate by coordinate.
-        let along = |e: f64, u: f64, v: f64| splat(e) + splat(u) * x + splat(v) * y;
+        // Not a closure: see the note in `math/lanes.rs`.
+        #[inline(always)]
+        fn along<V: Lanes4>(e: f64, u: f64, v: f64, x: V, y: V) -> V {
+            V::splat(e) + V::splat(u) * x + V::splat(v) * y
+        }
         let (e, u, v, d) = (self.eye, self.u, self.v, self.direction);
         Some(Rays4 {
             origin: [
-                along(e.x, u.x, v.x),
-                along(e.y, u.y, v.y),
-                along(e.z, u.z, v.z),
+                along(e.x, u.x, v.x, x, y),
+                along(e.y, u.y, v.y, x, y),
+                along(e.z, u.z, v.z, x, y),
             ],
             direction: [splat(d.x), splat(d.y), splat(d.z)],
         })
@@ -119,7 +123,7 @@ mod tests {
             .unwrap(),
         ] {
             for (col, row) in [(0, 0), (36, 20), (17, 3)] {
-                let four = cam.generate_rays4(&vp, col, row, &offsets).unwrap();
+                let four: Rays4 = cam.generate_rays4(&vp, col, row, &offsets).unwrap();
                 for (k, &offset) in offsets.iter().enumerate() {
                     let s = CameraSample {
                         col,

@@ -1,6 +1,9 @@
 //! Vectors, points and the floating-point helpers that robust intersection needs.
 
 mod aabb;
+pub mod lanes;
+#[cfg(target_arch = "x86_64")]
+mod lanes_avx;
 mod onb;
 pub mod poly;
 mod transform;

@@ -3,7 +3,7 @@
 //!
 //! The general path shades each camera ray on its own, through the material's dispatch,
 //! a `Hit` and one shadow-ray query per light. For the scenes the seed's lit examples
-//! are made of, this path runs the same arithmetic in four lanes ([`wide::f64x4`]): the
+//! are made of, this path runs the same arithmetic in four lanes ([`Lanes4`]): the
 //! nearest hit ([`World::nearest_t4`]), the hit point and normal (`Sphere::surface_point`,
 //! `Plane::surface_at`), each light's sample (`PointLight::sample_li`), the shadow rays
 //! ([`World::occluded4`]) and the Lambertian sum (`Matte::shade`, `direct_lighting`),
@@ -19,9 +19,9 @@ use crate::geometry::Geometry;
 use crate::light::{Falloff, Light};
 use crate::material::brdf::Lambertian;
 use crate::material::Material;
+use crate::math::lanes::Lanes4;
 use crate::ray::{RayStats, Rays4};
 use crate::world::{Skip, World};
-use wide::{f64x4, CmpEq, CmpGt};
 
 /// What the lit path needs of one object, or of a miss: its shape and its shading.
 #[derive(Clone, Copy, Debug, Default)]
@@ -88,11 +88,11 @@ struct Hit4<'a> {
 impl Hit4<'_> {
     /// Four lanes of one field.
     #[inline(always)]
-    fn get(&self, field: impl Fn(&Surface) -> f64) -> f64x4 {
+    fn get<V: Lanes4>(&self, field: impl Fn(&Surface) -> f64) -> V {
         if self.uniform {
-            f64x4::splat(field(self.lanes[0]))
+            V::splat(field(self.lanes[0]))
         } else {
-            f64x4::from(self.lanes.map(field))
+            V::from(self.lanes.map(field))
         }
     }
 }
@@ -101,21 +101,21 @@ impl Hit4<'_> {
 /// object's silhouette, where a mask is all set or all clear and a selection by it is no
 /// work at all (a blend is three operations per register pair on SSE2).
 #[derive(Clone, Copy)]
-struct Lanes {
+struct Mask<V> {
     /// The mask.
-    mask: f64x4,
+    mask: V,
     /// Every lane set.
     all: bool,
     /// No lane set.
     none: bool,
 }
 
-impl Lanes {
+impl<V: Lanes4> Mask<V> {
     /// `mask`, with its uniformity.
     #[inline(always)]
-    fn of(mask: f64x4) -> Lanes {
+    fn of(mask: V) -> Mask<V> {
         let bits = mask.move_mask();
-        Lanes {
+        Mask {
             mask,
             all: bits == 0b1111,
             none: bits == 0,
@@ -124,7 +124,7 @@ impl Lanes {
 
     /// `t`'s lanes where the mask is set, `f`'s elsewhere.
     #[inline(always)]
-    fn pick(self, t: f64x4, f: f64x4) -> f64x4 {
+    fn pick(self, t: V, f: V) -> V {
         if self.all {
             t
         } else if self.none {
@@ -223,26 +223,26 @@ impl LitQuads {
     /// counted, when a shadow ray would start inside a sphere (see the module's
     /// comment), and the caller traces the four rays on the general path.
     #[inline(always)]
-    pub(super) fn shade4(
+    pub(super) fn shade4<V: Lanes4>(
         &self,
         world: &World,
-        rays: &Rays4,
+        rays: &Rays4<V>,
         stats: &mut RayStats,
-    ) -> Option<[f64x4; 4]> {
-        let splat = f64x4::splat;
-        let zero = f64x4::ZERO;
+    ) -> Option<[V; 4]> {
+        let splat = V::splat;
+        let zero = V::zero();
         let hits = world.nearest_t4(rays, f64::INFINITY);
         let o = hits.object;
         let s = Hit4 {
             lanes: o.map(|o| &self.surfaces[(o as usize).min(self.len)]),
             uniform: o[1] == o[0] && o[2] == o[0] && o[3] == o[0],
         };
-        let t = f64x4::from(hits.t);
+        let t = V::from(hits.t);
         let [ox, oy, oz] = rays.origin;
         let [dx, dy, dz] = rays.direction;
-        let (ax, ay, az) = (s.get(|s| s.a[0]), s.get(|s| s.a[1]), s.get(|s| s.a[2]));
-        let sphere = s.get(|s| s.sphere).cmp_eq(splat(1.0));
-        let lit = s.get(|s| s.lit).cmp_eq(splat(1.0));
+        let (ax, ay, az): (V, V, V) = (s.get(|s| s.a[0]), s.get(|s| s.a[1]), s.get(|s| s.a[2]));
+        let sphere = s.get::<V>(|s| s.sphere).cmp_eq(splat(1.0));
+        let lit = s.get::<V>(|s| s.lit).cmp_eq(splat(1.0));
         // The hit point and the geometric normal: a plane's (Plane::surface_at: o + t d
         // and its normal) and, where a lane hit a sphere, a sphere's
         // (Sphere::surface_point: the normal (o − c + t d) / r, the point re-projected
@@ -250,12 +250,12 @@ impl LitQuads {
         let (mut px, mut py, mut pz) = (ox + dx * t, oy + dy * t, oz + dz * t);
         let (mut gx, mut gy, mut gz) = (ax, ay, az);
         if (sphere & lit).any() {
-            let r = s.get(|s| s.radius);
+            let r: V = s.get(|s| s.radius);
             let (fx, fy, fz) = ((ox - ax) + dx * t, (oy - ay) + dy * t, (oz - az) + dz * t);
             let len = (fx * fx + fy * fy + fz * fz).sqrt();
             let scale = r / len;
-            let scaled = Lanes::of(len.cmp_gt(zero));
-            let sphere = Lanes::of(sphere);
+            let scaled = Mask::of(len.cmp_gt(zero));
+            let sphere = Mask::of(sphere);
             gx = sphere.pick(fx / r, gx);
             gy = sphere.pick(fy / r, gy);
             gz = sphere.pick(fz / r, gz);
@@ -264,18 +264,18 @@ impl LitQuads {
             pz = sphere.pick(az + scaled.pick(fz * scale, fz), pz);
         }
         // Hit::facing_normal: the normal turned to face the viewer.
-        let flip = Lanes::of((gx * dx + gy * dy + gz * dz).cmp_gt(zero));
+        let flip = Mask::of((gx * dx + gy * dy + gz * dz).cmp_gt(zero));
         let neg = splat(-0.0);
         let (nx, ny, nz) = (
             flip.pick(gx ^ neg, gx),
             flip.pick(gy ^ neg, gy),
             flip.pick(gz ^ neg, gz),
         );
-        let (fr, fg, fb) = (s.get(|s| s.f[0]), s.get(|s| s.f[1]), s.get(|s| s.f[2]));
+        let (fr, fg, fb): (V, V, V) = (s.get(|s| s.f[0]), s.get(|s| s.f[1]), s.get(|s| s.f[2]));
         let skip = if s.uniform {
             Skip::One(o[0])
         } else {
-            Skip::Lanes(f64x4::from(o.map(f64::from)))
+            Skip::Lanes(V::from(o.map(f64::from)))
         };
         let mut shadow_rays = 0;
         let (mut lr, mut lg, mut lb) = (zero, zero, zero);
@@ -293,7 +293,7 @@ impl LitQuads {
                     let tz = splat(position[2]) - pz;
                     let d2 = tx * tx + ty * ty + tz * tz;
                     let distance = d2.sqrt();
-                    let [rr, rg, rb] = radiance.map(splat);
+                    let [rr, rg, rb] = splat3(radiance);
                     let (ir, ig, ib) = if inverse_square {
                         let k = splat(1.0) / d2;
                         (rr * k, rg * k, rb * k)
@@ -309,8 +309,8 @@ impl LitQuads {
                     irradiance,
                     shadows,
                 } => {
-                    let [wx, wy, wz] = wi.map(splat);
-                    let [ir, ig, ib] = irradiance.map(splat);
+                    let [wx, wy, wz] = splat3(wi);
+                    let [ir, ig, ib] = splat3(irradiance);
                     let all = splat(0.0).cmp_eq(zero);
                     (wx, wy, wz, splat(f64::INFINITY), ir, ig, ib, all, shadows)
                 }
@@ -341,17 +341,30 @@ impl LitQuads {
             lg += on & ((fg * ig) * cos);
             lb += on & ((fb * ib) * cos);
         }
-        let (br, bg, bb) = (
+        let (br, bg, bb): (V, V, V) = (
             s.get(|s| s.base[0]),
             s.get(|s| s.base[1]),
             s.get(|s| s.base[2]),
         );
-        let lit = Lanes::of(lit);
+        let lit = Mask::of(lit);
         let r = lit.pick(br + lr, br).to_array();
         let g = lit.pick(bg + lg, bg).to_array();
         let b = lit.pick(bb + lb, bb).to_array();
         stats.primary += 4;
         stats.shadow += u64::from(shadow_rays);
-        Some([0, 1, 2, 3].map(|k| f64x4::from([r[k], g[k], b[k], 0.0])))
+        Some([
+            V::from([r[0], g[0], b[0], 0.0]),
+            V::from([r[1], g[1], b[1], 0.0]),
+            V::from([r[2], g[2], b[2], 0.0]),
+            V::from([r[3], g[3], b[3], 0.0]),
+        ])
     }
+}
+
+/// Each coordinate of `a` in every lane. (Not `a.map(V::splat)`: no lane operation may
+/// run in a closure or in a function that is not `#[inline(always)]`, or it is compiled
+/// without the AVX2 of `math::lanes::dispatch`; see `math/lanes.rs`.)
+#[inline(always)]
+fn splat3<V: Lanes4>(a: [f64; 3]) -> [V; 3] {
+    [V::splat(a[0]), V::splat(a[1]), V::splat(a[2])]
 }
