@@ -3,7 +3,7 @@
 //! The four-ray paths (`World::nearest_t4`, `World::occluded4`, the quad paths of
 //! `render.rs`) are written once, generic over [`Lanes4`]. [`wide::f64x4`] implements it
 //! with the instructions the build targets (two SSE2 registers per value on the default
-//! x86-64 target, which every x86-64 CPU runs); on a CPU with AVX2, [`dispatch`] runs the
+//! x86-64 target, which every x86-64 CPU runs); on a CPU with AVX2, `dispatch` runs the
 //! same code with one 256-bit register per value instead (`lanes_avx.rs`), chosen at run
 //! time. `wide` picks its instructions when it is compiled, so it cannot be the AVX2
 //! type too.
