@@ -14,9 +14,9 @@
 use super::bvh::{round_up, Node, MAX_DEPTH};
 #[cfg(target_arch = "x86_64")]
 use super::tri_avx::{Quad, RayTri4};
-use super::wide::{RayBox4, WideNode, EMPTY};
+use super::wide::{fast_limit, RayBox4, WideNode, EMPTY};
 #[cfg(target_arch = "x86_64")]
-use super::wide_avx::RayBox8;
+use super::wide_avx::{setup, RayBox8, Setup};
 use super::{Bvh, Primitive};
 use crate::math::{Aabb, Point3};
 use crate::mesh::{RayTri, TriangleMesh};
@@ -35,11 +35,16 @@ pub type MeshNode = WideNode<WIDTH>;
 /// the binary one ([`MAX_DEPTH`]).
 const STACK: usize = (WIDTH - 1) * MAX_DEPTH + WIDTH;
 
-/// The stack of the usual traversal: enough for trees up to depth 21, which covers
-/// meshes far beyond 10⁹ triangles when the SAH is sane. Deeper trees take a copy of
-/// the traversal with the [`STACK`]-sized array (zeroing 3.5 kB per ray measurably
-/// costs on a 500 ns ray; 0.8 kB does not).
-const SMALL_STACK: usize = 64;
+/// The stack of the usual traversal. A ray that would push more entries starts again
+/// with the [`STACK`]-sized array, which visits the same nodes in the same order, so
+/// the hit does not change. The benchmark's 4 M rays against 1.3 M triangles push at
+/// most 17 entries (coherent and random alike); 32 entries are zeroed with a dozen
+/// stores, where the 64 before took a `memset` call (56 instructions a ray, 3 % of a
+/// coherent ray's, callgrind) and the full 3.5 kB array measurably more.
+const SMALL_STACK: usize = 32;
+
+/// A traversal ran out of stack.
+struct Overflow;
 
 /// An eight-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
 /// the vertices, so queries need only the ray.
@@ -73,8 +78,6 @@ pub struct MeshAccel {
     leaves: Vec<u32>,
     /// The number of triangles.
     len: usize,
-    /// Whether the tree is too deep for [`SMALL_STACK`].
-    deep: bool,
     /// Whether queries take the AVX2 traversal ([`MeshAccel::set_avx2`]).
     avx2: bool,
 }
@@ -182,16 +185,12 @@ impl MeshAccel {
         const { assert!(table_words(TABLE_TRIANGLES, TABLE_VERTICES) + ROW_PAD <= TABLE_SPAN) };
         leaves.extend([0; TABLE_SPAN]);
         leaves.shrink_to_fit();
-        let mut acc = MeshAccel {
+        MeshAccel {
             nodes,
             leaves,
             len: mesh.triangle_count(),
-            deep: false,
             avx2: avx2_available(),
-        };
-        // `any` may hold `WIDTH − 1` entries per level above a node plus its children.
-        acc.deep = (WIDTH - 1) * acc.depth() + WIDTH > SMALL_STACK;
-        acc
+        }
     }
 
     /// The number of triangles.
@@ -448,23 +447,16 @@ impl MeshAccel {
     }
 
     /// [`MeshAccel::nearest`], or with `ANY` [`MeshAccel::any`] (then the hit is some
-    /// hit, not the nearest): picks the box test and the stack size.
+    /// hit, not the nearest): picks the traversal.
     #[inline(always)]
-    fn query<const ANY: bool>(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-    ) -> Option<(f64, u32, [f64; 2])> {
+    fn query<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
-        let rt = RayTri::new(ray)?;
-        let rb = RayBox4::new(ray, t_min);
         #[cfg(target_arch = "x86_64")]
-        if self.avx2 && !self.deep && rb.is_fast() {
+        if self.avx2 {
             // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time CPUID
-            // detection of every feature `traverse_avx2` enables) said yes.
+            // detection of every feature `query_avx2` enables) said yes.
             // Why `unsafe` at all (calling a `#[target_feature]` function needs it): on
             // the benchmark's coherent rays the AVX2 traversal runs 23 % fewer
             // instructions (callgrind on 200 K of them: 2 540 against 3 330 per ray) and
@@ -472,36 +464,90 @@ impl MeshAccel {
             // `--no-avx2`, medians of 8 alternating runs: 3.70 against 3.21 Mrays/s);
             // the only `unsafe` in the crate.
             #[allow(unsafe_code)]
-            return unsafe { self.traverse_avx2::<ANY>(&rt, &rb, t_min, t_max) };
+            return unsafe { self.query_avx2::<ANY>(ray, t_min, t_max) };
         }
+        self.query_sse2::<ANY>(ray, t_min, t_max)
+    }
+
+    /// The query with the SSE2 box test (any ray, any CPU): the small stack first, the
+    /// full one if it overflows.
+    #[inline(always)]
+    fn query_sse2<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+        let rt = RayTri::new(ray)?;
+        let rb = RayBox4::new(ray, t_min);
         // One closure per call (a shared one was not inlined: 38 % more instructions).
         let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
             self.table_scalar::<ANY>(&rt, g, t_min, t_max, best)
         };
-        if self.deep {
-            self.traverse::<STACK, ANY>(&rb, t_max, |n, t32, t| rb.test(n, t32, t), |_| {}, group)
-        } else {
-            self.traverse::<SMALL_STACK, ANY>(
-                &rb,
-                t_max,
-                |n, t32, t| rb.test(n, t32, t),
-                |_| {},
-                group,
-            )
+        let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
+        let limit = |t| rb.limit(t);
+        match self.traverse::<SMALL_STACK, ANY>(limit, t_max, test, |_| {}, group) {
+            Ok(hit) => hit,
+            Err(Overflow) => self
+                .traverse::<STACK, ANY>(limit, t_max, test, |_| {}, group)
+                .unwrap_or_else(|_| unreachable!("STACK holds any traversal")),
         }
     }
 
-    /// The traversal compiled for AVX2, with the eight-lane box test in one register.
+    /// [`MeshAccel::query_sse2`] out of line: the AVX2 query's way for rays off the
+    /// `f32` fast path (tiny directions, huge origins, `t_min < 0`).
+    #[cold]
+    #[inline(never)]
+    fn query_slow<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+        self.query_sse2::<ANY>(ray, t_min, t_max)
+    }
+
+    /// The query compiled for AVX2, with the eight-lane box test in one register and
+    /// the four-lane triangle test. The per-ray setup is done here too, so that its
+    /// results stay in registers (as a call from the baseline caller, `RayTri` and
+    /// `RayBox4` went through memory and were reloaded and broadcast here: about 150
+    /// instructions a ray, callgrind).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
-    fn traverse_avx2<const ANY: bool>(
+    fn query_avx2<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+        let s = setup(ray, t_min);
+        #[cfg(test)]
+        super::wide_avx::check_setup(&s, ray, t_min);
+        let (rt, r8) = match s {
+            Setup::Miss => return None,
+            Setup::Slow => return self.query_slow::<ANY>(ray, t_min, t_max),
+            Setup::Fast(rt, r8) => (rt, r8),
+        };
+        match self.traverse_avx2::<SMALL_STACK, ANY>(&rt, &r8, t_min, t_max) {
+            Ok(hit) => hit,
+            Err(Overflow) => self.query_avx2_deep::<ANY>(&rt, &r8, t_min, t_max),
+        }
+    }
+
+    /// [`MeshAccel::query_avx2`] again with the full stack, out of line (a ray whose
+    /// traversal overflowed [`SMALL_STACK`]: it visits the same nodes in the same order,
+    /// so the hit is the one the small stack would have found).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[cold]
+    #[inline(never)]
+    fn query_avx2_deep<const ANY: bool>(
         &self,
         rt: &RayTri,
-        rb: &RayBox4,
+        r8: &RayBox8,
         t_min: f64,
         t_max: f64,
-    ) -> Option<(f64, u32, [f64; 2])> {
-        let r8 = RayBox8::new(rb);
+    ) -> Option<Hit> {
+        self.traverse_avx2::<STACK, ANY>(rt, r8, t_min, t_max)
+            .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
+    }
+
+    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[inline]
+    fn traverse_avx2<const N: usize, const ANY: bool>(
+        &self,
+        rt: &RayTri,
+        r8: &RayBox8,
+        t_min: f64,
+        t_max: f64,
+    ) -> Result<Option<Hit>, Overflow> {
         // `_mm_prefetch` is a safe function, callable without `unsafe` only from a
         // function that enables its target feature (`sse`, implied by `avx2`), like
         // this one; so the SSE2 traversal, for CPUs without AVX2, does not prefetch.
@@ -513,30 +559,43 @@ impl MeshAccel {
         let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
             self.table_avx2::<ANY>(rt, &r4, g, t_min, t_max, best)
         };
-        self.traverse::<SMALL_STACK, ANY>(rb, t_max, |n, t32, _| r8.test(n, t32), fetch, group)
+        let test = |n: &MeshNode, t32, _| r8.test(n, t32);
+        self.traverse::<N, ANY>(fast_limit, t_max, test, fetch, group)
     }
 
-    /// The traversal with a stack of `N` entries (enough for the tree), the box test
+    /// The traversal with a stack of `N` entries, the far limit of box entries for a
+    /// `t_max` (`RayBox4::limit`), the box test
     /// `test(node, round_up(t_max), t_max) -> (entries, hit mask)` and the leaf table
     /// test `table((offset, triangles, vertices), &mut t_max, &mut best) -> hit` (which
     /// shrinks `t_max` to a hit's `t`). Nearest-hit order, or with `ANY` the first hit
-    /// found (children pushed unsorted).
+    /// found (children pushed unsorted). `Err(Overflow)` if the stack ran out (never
+    /// with [`STACK`] entries); the traversal does not depend on `N` otherwise.
     #[inline(always)]
     fn traverse<const N: usize, const ANY: bool>(
         &self,
-        rb: &RayBox4,
+        limit_of: impl Fn(f64) -> f32,
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
         fetch: impl Fn(*const u8),
         table: impl Fn((usize, usize, usize), &mut f64, &mut Option<Hit>) -> bool,
-    ) -> Option<(f64, u32, [f64; 2])> {
+    ) -> Result<Option<Hit>, Overflow> {
         let mut t_max = t_max;
         let mut t_max32 = round_up(t_max);
-        let mut limit = rb.limit(t_max);
+        let mut limit = limit_of(t_max);
         let mut best: Option<Hit> = None;
         // (child, count, entry): count 0 is an interior node.
         let mut stack = [(0u32, 0u32, 0f32); N];
         let mut sp = 0usize;
+        // The check that replaces the bounds check of every push.
+        macro_rules! push {
+            ($e:expr) => {{
+                if sp >= N {
+                    return Err(Overflow);
+                }
+                stack[sp] = $e;
+                sp += 1;
+            }};
+        }
         let (mut at, mut count) = (0u32, 0u32);
         loop {
             if count == 0 {
@@ -577,8 +636,7 @@ impl MeshAccel {
                         let (near, far) = if !ANY && b.2 < a.2 { (b, a) } else { (a, b) };
                         pf_last(near);
                         pf(far);
-                        stack[sp] = far;
-                        sp += 1;
+                        push!(far);
                         (at, count, _) = near;
                         continue;
                     }
@@ -590,8 +648,7 @@ impl MeshAccel {
                         while mask != 0 {
                             let c = child(mask.trailing_zeros());
                             pf(c);
-                            stack[sp] = c;
-                            sp += 1;
+                            push!(c);
                             mask &= mask - 1;
                         }
                         continue;
@@ -614,8 +671,7 @@ impl MeshAccel {
                             k += 1;
                         }
                         for &e in order[1..k].iter().rev() {
-                            stack[sp] = e;
-                            sp += 1;
+                            push!(e);
                         }
                         (at, count, _) = order[0];
                         continue;
@@ -628,7 +684,7 @@ impl MeshAccel {
                 let (mut n, mut nv, mut last) = leaf_shape(count as u8);
                 loop {
                     if table((g, n, nv), &mut t_max, &mut best) && ANY {
-                        return best;
+                        return Ok(best);
                     }
                     if last {
                         break;
@@ -638,12 +694,12 @@ impl MeshAccel {
                 }
                 if let Some((t, _, _)) = best {
                     t_max32 = round_up(t);
-                    limit = rb.limit(t);
+                    limit = limit_of(t);
                 }
             }
             loop {
                 if sp == 0 {
-                    return best;
+                    return Ok(best);
                 }
                 sp -= 1;
                 let (c, n, e) = stack[sp];
@@ -870,6 +926,69 @@ fn half_area(n: &Node) -> f32 {
 mod tests {
     use super::*;
     use crate::mesh::icosphere::icosphere;
+
+    /// The AVX2 query's fused per-ray setup (`wide_avx::setup`) against the scalar
+    /// constructors, bit for bit (checked inside the query in test builds): on rays
+    /// whose components are zeros of both signs, subnormal, not `f32` values, at and
+    /// beyond the fast path's bounds (2¹⁰⁰, 1/d overflowing `f32`), infinite and NaN,
+    /// with `t_min` on both sides of zero.
+    #[test]
+    fn avx2_setup_equals_the_scalar_constructors() {
+        let m = icosphere(1).unwrap();
+        let acc = MeshAccel::build(&m);
+        if !acc.uses_avx2() {
+            return;
+        }
+        let values = [
+            0.0,
+            -0.0,
+            0.1,
+            -0.1,
+            1.0 / 3.0,
+            -2.5,
+            3.0,
+            1e-40,
+            -1e-40,
+            1e-300,
+            -1e-310,
+            7.9e-31,
+            1.2e30,
+            1.3e30,
+            -1.3e30,
+            1.31e30,
+            1e39,
+            f64::from(f32::MAX),
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        let t_mins = [0.0, -0.0, 1e-3, -1.0, f64::NAN];
+        // A 64-bit LCG (Knuth's MMIX constants) picks the components.
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut pick = |n: usize| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33) as usize % n
+        };
+        let mut fast = 0;
+        for _ in 0..200_000 {
+            let mut c = [0.0; 6];
+            for v in &mut c {
+                // Half the components from the list, half ordinary (and usually hits).
+                *v = if pick(2) == 0 {
+                    values[pick(values.len())]
+                } else {
+                    (pick(2001) as f64 - 1000.0) / 317.0
+                };
+            }
+            let ray = Ray::new(Point3::new(c[0], c[1], c[2]), Point3::new(c[3], c[4], c[5]));
+            let t_min = t_mins[pick(t_mins.len())];
+            let _ = acc.nearest(&ray, t_min, f64::INFINITY);
+            let _ = acc.any(&ray, t_min, 10.0);
+            fast += usize::from(ray.origin.is_finite() && t_min >= 0.0);
+        }
+        assert!(fast > 50_000);
+    }
 
     #[test]
     fn every_triangle_in_exactly_one_leaf_and_boxes_nest() {

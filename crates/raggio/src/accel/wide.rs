@@ -46,6 +46,12 @@ pub(crate) const WIDEN: f32 = 1.0 + 1.0 / 1_048_576.0;
 /// The absolute slack `S = 2⁻¹²⁵` for subnormal distances (see the module notes).
 pub(crate) const SLACK: f32 = 2.350_988_7e-38; // 2⁻¹²⁵
 
+/// [`RayBox4::limit`] of a ray on the fast path: `round_up(t_max)·W + S`.
+#[inline]
+pub(crate) fn fast_limit(t_max: f64) -> f32 {
+    round_up(t_max) * WIDEN + SLACK
+}
+
 /// Marks an empty child slot in [`WideNode::child`].
 pub const EMPTY: u32 = u32::MAX;
 
@@ -186,7 +192,7 @@ impl RayBox4 {
 
     /// The fast path's per-ray values: near-plane-is-upper per axis, the origin
     /// rounded for near and for far planes, `1/d` and `t_min` in `f32`.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn parts(&self) -> ([bool; 3], [f32; 3], [f32; 3], [f32; 3], f32) {
         (self.neg, self.o_near, self.o_far, self.inv, self.t_min)
     }
@@ -195,11 +201,10 @@ impl RayBox4 {
     /// compared with (also when culling popped nodes).
     #[inline]
     pub fn limit(&self, t_max: f64) -> f32 {
-        let t = round_up(t_max);
         if self.exact.is_some() {
-            t
+            round_up(t_max)
         } else {
-            t * WIDEN + SLACK
+            fast_limit(t_max)
         }
     }
 
