@@ -16,7 +16,7 @@ use super::bvh::{round_up, Node, MAX_DEPTH};
 use super::tri_avx::{Quad, RayTri4};
 use super::wide::{fast_limit, RayBox4, WideNode, EMPTY};
 #[cfg(target_arch = "x86_64")]
-use super::wide_avx::{setup, RayBox8, Setup};
+use super::wide_avx::{below, setup, RayBox8, Setup};
 use super::{Bvh, Primitive};
 use crate::math::{Aabb, Point3};
 use crate::mesh::{RayTri, TriangleMesh};
@@ -481,10 +481,11 @@ impl MeshAccel {
         };
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
-        match self.traverse::<SMALL_STACK, ANY>(limit, t_max, test, |_| {}, group) {
+        let rank = |_: &_, _| (0, 0);
+        match self.traverse::<SMALL_STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group) {
             Ok(hit) => hit,
             Err(Overflow) => self
-                .traverse::<STACK, ANY>(limit, t_max, test, |_| {}, group)
+                .traverse::<STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group)
                 .unwrap_or_else(|_| unreachable!("STACK holds any traversal")),
         }
     }
@@ -560,7 +561,8 @@ impl MeshAccel {
             self.table_avx2::<ANY>(rt, &r4, g, t_min, t_max, best)
         };
         let test = |n: &MeshNode, t32, _| r8.test(n, t32);
-        self.traverse::<N, ANY>(fast_limit, t_max, test, fetch, group)
+        let rank = |tn: &[f32; WIDTH], e| below(tn, e);
+        self.traverse::<N, ANY, true>(fast_limit, t_max, test, rank, fetch, group)
     }
 
     /// The traversal with a stack of `N` entries, the far limit of box entries for a
@@ -568,14 +570,19 @@ impl MeshAccel {
     /// `test(node, round_up(t_max), t_max) -> (entries, hit mask)` and the leaf table
     /// test `table((offset, triangles, vertices), &mut t_max, &mut best) -> hit` (which
     /// shrinks `t_max` to a hit's `t`). Nearest-hit order, or with `ANY` the first hit
-    /// found (children pushed unsorted). `Err(Overflow)` if the stack ran out (never
+    /// found (children pushed unsorted). With `RANK`, the children are ordered by their
+    /// ranks, from `rank(entries, e)`: the masks of the lanes whose entry is below `e`
+    /// and equal to it (packed comparisons and `popcnt` in the AVX2 traversal); else by
+    /// an insertion sort (the SSE2 one, where baseline x86-64 has no `popcnt`). `Err(Overflow)` if the stack ran out (never
     /// with [`STACK`] entries); the traversal does not depend on `N` otherwise.
     #[inline(always)]
-    fn traverse<const N: usize, const ANY: bool>(
+    #[allow(clippy::too_many_arguments)]
+    fn traverse<const N: usize, const ANY: bool, const RANK: bool>(
         &self,
         limit_of: impl Fn(f64) -> f32,
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
+        rank: impl Fn(&[f32; WIDTH], f32) -> (u32, u32),
         fetch: impl Fn(*const u8),
         table: impl Fn((usize, usize, usize), &mut f64, &mut Option<Hit>) -> bool,
     ) -> Result<Option<Hit>, Overflow> {
@@ -653,7 +660,7 @@ impl MeshAccel {
                         }
                         continue;
                     }
-                    _ => {
+                    _ if !RANK => {
                         // Sort the hit children by entry (insertion sort of three to
                         // `WIDTH`), push the farther ones farthest first.
                         let mut order = [(0u32, 0u32, 0f32); WIDTH];
@@ -674,6 +681,35 @@ impl MeshAccel {
                             push!(e);
                         }
                         (at, count, _) = order[0];
+                        continue;
+                    }
+                    _ => {
+                        // The hit children in order of entry, ties in lane order (what
+                        // a stable sort gives): each one's rank is the number of hit
+                        // lanes before it, and the farther ones go on the stack
+                        // farthest first, the nearest is next. The ranks take one
+                        // packed comparison per child (an insertion sort moved 12-byte
+                        // entries: 180 instructions a coherent ray, callgrind).
+                        let k = mask.count_ones() as usize;
+                        if sp + k - 1 > N {
+                            return Err(Overflow);
+                        }
+                        let mut m = mask;
+                        while m != 0 {
+                            let i = m.trailing_zeros();
+                            m &= m - 1;
+                            let e = child(i);
+                            pf(e);
+                            let (lt, eq) = rank(&tn, e.2);
+                            let before = (lt | (eq & ((1 << i) - 1))) & mask;
+                            let r = before.count_ones() as usize;
+                            if r == 0 {
+                                (at, count, _) = e;
+                            } else {
+                                stack[sp + k - 1 - r] = e;
+                            }
+                        }
+                        sp += k - 1;
                         continue;
                     }
                 }

@@ -276,6 +276,17 @@ impl RayBox8 {
     }
 }
 
+/// The lanes of `tn` below `e`, and those equal to it, as bit masks (the rank of a
+/// node's child among its siblings in `MeshAccel`'s traversal).
+#[target_feature(enable = "avx2")]
+#[inline]
+pub fn below(tn: &[f32; 8], e: f32) -> (u32, u32) {
+    let (t, e) = (row(tn), _mm256_set1_ps(e));
+    let lt = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(t, e)) as u32;
+    let eq = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_EQ_OQ>(t, e)) as u32;
+    (lt, eq)
+}
+
 /// The eight lanes of `v` as an array.
 #[target_feature(enable = "avx2")]
 #[inline]
