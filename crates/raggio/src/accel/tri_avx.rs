@@ -26,11 +26,11 @@
 
 use crate::mesh::RayTri;
 use std::arch::x86_64::{
-    __m256, __m256d, __m256i, _mm256_and_pd, _mm256_castpd_si256, _mm256_castps256_ps128,
+    __m256, __m256d, __m256i, _mm256_castpd_si256, _mm256_castps256_ps128,
     _mm256_castsi256_ps, _mm256_cmp_pd, _mm256_cvtepu8_epi32, _mm256_cvtps_pd,
     _mm256_extract_epi64, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd,
     _mm256_permutevar8x32_ps, _mm256_set1_pd, _mm256_setr_epi32, _mm256_setzero_pd, _mm256_sub_pd,
-    _mm_cvtsi32_si128, _CMP_EQ_OQ, _CMP_GT_OQ, _CMP_LT_OQ,
+    _mm_cvtsi32_si128, _CMP_EQ_OQ,
 };
 
 /// The outcome of [`RayTri4::test`] on one group.
@@ -163,11 +163,15 @@ impl RayTri4 {
         if _mm256_movemask_pd(zeros) as u32 & valid != 0 {
             return Quad::Scalar;
         }
-        let lt = |e| _mm256_cmp_pd::<_CMP_LT_OQ>(e, zero);
-        let gt = |e| _mm256_cmp_pd::<_CMP_GT_OQ>(e, zero);
-        let neg = _mm256_or_pd(_mm256_or_pd(lt(u), lt(v)), lt(w));
-        let pos = _mm256_or_pd(_mm256_or_pd(gt(u), gt(v)), gt(w));
-        let out = _mm256_movemask_pd(_mm256_and_pd(neg, pos)) as u32;
+        // The scalar sign test `(u < 0 | v < 0 | w < 0) & (u > 0 | v > 0 | w > 0)`, on
+        // the sign bits: no valid lane has a zero now, and none is NaN on the fast
+        // path (|x|, |y| < 2¹³⁰ and |sx|, |sy| ≤ 1, so no product overflows), so each
+        // value is < 0 exactly when its sign bit is set, and the signs are mixed
+        // exactly when they are not all equal. (A NaN from a non-finite vertex would
+        // only decide whether `solve` rejects the lane instead: its `t` is NaN.)
+        let sign = |e| _mm256_movemask_pd(e) as u32;
+        let (su, sv, sw) = (sign(u), sign(v), sign(w));
+        let out = (su ^ sv) | (su ^ sw);
         let mask = valid & !out;
         if mask == 0 {
             return Quad::Miss;
