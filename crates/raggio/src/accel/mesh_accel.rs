@@ -484,10 +484,30 @@ impl MeshAccel {
         let rank = |_: &_, _| (0, 0);
         match self.traverse::<SMALL_STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group) {
             Ok(hit) => hit,
-            Err(Overflow) => self
-                .traverse::<STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group)
-                .unwrap_or_else(|_| unreachable!("STACK holds any traversal")),
+            Err(Overflow) => self.query_sse2_deep::<ANY>(&rt, &rb, t_min, t_max),
         }
+    }
+
+    /// [`MeshAccel::query_sse2`] again with the full stack, out of line (a ray whose
+    /// traversal overflowed [`SMALL_STACK`]; the same visits, so the same hit). Apart,
+    /// so that the closures of `query_sse2` are used once each and inlined.
+    #[cold]
+    #[inline(never)]
+    fn query_sse2_deep<const ANY: bool>(
+        &self,
+        rt: &RayTri,
+        rb: &RayBox4,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<Hit> {
+        let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
+            self.table_scalar::<ANY>(rt, g, t_min, t_max, best)
+        };
+        let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
+        let limit = |t| rb.limit(t);
+        let rank = |_: &_, _| (0, 0);
+        self.traverse::<STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group)
+            .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
     /// [`MeshAccel::query_sse2`] out of line: the AVX2 query's way for rays off the

@@ -26,11 +26,10 @@
 
 use crate::mesh::RayTri;
 use std::arch::x86_64::{
-    __m256, __m256d, __m256i, _mm256_castpd_si256, _mm256_castps256_ps128,
-    _mm256_castsi256_ps, _mm256_cmp_pd, _mm256_cvtepu8_epi32, _mm256_cvtps_pd,
-    _mm256_extract_epi64, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd,
-    _mm256_permutevar8x32_ps, _mm256_set1_pd, _mm256_setr_epi32, _mm256_setzero_pd, _mm256_sub_pd,
-    _mm_cvtsi32_si128, _CMP_EQ_OQ,
+    __m256, __m256d, __m256i, _mm256_castpd_si256, _mm256_castps256_ps128, _mm256_castsi256_ps,
+    _mm256_cmp_pd, _mm256_cvtepu8_epi32, _mm256_cvtps_pd, _mm256_extract_epi64, _mm256_movemask_pd,
+    _mm256_mul_pd, _mm256_or_pd, _mm256_permutevar8x32_ps, _mm256_set1_pd, _mm256_setr_epi32,
+    _mm256_setzero_pd, _mm256_sub_pd, _mm_cvtsi32_si128, _CMP_EQ_OQ,
 };
 
 /// The outcome of [`RayTri4::test`] on one group.
