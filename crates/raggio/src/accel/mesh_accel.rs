@@ -46,6 +46,10 @@ const SMALL_STACK: usize = 32;
 /// A traversal ran out of stack.
 struct Overflow;
 
+/// The number of rays that restarted with the full stack (for the tests).
+#[cfg(test)]
+static RESTARTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// An eight-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
 /// the vertices, so queries need only the ray.
 ///
@@ -500,6 +504,8 @@ impl MeshAccel {
         t_min: f64,
         t_max: f64,
     ) -> Option<Hit> {
+        #[cfg(test)]
+        RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
             self.table_scalar::<ANY>(rt, g, t_min, t_max, best)
         };
@@ -554,6 +560,8 @@ impl MeshAccel {
         t_min: f64,
         t_max: f64,
     ) -> Option<Hit> {
+        #[cfg(test)]
+        RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         self.traverse_avx2::<STACK, ANY>(rt, r8, t_min, t_max)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
@@ -982,6 +990,63 @@ fn half_area(n: &Node) -> f32 {
 mod tests {
     use super::*;
     use crate::mesh::icosphere::icosphere;
+
+    /// Rays whose traversal needs more than [`SMALL_STACK`] entries (a soup of large
+    /// triangles all across the same cube: every child of every node is entered, seven
+    /// entries pushed per level) restart with the full stack and still find brute
+    /// force's hit, on the AVX2 and the SSE2 traversal alike, bit for bit.
+    #[test]
+    fn rays_that_overflow_the_small_stack_restart_and_agree() {
+        use std::sync::atomic::Ordering::Relaxed;
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut coord = || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((x >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        };
+        let n = 20_000;
+        let positions: Vec<[f32; 3]> = (0..3 * n).map(|_| [coord(), coord(), coord()]).collect();
+        let indices = (0..n as u32)
+            .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect();
+        let m = TriangleMesh::new(positions, None, None, indices).unwrap().0;
+        let fast = MeshAccel::build(&m);
+        let mut sse2 = fast.clone();
+        sse2.set_avx2(false);
+        let before = RESTARTS.load(Relaxed);
+        for i in 0..100 {
+            let o = Point3::new(3.0, f64::from(coord()) * 0.5, f64::from(coord()) * 0.5);
+            let ray = Ray::new(o, Point3::new(-1.0, 0.01 * f64::from(i % 7), 0.02));
+            let want = m.intersect_brute(&ray, 0.0, f64::INFINITY);
+            for acc in [&fast, &sse2] {
+                let got = acc.nearest(&ray, 0.0, f64::INFINITY);
+                let (tri, h) = want.expect("the soup fills the cube");
+                let (t, tri2, b) = got.expect("brute force hits");
+                assert_eq!(t.to_bits(), h.t.to_bits(), "ray {ray:?}");
+                // On a tie either triangle may be reported; at the same t, with its own
+                // barycentrics.
+                if tri2 != tri {
+                    let [p, q, r] = m.vertices(tri2 as usize);
+                    let own = RayTri::new(&ray)
+                        .and_then(|rt| rt.intersect(p, q, r, 0.0, f64::INFINITY))
+                        .expect("the reported triangle is hit");
+                    assert_eq!((own.t, own.b[1], own.b[2]), (t, b[0], b[1]));
+                }
+                assert!(acc.any(&ray, 0.0, f64::INFINITY));
+            }
+            let bits =
+                |h: Option<Hit>| h.map(|(t, tri, b)| (t.to_bits(), tri, b.map(f64::to_bits)));
+            assert_eq!(
+                bits(fast.nearest(&ray, 0.0, f64::INFINITY)),
+                bits(sse2.nearest(&ray, 0.0, f64::INFINITY))
+            );
+        }
+        assert!(
+            RESTARTS.load(Relaxed) > before,
+            "no ray overflowed the small stack"
+        );
+    }
 
     /// The AVX2 query's fused per-ray setup (`wide_avx::setup`) against the scalar
     /// constructors, bit for bit (checked inside the query in test builds): on rays
