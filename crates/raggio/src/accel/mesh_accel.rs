@@ -601,8 +601,9 @@ impl MeshAccel {
     /// found (children pushed unsorted). With `RANK`, the children are ordered by their
     /// ranks, from `rank(entries, e)`: the masks of the lanes whose entry is below `e`
     /// and equal to it (packed comparisons and `popcnt` in the AVX2 traversal); else by
-    /// an insertion sort (the SSE2 one, where baseline x86-64 has no `popcnt`). `Err(Overflow)` if the stack ran out (never
-    /// with [`STACK`] entries); the traversal does not depend on `N` otherwise.
+    /// an insertion sort (the SSE2 one, where baseline x86-64 has no `popcnt`).
+    /// `Err(Overflow)` if the stack ran out (never with [`STACK`] entries); the
+    /// traversal does not depend on `N` otherwise.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn traverse<const N: usize, const ANY: bool, const RANK: bool>(
