@@ -466,7 +466,7 @@ impl MeshAccel {
             // instructions (callgrind on 200 K of them: 2 540 against 3 330 per ray) and
             // was 15 % faster per core (`examples/trace_rays` with and without
             // `--no-avx2`, medians of 8 alternating runs: 3.70 against 3.21 Mrays/s);
-            // the only `unsafe` in the crate.
+            // the accelerator's only `unsafe` (the renderer's is `math/lanes_avx.rs`).
             #[allow(unsafe_code)]
             return unsafe { self.query_avx2::<ANY>(ray, t_min, t_max) };
         }

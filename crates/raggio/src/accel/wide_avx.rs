@@ -11,8 +11,8 @@
 //!
 //! Every function here is a safe `#[target_feature]` function: the intrinsics it uses
 //! take no pointers (rows are gathered with `_mm256_setr_ps`, which LLVM turns into one
-//! unaligned load), so the only `unsafe` is the call into the AVX2 traversal after
-//! `is_x86_feature_detected!` has said yes.
+//! unaligned load), so the accelerator's only `unsafe` is the call into the AVX2
+//! traversal after `is_x86_feature_detected!` has said yes.
 
 use super::bvh::round_down;
 #[cfg(test)]
