@@ -211,6 +211,25 @@ impl<V: Lanes4> Skip<V> {
     }
 }
 
+/// `Plane::hit_t`'s denominator `d·n` and distance `(p − o)·n / d·n` in lanes, term by
+/// term in its order, for [`World::nearest_t4`] and [`World::occluded4`].
+#[inline(always)]
+fn plane_t4<V: Lanes4>(p: &Plane, origin: [V; 3], direction: [V; 3]) -> (V, V) {
+    let [ox, oy, oz] = origin;
+    let [dx, dy, dz] = direction;
+    let (nx, ny, nz) = (
+        V::splat(p.normal.x),
+        V::splat(p.normal.y),
+        V::splat(p.normal.z),
+    );
+    let denom = dx * nx + dy * ny + dz * nz;
+    let t = ((V::splat(p.point.x) - ox) * nx
+        + (V::splat(p.point.y) - oy) * ny
+        + (V::splat(p.point.z) - oz) * nz)
+        / denom;
+    (denom, t)
+}
+
 /// [`Best::offer`] in lanes, where `take` is set: nearer, or as near and earlier in the
 /// scene. (A function, not a closure: see the note in `math/lanes.rs`.)
 #[inline(always)]
@@ -457,12 +476,7 @@ impl World {
         // Plane::hit_t likewise; `t >= eps` already rules out NaN and −∞, so `t < ∞`
         // is `t.is_finite()`.
         for (p, i) in &ix.planes {
-            let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
-            let denom = dx * nx + dy * ny + dz * nz;
-            let t = ((splat(p.point.x) - ox) * nx
-                + (splat(p.point.y) - oy) * ny
-                + (splat(p.point.z) - oz) * nz)
-                / denom;
+            let (denom, t) = plane_t4(p, rays.origin, rays.direction);
             let ok = denom.cmp_ne(splat(0.0))
                 & t.cmp_ge(eps)
                 & t.cmp_le(best_t)
@@ -649,12 +663,7 @@ impl World {
             if skip.all(*i) {
                 continue;
             }
-            let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
-            let denom = dx * nx + dy * ny + dz * nz;
-            let t = ((splat(p.point.x) - ox) * nx
-                + (splat(p.point.y) - oy) * ny
-                + (splat(p.point.z) - oz) * nz)
-                / denom;
+            let (denom, t) = plane_t4(p, origin, direction);
             blocked |= denom.cmp_ne(zero)
                 & t.cmp_ge(eps)
                 & t.cmp_le(t_max)
