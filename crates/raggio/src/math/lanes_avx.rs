@@ -6,8 +6,11 @@
 //! f64 divisions, square roots and blends that one AVX instruction does where SSE2 needs
 //! two. Building the whole crate for x86-64-v3 made the lit benchmark scene 23 % faster
 //! with the same image, but a binary that needs AVX2 does not run everywhere; this
-//! module gets the gain at run time instead. Operator impls (`Add::add`, …) cannot be
-//! `#[target_feature]` functions, so each calls its intrinsic in an `unsafe` block.
+//! module gets the gain at run time instead: the lit bench scene (1920×1080, 16 spp,
+//! 2 threads) renders in 0.583 s against 0.784 s without it (−26 %), the flat one in
+//! 0.331 s against 0.367 s (medians of 5 alternating processes, `bench/README.md`).
+//! Operator impls (`Add::add`, …) cannot be `#[target_feature]` functions, so each
+//! calls its intrinsic in an `unsafe` block.
 //!
 //! Why it is sound: [`Avx`] is private to this module, so only [`run`] makes or sees
 //! one, and `run` calls the computation only after `is_x86_feature_detected!` has
