@@ -184,7 +184,7 @@ fn tile_with<C: Camera>(
     let spp = scene.image.samples as usize;
     samples.resize(spp, [0.0; 2]);
     let pixels = PixelSamples::new(scene, seed);
-    let filter = scene.image.filter;
+    let filter = pixels.filter;
     let weighted = pixels.spread && !filter.equal_weights();
     let uses_lens = camera.uses_lens();
     // The box filter and no lens: a quad path, if the world is one of theirs.
@@ -211,13 +211,7 @@ fn tile_with<C: Camera>(
     for row in tile.y0..tile.y1 {
         for col in tile.x0..tile.x1 {
             let mut rng = pixels.fill(col, row, samples);
-            let mut tracer = Tracer {
-                world: &scene.world,
-                integrator: scene.integrator,
-                depth: 0,
-                rng: &mut rng,
-                stats: &mut stats,
-            };
+            let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
             let mut sum = Color::BLACK;
             let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
             let mut add = |l: Color, offset: [f64; 2]| {
@@ -376,13 +370,7 @@ impl<C: Camera> WithLanes for QuadTile<'_, C> {
         for row in tile.y0..tile.y1 {
             for col in tile.x0..tile.x1 {
                 let mut rng = pixels.fill(col, row, samples);
-                let mut tracer = Tracer {
-                    world: &scene.world,
-                    integrator: scene.integrator,
-                    depth: 0,
-                    rng: &mut rng,
-                    stats: &mut stats,
-                };
+                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
                 let mut sum4 = V::zero();
                 // The general path, for the quads this one hands back and the samples
                 // left over.
@@ -698,13 +686,8 @@ mod tests {
                 taken += 1;
                 let mut stats = RayStats::default();
                 for (k, lane) in lanes.iter().enumerate() {
-                    let mut tracer = Tracer {
-                        world: &scene.world,
-                        integrator: scene.integrator,
-                        depth: 0,
-                        rng: &mut rng,
-                        stats: &mut stats,
-                    };
+                    let mut tracer =
+                        Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
                     let l = tracer.trace_primary(&rays4.get(k));
                     let lane = lane.to_array();
                     assert_eq!(

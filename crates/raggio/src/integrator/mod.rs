@@ -71,7 +71,24 @@ pub struct Tracer<'a> {
     pub stats: &'a mut RayStats,
 }
 
-impl Tracer<'_> {
+impl<'a> Tracer<'a> {
+    /// The tracer of one camera sample (depth 0) in `world`, drawing from `rng` and
+    /// counting its rays in `stats`.
+    pub fn new(
+        world: &'a World,
+        integrator: Integrator,
+        rng: &'a mut Pcg32,
+        stats: &'a mut RayStats,
+    ) -> Tracer<'a> {
+        Tracer {
+            world,
+            integrator,
+            depth: 0,
+            rng,
+            stats,
+        }
+    }
+
     /// The radiance arriving along a camera ray.
     #[inline]
     pub fn trace_primary(&mut self, ray: &Ray) -> Color {
