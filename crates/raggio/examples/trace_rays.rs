@@ -149,6 +149,7 @@ struct Args {
     runs: usize,
     hits: Option<PathBuf>,
     no_avx2: bool,
+    packets: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -158,6 +159,7 @@ fn parse_args() -> Result<Args, String> {
     let mut hits = None;
     let mut accel = "mesh".to_string();
     let mut no_avx2 = false;
+    let mut packets = false;
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -175,13 +177,14 @@ fn parse_args() -> Result<Args, String> {
                     .ok_or("--accel needs mesh or bvh")?;
             }
             "--no-avx2" => no_avx2 = true,
+            "--packets" => packets = true,
             "--hits" => hits = Some(PathBuf::from(it.next().ok_or("--hits needs a directory")?)),
             _ if mesh.is_none() => mesh = Some(PathBuf::from(a)),
             _ => rays.push(PathBuf::from(a)),
         }
     }
     let mesh = mesh
-        .ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh] [--no-avx2]")?;
+        .ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh] [--no-avx2] [--packets]")?;
     Ok(Args {
         accel,
         mesh,
@@ -189,26 +192,48 @@ fn parse_args() -> Result<Args, String> {
         runs,
         hits,
         no_avx2,
+        packets,
     })
 }
 
 /// Traces every ray of `rays` over `[0, ∞]`, storing `t` and the triangle of each hit;
-/// returns the number of hits. Not inlined, so that a profiler (`valgrind --tool=callgrind
+/// returns the number of hits. With `packets` (and `MeshAccel`), in batches of
+/// `BATCH` rays through `MeshAccel::nearest_many` (packets of eight coherent rays),
+/// else ray by ray. Not inlined, so that a profiler (`valgrind --tool=callgrind
 /// --toggle-collect='*trace_rays5trace*'`) can count the tracing alone.
 #[inline(never)]
 fn trace(
     accel: &Accel,
     mesh: &TriangleMesh,
     rays: &[Ray],
+    packets: bool,
     ts: &mut [f64],
     tris: &mut [u32],
 ) -> usize {
+    /// Rays per `nearest_many` call: its output stays in the caches.
+    const BATCH: usize = 4096;
     let mut hits = 0usize;
-    for (i, ray) in rays.iter().enumerate() {
-        if let Some((t, tri, _)) = accel.nearest(mesh, ray, 0.0, f64::INFINITY) {
+    let mut store = |i: usize, hit: Option<(f64, u32, [f64; 2])>| {
+        if let Some((t, tri, _)) = hit {
             hits += 1;
             ts[i] = t;
             tris[i] = tri;
+        }
+    };
+    match accel {
+        Accel::Mesh(a) if packets => {
+            let mut out = Vec::with_capacity(BATCH);
+            for (b, batch) in rays.chunks(BATCH).enumerate() {
+                a.nearest_many(batch, 0.0, f64::INFINITY, &mut out);
+                for (j, &hit) in out.iter().enumerate() {
+                    store(b * BATCH + j, hit);
+                }
+            }
+        }
+        _ => {
+            for (i, ray) in rays.iter().enumerate() {
+                store(i, accel.nearest(mesh, ray, 0.0, f64::INFINITY));
+            }
         }
     }
     hits
@@ -250,9 +275,10 @@ fn run() -> Result<(), String> {
     };
     let n = mesh.triangle_count() as f64;
     println!(
-        "build accel={} avx2={avx2} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
+        "build accel={} avx2={avx2} packets={} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
          mesh_bytes_per_tri={:.1} accel_bytes_per_tri={:.1} total_bytes_per_tri={:.1}",
         accel.name(),
+        args.packets,
         mesh.memory_bytes() as f64 / n,
         accel.memory_bytes() as f64 / n,
         (mesh.memory_bytes() + accel.memory_bytes()) as f64 / n
@@ -267,7 +293,7 @@ fn run() -> Result<(), String> {
         let mut tris = vec![u32::MAX; rays.len()];
         for run in 0..args.runs {
             let (c0, t0) = (thread_cpu(), Instant::now());
-            let hits = trace(&accel, &mesh, &rays, &mut ts, &mut tris);
+            let hits = trace(&accel, &mesh, &rays, args.packets, &mut ts, &mut tris);
             let (wall, cpu) = (t0.elapsed().as_secs_f64(), thread_cpu() - c0);
             let m = rays.len() as f64 * 1e-6;
             println!(

@@ -24,6 +24,9 @@ use crate::ray::Ray;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
 
+#[cfg(target_arch = "x86_64")]
+mod packet;
+
 /// The branching factor of the tree.
 pub const WIDTH: usize = 8;
 
@@ -429,6 +432,39 @@ impl MeshAccel {
         self.query::<false>(ray, t_min, t_max)
     }
 
+    /// The nearest hits of `rays` in `[t_min, t_max]`, in order, in `out` (cleared
+    /// first): for each ray what [`MeshAccel::nearest`] returns, with the same `t` and
+    /// barycentrics bit for bit (on a tie, a ray through a shared edge, either
+    /// triangle may be reported, as there).
+    ///
+    /// With the AVX2 traversal, runs of eight rays whose directions have the same signs
+    /// go through the tree as one packet (`accel/mesh_accel/packet.rs`): faster for
+    /// coherent rays such as a camera's through neighbouring pixels, in order; other
+    /// rays go one by one.
+    pub fn nearest_many(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut Vec<Option<Hit>>) {
+        out.clear();
+        out.reserve(rays.len());
+        #[cfg(target_arch = "x86_64")]
+        let rays = if self.avx2 && !self.nodes.is_empty() {
+            let mut stack = [packet::Entry::default(); packet::PACKET_STACK];
+            let mut chunks = rays.chunks_exact(packet::PACKET);
+            for chunk in &mut chunks {
+                let packet = chunk.try_into().expect("a chunk of PACKET rays");
+                // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time
+                // CPUID detection of every feature `packet_avx2` enables) said yes.
+                // Why `unsafe` (calling a `#[target_feature]` function needs it): see
+                // `bench/README.md` for the packets' measured gain on coherent rays.
+                #[allow(unsafe_code)]
+                let hits = unsafe { self.packet_avx2(packet, t_min, t_max, &mut stack) };
+                out.extend(hits);
+            }
+            chunks.remainder()
+        } else {
+            rays
+        };
+        out.extend(rays.iter().map(|r| self.nearest(r, t_min, t_max)));
+    }
+
     /// Whether any triangle is hit in `[t_min, t_max]` (shadow rays): stops at the
     /// first hit found, unordered.
     #[inline]
@@ -486,7 +522,15 @@ impl MeshAccel {
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
         let rank = |_: &_, _| (0, 0);
-        match self.traverse::<SMALL_STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group) {
+        match self.traverse::<SMALL_STACK, ANY, false>(
+            (0, 0),
+            limit,
+            t_max,
+            test,
+            rank,
+            |_| {},
+            group,
+        ) {
             Ok(hit) => hit,
             Err(Overflow) => self.query_sse2_deep::<ANY>(&rt, &rb, t_min, t_max),
         }
@@ -512,7 +556,7 @@ impl MeshAccel {
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
         let rank = |_: &_, _| (0, 0);
-        self.traverse::<STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group)
+        self.traverse::<STACK, ANY, false>((0, 0), limit, t_max, test, rank, |_| {}, group)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
@@ -540,7 +584,7 @@ impl MeshAccel {
             Setup::Slow => return self.query_slow::<ANY>(ray, t_min, t_max),
             Setup::Fast(rt, r8) => (rt, r8),
         };
-        match self.traverse_avx2::<SMALL_STACK, ANY>(&rt, &r8, t_min, t_max) {
+        match self.traverse_avx2::<SMALL_STACK, ANY>((0, 0), &rt, &r8, t_min, t_max) {
             Ok(hit) => hit,
             Err(Overflow) => self.query_avx2_deep::<ANY>(&rt, &r8, t_min, t_max),
         }
@@ -562,16 +606,18 @@ impl MeshAccel {
     ) -> Option<Hit> {
         #[cfg(test)]
         RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.traverse_avx2::<STACK, ANY>(rt, r8, t_min, t_max)
+        self.traverse_avx2::<STACK, ANY>((0, 0), rt, r8, t_min, t_max)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
-    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries.
+    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries, of
+    /// the subtree `start` (a child `(index, count)`; the whole tree is `(0, 0)`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
     fn traverse_avx2<const N: usize, const ANY: bool>(
         &self,
+        start: (u32, u32),
         rt: &RayTri,
         r8: &RayBox8,
         t_min: f64,
@@ -590,10 +636,11 @@ impl MeshAccel {
         };
         let test = |n: &MeshNode, t32, _| r8.test(n, t32);
         let rank = |tn: &[f32; WIDTH], e| below(tn, e);
-        self.traverse::<N, ANY, true>(fast_limit, t_max, test, rank, fetch, group)
+        self.traverse::<N, ANY, true>(start, fast_limit, t_max, test, rank, fetch, group)
     }
 
-    /// The traversal with a stack of `N` entries, the far limit of box entries for a
+    /// The traversal of the subtree `start` (a child `(index, count)`; the whole tree
+    /// is `(0, 0)`) with a stack of `N` entries, the far limit of box entries for a
     /// `t_max` (`RayBox4::limit`), the box test
     /// `test(node, round_up(t_max), t_max) -> (entries, hit mask)` and the leaf table
     /// test `table((offset, triangles, vertices), &mut t_max, &mut best) -> hit` (which
@@ -608,6 +655,7 @@ impl MeshAccel {
     #[allow(clippy::too_many_arguments)]
     fn traverse<const N: usize, const ANY: bool, const RANK: bool>(
         &self,
+        start: (u32, u32),
         limit_of: impl Fn(f64) -> f32,
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
@@ -632,7 +680,7 @@ impl MeshAccel {
                 sp += 1;
             }};
         }
-        let (mut at, mut count) = (0u32, 0u32);
+        let (mut at, mut count) = start;
         loop {
             if count == 0 {
                 let node = &self.nodes[at as usize];

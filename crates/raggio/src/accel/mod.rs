@@ -15,6 +15,8 @@ mod mesh_accel;
 mod tlas;
 #[cfg(target_arch = "x86_64")]
 mod tri_avx;
+#[cfg(target_arch = "x86_64")]
+mod tri_packet;
 pub mod wide;
 #[cfg(target_arch = "x86_64")]
 mod wide_avx;

@@ -21,11 +21,11 @@ use super::wide::{Node8, SLACK, WIDEN};
 use crate::mesh::RayTri;
 use crate::ray::Ray;
 use std::arch::x86_64::{
-    __m128i, __m256, __m256d, _mm256_add_ps, _mm256_and_pd, _mm256_castpd_ps, _mm256_castpd_si256,
-    _mm256_castps128_ps256, _mm256_castps_pd, _mm256_castps_si256, _mm256_castsi256_pd,
-    _mm256_castsi256_si128, _mm256_cmp_pd, _mm256_cmp_ps, _mm256_cvtpd_ps, _mm256_cvtps_pd,
-    _mm256_cvtsd_f64, _mm256_div_pd, _mm256_extract_epi32, _mm256_max_ps, _mm256_min_ps,
-    _mm256_movemask_pd, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_pd,
+    __m128, __m128i, __m256, __m256d, _mm256_add_ps, _mm256_and_pd, _mm256_castpd_ps,
+    _mm256_castpd_si256, _mm256_castps128_ps256, _mm256_castps_pd, _mm256_castps_si256,
+    _mm256_castsi256_pd, _mm256_castsi256_si128, _mm256_cmp_pd, _mm256_cmp_ps, _mm256_cvtpd_ps,
+    _mm256_cvtps_pd, _mm256_cvtsd_f64, _mm256_div_pd, _mm256_extract_epi32, _mm256_max_ps,
+    _mm256_min_ps, _mm256_movemask_pd, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_pd,
     _mm256_permutevar8x32_epi32, _mm256_permutevar8x32_ps, _mm256_set1_epi32, _mm256_set1_epi64x,
     _mm256_set1_pd, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setr_pd, _mm256_setr_ps,
     _mm256_setzero_pd, _mm256_sub_ps, _mm_add_epi32, _mm_and_si128, _mm_blendv_epi8,
@@ -56,20 +56,69 @@ fn row(r: &[f32; 8]) -> __m256 {
     _mm256_setr_ps(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7])
 }
 
-/// What [`setup`] makes of a ray.
+/// What [`setup`] makes of a ray (and [`prepare`], with `B` = [`RayParts`]).
 // Large by design: it is returned by value into the inlined query, in registers.
 #[allow(clippy::large_enum_variant)]
-pub(crate) enum Setup {
+pub(crate) enum Setup<B = RayBox8> {
     /// [`RayTri::new`] is `None` (a zero or non-finite direction, a non-finite origin):
     /// nothing is hit.
     Miss,
     /// The ray is off the `f32` fast path ([`RayBox4::is_fast`](super::wide::RayBox4::is_fast) is false).
     Slow,
     /// The triangle test's per-ray values and the box test's, broadcast.
-    Fast(RayTri, RayBox8),
+    Fast(RayTri, B),
 }
 
-/// `RayTri::new(ray)` and `RayBox8::new(&RayBox4::new(ray, t_min))` at once, with the
+/// A [`RayBox8`] before its broadcasts: the per-axis values in lanes 0–2 (lane 3 is
+/// unused), for the packets of `accel/mesh_accel/packet.rs`, which put one ray in
+/// each lane instead.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RayParts {
+    /// Bit `a` set: the near plane of axis `a` is the upper row.
+    pub negs: i32,
+    /// The origin rounded for the near planes.
+    pub o_near: __m128,
+    /// The origin rounded for the far planes.
+    pub o_far: __m128,
+    /// `1/d` in `f32`.
+    pub inv: __m128,
+    /// `t_min` rounded down.
+    pub t_min: f32,
+}
+
+impl RayParts {
+    /// The per-axis values broadcast to eight lanes: [`setup`]'s [`RayBox8`].
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(crate) fn broadcast(&self) -> RayBox8 {
+        let lane =
+            |v, a: i32| _mm256_permutevar8x32_ps(_mm256_castps128_ps256(v), _mm256_set1_epi32(a));
+        let axes = |v| [lane(v, 0), lane(v, 1), lane(v, 2)];
+        let n = self.negs;
+        RayBox8 {
+            neg: [n & 1 != 0, n & 2 != 0, n & 4 != 0],
+            o_near: axes(self.o_near),
+            o_far: axes(self.o_far),
+            inv: axes(self.inv),
+            t_min: _mm256_set1_ps(self.t_min),
+        }
+    }
+}
+
+/// [`prepare`] with the box test's values broadcast ([`RayBox8`]), for one ray's
+/// traversal.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn setup(ray: &Ray, t_min: f64) -> Setup {
+    match prepare(ray, t_min) {
+        Setup::Miss => Setup::Miss,
+        Setup::Slow => Setup::Slow,
+        Setup::Fast(rt, parts) => Setup::Fast(rt, parts.broadcast()),
+    }
+}
+
+/// `RayTri::new(ray)` and `RayBox8::new(&RayBox4::new(ray, t_min))` (before the
+/// broadcasts: [`RayParts`]) at once, with the
 /// same values bit for bit, computed on the three axes together: the five divisions
 /// (`1/d` per axis, `d[kx]/d[kz]`, `d[ky]/d[kz]`) as two packed ones (`1/d[kz]`, the
 /// triangle test's `sz`, is one of the three reciprocals, the same quotient), the
@@ -89,7 +138,7 @@ pub(crate) enum Setup {
 /// bits 1, as `next_up(0.0)`) and `−0` down (bits `0x8000_0001`, as `next_down(-0.0)`).
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(crate) fn setup(ray: &Ray, t_min: f64) -> Setup {
+pub(crate) fn prepare(ray: &Ray, t_min: f64) -> Setup<RayParts> {
     let (o, d) = (ray.origin, ray.direction);
     let ov = _mm256_setr_pd(o.x, o.y, o.z, 0.0);
     let dv = _mm256_setr_pd(d.x, d.y, d.z, 1.0);
@@ -174,19 +223,14 @@ pub(crate) fn setup(ray: &Ray, t_min: f64) -> Setup {
     let neg32 = narrow(negm);
     let o_near = _mm_castsi128_ps(_mm_blendv_epi8(hi, lo, neg32));
     let o_far = _mm_castsi128_ps(_mm_blendv_epi8(lo, hi, neg32));
-    let inv32 = _mm256_cvtpd_ps(inv);
-    let negs = _mm256_movemask_pd(negm);
-    let lane =
-        |v, a: i32| _mm256_permutevar8x32_ps(_mm256_castps128_ps256(v), _mm256_set1_epi32(a));
-    let axes = |v| [lane(v, 0), lane(v, 1), lane(v, 2)];
     Setup::Fast(
         rt,
-        RayBox8 {
-            neg: [negs & 1 != 0, negs & 2 != 0, negs & 4 != 0],
-            o_near: axes(o_near),
-            o_far: axes(o_far),
-            inv: axes(inv32),
-            t_min: _mm256_set1_ps(round_down(t_min)),
+        RayParts {
+            negs: _mm256_movemask_pd(negm),
+            o_near,
+            o_far,
+            inv: _mm256_cvtpd_ps(inv),
+            t_min: round_down(t_min),
         },
     )
 }

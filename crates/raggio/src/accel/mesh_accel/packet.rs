@@ -1,0 +1,599 @@
+//! Packets of eight rays through [`MeshAccel`]: the batch query
+//! [`MeshAccel::nearest_many`], which traces eight coherent rays (camera rays through
+//! neighbouring pixels) through the tree together, one ray per lane of an AVX2
+//! register.
+//!
+//! A single ray tests a node's eight children in the eight lanes; a packet tests one
+//! child at a time against its eight rays ("ray packets", Wald, Slusallek, Benthin and
+//! Wagner, "Interactive Rendering with Coherent Ray Tracing", *Eurographics* 2001; on
+//! wide trees as Embree's hybrid traversal does, Benthin, Wald, Woop, Ernst and Mark,
+//! "Combining Single and Packet-Ray Tracing for Arbitrary Ray Distributions on the
+//! Intel MIC Architecture", *IEEE TVCG* 2012). The box arithmetic per ray and node is
+//! the same either way; what the packet shares is everything else: the node's loads,
+//! the choice and ordering of the children, the stack, and the branches (a single
+//! coherent ray mispredicts about ten times). Leaves are tested ray by ray, each ray
+//! only on the leaves its own box test entered, with the single ray's four-triangle
+//! test.
+//!
+//! # Why every ray gets its single-ray hit
+//!
+//! Lane `r` of the packet's box test is [`RayBox8::test`](super::RayBox8::test) of ray
+//! `r`, operation for operation (the same `f32` values, the same order of operands in
+//! `max`/`min`, the same widened far distance), so a ray is in a child's mask exactly
+//! when its own test enters that child at its current `t_max`. A ray leaves the packet's
+//! traversal of a subtree only when its own test rejects the subtree's box, or when
+//! the entry distance its own test computed is beyond its limit (`fast_limit` of its
+//! nearest hit so far): the two rules by which the single-ray traversal skips a
+//! subtree, which never skip the leaf of the nearest triangle (the conservative test
+//! of [`super::super::wide`]). Its leaves are tested with its own values and `t_max`.
+//! So each ray's `t`, and barycentrics, are those of [`MeshAccel::nearest`] bit for
+//! bit; only the order in which leaves are visited differs, so on a tie (a ray through
+//! a shared edge, two triangles at the same `t`) the triangle reported may be the
+//! other one, which `nearest` allows too.
+//!
+//! A packet is traced only when all eight rays are on the `f32` fast path and their
+//! directions have the same signs (so the near and far rows of every box are the same
+//! for all lanes); other rays, and the rest of a batch that is not a multiple of eight,
+//! go one by one.
+
+use super::{
+    leaf_shape, table_header, table_words, Hit, MeshAccel, MeshNode, Overflow, QUAD_LANES,
+    SMALL_STACK, TABLE_SPAN, TABLE_VERTICES, WIDTH,
+};
+use crate::accel::bvh::round_up;
+use crate::accel::tri_avx::RayTri4;
+use crate::accel::tri_packet::{lanes as tri_lanes, Projected, RayTriLanes};
+use crate::accel::wide::{fast_limit, EMPTY, SLACK, WIDEN};
+use crate::accel::wide_avx::{prepare, RayParts, Setup};
+use crate::mesh::RayTri;
+use crate::ray::Ray;
+use std::arch::x86_64::{
+    __m128, __m256, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castps_si256,
+    _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpeq_epi32, _mm256_cvtss_f32, _mm256_extract_epi32,
+    _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_permute2f128_ps,
+    _mm256_permute_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setr_ps,
+    _mm256_sub_ps, _mm_extract_ps, _CMP_LE_OQ,
+};
+
+/// The rays of a packet (the eight `f32` lanes of an AVX2 register).
+pub(super) const PACKET: usize = 8;
+
+/// The packet traversal's stack: up to `WIDTH − 1` entries pushed per level. A packet
+/// that needs more is traced again ray by ray (never seen on the benchmark's rays).
+pub(super) const PACKET_STACK: usize = 48;
+
+/// Eight rays' box-test values, one ray per lane: the lanes of eight [`RayParts`].
+struct PacketBox {
+    /// Per axis the row of the near planes (`2a` or `2a + 1`, the same for all rays).
+    near: [usize; 3],
+    /// The origins rounded for the near planes, per axis.
+    o_near: [__m256; 3],
+    /// The origins rounded for the far planes, per axis.
+    o_far: [__m256; 3],
+    /// `1/d`, per axis.
+    inv: [__m256; 3],
+    /// `t_min` rounded down.
+    t_min: __m256,
+}
+
+/// A subtree the packet still has to visit: a node (`count` 0) or a leaf, the rays
+/// that entered it and their entry distances.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Entry {
+    /// Each ray's entry distance into the subtree's box.
+    tn: [f32; PACKET],
+    /// The node, or the leaf's first table.
+    at: u32,
+    /// 0 for a node, else the leaf's shape byte.
+    count: u32,
+    /// The rays (bit `r`: lane `r`) whose test entered the box.
+    rays: u32,
+}
+
+/// The packet traversal's stack, reused by the packets of a batch (zeroing it per
+/// packet took 3 kB of stores).
+pub(super) type Stack = [Entry; PACKET_STACK];
+
+/// Eight values as the lanes of a register.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn row(r: &[f32; 8]) -> __m256 {
+    _mm256_setr_ps(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7])
+}
+
+/// The eight lanes of `v`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lanes_of(v: __m256) -> [f32; 8] {
+    let i = _mm256_castps_si256(v);
+    let f = |b: i32| f32::from_bits(b as u32);
+    [
+        f(_mm256_extract_epi32::<0>(i)),
+        f(_mm256_extract_epi32::<1>(i)),
+        f(_mm256_extract_epi32::<2>(i)),
+        f(_mm256_extract_epi32::<3>(i)),
+        f(_mm256_extract_epi32::<4>(i)),
+        f(_mm256_extract_epi32::<5>(i)),
+        f(_mm256_extract_epi32::<6>(i)),
+        f(_mm256_extract_epi32::<7>(i)),
+    ]
+}
+
+/// Lanes 0–2 of `v`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn xyz(v: __m128) -> [f32; 3] {
+    let f = |b: i32| f32::from_bits(b as u32);
+    [
+        f(_mm_extract_ps::<0>(v)),
+        f(_mm_extract_ps::<1>(v)),
+        f(_mm_extract_ps::<2>(v)),
+    ]
+}
+
+/// The axes `kx, ky, kz` of the rays `rays` of a packet (all the same).
+#[inline]
+fn lanes_axes(lanes: &[Option<Lane>; PACKET], rays: u32) -> [usize; 3] {
+    match &lanes[(rays.trailing_zeros() as usize) % PACKET] {
+        Some(l) => [l.rt.kx, l.rt.ky, l.rt.kz],
+        None => [0, 1, 2],
+    }
+}
+
+/// The slots of `node` that hold a child (bit `c`: slot `c`).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn occupied(node: &MeshNode) -> u32 {
+    let c = &node.child;
+    let i = |j: usize| c[j] as i32;
+    let row = _mm256_setr_epi32(i(0), i(1), i(2), i(3), i(4), i(5), i(6), i(7));
+    let empty = _mm256_cmpeq_epi32(row, _mm256_set1_epi32(EMPTY as i32));
+    !(_mm256_movemask_ps(_mm256_castsi256_ps(empty)) as u32) & 0xff
+}
+
+/// The lanes of the bits of `m` as a full-lane mask.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lane_mask(m: u32) -> __m256 {
+    let bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    let sel = _mm256_and_si256(_mm256_set1_epi32(m as i32), bits);
+    _mm256_castsi256_ps(_mm256_cmpeq_epi32(sel, bits))
+}
+
+/// The least of the lanes of `v` in `m` (+∞ for none).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn min_of(v: __m256, m: u32) -> f32 {
+    let v = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), v, lane_mask(m));
+    let v = _mm256_min_ps(v, _mm256_permute2f128_ps::<1>(v, v));
+    let v = _mm256_min_ps(v, _mm256_permute_ps::<0b0100_1110>(v));
+    let v = _mm256_min_ps(v, _mm256_permute_ps::<0b1011_0001>(v));
+    _mm256_cvtss_f32(v)
+}
+
+impl PacketBox {
+    /// The packet of `parts`, with the near rows of the direction signs `negs` (the
+    /// lanes of rays with other signs are garbage, and must be kept inactive).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn new(parts: &[RayParts; PACKET], negs: i32) -> PacketBox {
+        let n = parts.map(|p| xyz(p.o_near));
+        let f = parts.map(|p| xyz(p.o_far));
+        let i = parts.map(|p| xyz(p.inv));
+        let axis = |v: &[[f32; 3]; PACKET], a: usize| row(&std::array::from_fn(|r| v[r][a]));
+        PacketBox {
+            near: std::array::from_fn(|a| 2 * a + usize::from(negs & (1 << a) != 0)),
+            o_near: std::array::from_fn(|a| axis(&n, a)),
+            o_far: std::array::from_fn(|a| axis(&f, a)),
+            inv: std::array::from_fn(|a| axis(&i, a)),
+            t_min: row(&parts.map(|p| p.t_min)),
+        }
+    }
+
+    /// Child `c` of `node` against the eight rays, each over `[t_min, t_max32]` (per
+    /// lane): the entry distances and the mask of the rays that enter it. Lane `r` is
+    /// ray `r`'s [`RayBox8::test`](super::RayBox8::test), step for step.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn test(&self, node: &MeshNode, c: usize, t_max32: __m256) -> (__m256, u32) {
+        let b = &node.bounds;
+        let mut tn = self.t_min;
+        let mut tf = t_max32;
+        for a in 0..3 {
+            let near = self.near[a];
+            // The far row is the other row of the axis.
+            let far = near ^ 1;
+            let n = _mm256_mul_ps(
+                _mm256_sub_ps(_mm256_set1_ps(b[near][c]), self.o_near[a]),
+                self.inv[a],
+            );
+            let f = _mm256_mul_ps(
+                _mm256_sub_ps(_mm256_set1_ps(b[far][c]), self.o_far[a]),
+                self.inv[a],
+            );
+            tn = _mm256_max_ps(n, tn);
+            tf = _mm256_min_ps(f, tf);
+        }
+        let far = _mm256_add_ps(
+            _mm256_mul_ps(tf, _mm256_set1_ps(WIDEN)),
+            _mm256_set1_ps(SLACK),
+        );
+        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, far)) as u32;
+        (tn, mask)
+    }
+}
+
+/// A ray's part of a packet: its triangle-test values and its nearest hit so far.
+#[derive(Clone, Copy)]
+struct Lane {
+    /// The triangle test's values.
+    rt: RayTri,
+    /// The box test's, for the single-ray traversal of a subtree.
+    parts: RayParts,
+    /// The nearest hit's `t` so far (`t_max` before any).
+    t_max: f64,
+    /// The nearest hit so far.
+    best: Option<Hit>,
+}
+
+/// The fewest rays of the same direction signs traced as a packet; fewer go one by one
+/// (random rays: a packet of two costs more than two single rays).
+const PACKET_MIN: u32 = 4;
+
+impl MeshAccel {
+    /// One packet: the eight rays' nearest hits in `[t_min, t_max]`, with `stack` as
+    /// scratch.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    pub(super) fn packet_avx2(
+        &self,
+        rays: &[Ray; PACKET],
+        t_min: f64,
+        t_max: f64,
+        stack: &mut Stack,
+    ) -> [Option<Hit>; PACKET] {
+        let mut out = [None; PACKET];
+        let mut lanes = [None; PACKET];
+        for (r, ray) in rays.iter().enumerate() {
+            match prepare(ray, t_min) {
+                Setup::Miss => {}
+                Setup::Slow => out[r] = self.query_slow::<false>(ray, t_min, t_max),
+                Setup::Fast(rt, parts) => {
+                    lanes[r] = Some(Lane {
+                        rt,
+                        parts,
+                        t_max,
+                        best: None,
+                    })
+                }
+            }
+        }
+        let mut left = 0u32;
+        for (r, l) in lanes.iter().enumerate() {
+            left |= u32::from(l.is_some()) << r;
+        }
+        let Some(any) = lanes.iter().flatten().next().copied() else {
+            return out;
+        };
+        // The lanes of misses and slow rays are never active: any values do.
+        let parts = lanes.map(|l| l.map_or(any.parts, |l| l.parts));
+        // One packet per set of direction signs and dominant axis `kz` (which with the
+        // signs fixes `kx` and `ky`): a coherent packet has one, or two where its rays
+        // cross a plane where one of them changes.
+        while left != 0 {
+            let first = lanes[left.trailing_zeros() as usize].unwrap_or(any);
+            let key = |l: &Lane| (l.parts.negs, l.rt.kz);
+            let mut group = 0u32;
+            for (r, l) in lanes.iter().enumerate() {
+                let same = l.is_some_and(|l| key(&l) == key(&first));
+                group |= u32::from(left & (1 << r) != 0 && same) << r;
+            }
+            left &= !group;
+            let packed = group.count_ones() >= PACKET_MIN && {
+                let rt = |r: usize| match &lanes[r] {
+                    Some(l) if group & (1 << r) != 0 => l.rt,
+                    _ => first.rt,
+                };
+                let tri = [0, 4].map(|h| RayTriLanes::new([0, 1, 2, 3].map(|i| rt(h + i))));
+                let pb = PacketBox::new(&parts, first.parts.negs);
+                self.traverse_packet(&pb, &tri, &mut lanes, group, t_min, t_max, stack)
+                    .is_ok()
+            };
+            let mut m = group;
+            while m != 0 {
+                let r = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let Some(l) = &mut lanes[r] else { continue };
+                if !packed {
+                    // Alone, from the root (after an overflow, below the nearest hit
+                    // the packet found, which stays right).
+                    let _ = self.single(l, (0, 0), t_min, t_max);
+                }
+                out[r] = l.best;
+            }
+        }
+        out
+    }
+
+    /// The ray of `lane` alone through the subtree `start`, over `[t_min, lane.t_max]`
+    /// (its nearest hit so far): a hit there becomes its nearest. `None` if the
+    /// traversal overflowed the stack; then the ray is traced from the root with the
+    /// full stack, over `[t_min, t_max]`.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[inline]
+    fn single(&self, lane: &mut Lane, start: (u32, u32), t_min: f64, t_max: f64) -> Option<()> {
+        let r8 = lane.parts.broadcast();
+        match self.traverse_avx2::<SMALL_STACK, false>(start, &lane.rt, &r8, t_min, lane.t_max) {
+            Ok(Some(h)) => {
+                lane.t_max = h.0;
+                lane.best = Some(h);
+            }
+            Ok(None) => {}
+            Err(Overflow) => {
+                lane.best = self.query_avx2_deep::<false>(&lane.rt, &r8, t_min, t_max);
+                return None;
+            }
+        }
+        Some(())
+    }
+
+    /// The leaf `(at, count)` against the ray of `lane`: whether it shrank the ray's
+    /// nearest hit.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[inline]
+    fn leaf(&self, lane: &mut Lane, (at, count): (u32, u32), t_min: f64) -> bool {
+        let r4 = RayTri4::new(&lane.rt);
+        let mut found = false;
+        let mut g = at as usize;
+        let (mut n, mut nv, mut last) = leaf_shape(count as u8);
+        loop {
+            found |= self.table_avx2::<false>(
+                &lane.rt,
+                &r4,
+                (g, n, nv),
+                t_min,
+                &mut lane.t_max,
+                &mut lane.best,
+            );
+            if last {
+                return found;
+            }
+            g += table_words(n, nv);
+            (n, nv, last) = table_header(self.leaves[g]);
+        }
+    }
+
+    /// The leaf `(at, count)` against the packet's rays `rays` (whose values `tri`
+    /// holds, four to a half): the rays whose nearest hit it shrank.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[inline]
+    fn leaf_packet(
+        &self,
+        tri: &[RayTriLanes; 2],
+        lanes: &mut [Option<Lane>; PACKET],
+        rays: u32,
+        (at, count): (u32, u32),
+        t_min: f64,
+    ) -> u32 {
+        let mut found = 0;
+        let mut g = at as usize;
+        let (mut n, mut nv, mut last) = leaf_shape(count as u8);
+        loop {
+            found |= self.table_packet(tri, lanes, rays, (g, n, nv), t_min);
+            if last {
+                return found;
+            }
+            g += table_words(n, nv);
+            (n, nv, last) = table_header(self.leaves[g]);
+        }
+    }
+
+    /// The `n` triangles over `nv` vertices of the leaf table at `g` against the rays
+    /// `rays`, each over `[t_min, its nearest hit so far]`, in order: the same hits as
+    /// [`MeshAccel::table_avx2`] per ray. The rays whose nearest hit shrank.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[inline]
+    fn table_packet(
+        &self,
+        tri: &[RayTriLanes; 2],
+        lanes: &mut [Option<Lane>; PACKET],
+        rays: u32,
+        (g, n, nv): (usize, usize, usize),
+        t_min: f64,
+    ) -> u32 {
+        // One bounds check for the table, as in `table_avx2`.
+        let tab: &[u32; TABLE_SPAN] = self.leaves[g..g + TABLE_SPAN]
+            .try_into()
+            .expect("TABLE_SPAN spare words");
+        let word = |i: usize| tab[i % TABLE_SPAN];
+        let rows = table_words(n, 0);
+        let [kx, ky, kz] = lanes_axes(lanes, rays);
+        let mut found = 0u32;
+        // Rays with an edge function of zero: the whole table again, alone (what
+        // `table_avx2` does for them too).
+        let mut scalar = 0u32;
+        for (h, t) in tri.iter().enumerate() {
+            let half = (rays >> (4 * h)) & 15;
+            if half == 0 {
+                continue;
+            }
+            // Every slot projected, without a branch (those beyond `nv` read other
+            // words of the table, and are never used).
+            let vertex = |i: usize| {
+                let w = |a: usize| f32::from_bits(word(rows + a * nv + i));
+                [w(kx), w(ky), w(kz)]
+            };
+            let p: [Projected; TABLE_VERTICES] = std::array::from_fn(|i| t.project(vertex(i)));
+            let mut valid = half;
+            for k in 0..n {
+                let quad = 7 * (k / QUAD_LANES);
+                let shift = 8 * (k % QUAD_LANES);
+                let corner = |j: usize| &p[((word(quad + j) >> shift) & 7) as usize];
+                let (a, b, c) = (corner(0), corner(1), corner(2));
+                let res = RayTriLanes::test(a, b, c, valid);
+                if res.zero != 0 {
+                    valid &= !res.zero;
+                    scalar |= res.zero << (4 * h);
+                }
+                let mut pass = res.pass;
+                if pass == 0 {
+                    continue;
+                }
+                let e = res.e.map(|v| tri_lanes(v));
+                let z = [a[2], b[2], c[2]].map(|v| tri_lanes(v));
+                while pass != 0 {
+                    let l = pass.trailing_zeros() as usize;
+                    pass &= pass - 1;
+                    let r = 4 * h + l;
+                    let Some(lane) = &mut lanes[r] else { continue };
+                    let pick = |v: &[[f64; 4]; 3]| [v[0][l], v[1][l], v[2][l]];
+                    if let Some(hit) = lane.rt.solve(pick(&e), pick(&z), t_min, lane.t_max) {
+                        lane.t_max = hit.t;
+                        let t = word(quad + 3 + k % QUAD_LANES);
+                        lane.best = Some((hit.t, t, [hit.b[1], hit.b[2]]));
+                        found |= 1 << r;
+                    }
+                }
+            }
+        }
+        while scalar != 0 {
+            let r = scalar.trailing_zeros() as usize;
+            scalar &= scalar - 1;
+            if let Some(lane) = &mut lanes[r] {
+                let hit = self.table_scalar::<false>(
+                    &lane.rt,
+                    (g, n, nv),
+                    t_min,
+                    &mut lane.t_max,
+                    &mut lane.best,
+                );
+                found |= u32::from(hit) << r;
+            }
+        }
+        found
+    }
+
+    /// The traversal of the packet's rays `active`: near-first by the least entry
+    /// distance of the rays that enter a child; each ray's leaves tested with its own
+    /// values, and a subtree that only one ray enters traversed by that ray alone.
+    /// `Err(Overflow)` if `stack` ran out.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn traverse_packet(
+        &self,
+        pb: &PacketBox,
+        tri: &[RayTriLanes; 2],
+        lanes: &mut [Option<Lane>; PACKET],
+        active: u32,
+        t_min: f64,
+        t_max: f64,
+        stack: &mut Stack,
+    ) -> Result<(), Overflow> {
+        let mut t_max32 = [round_up(t_max); PACKET];
+        let mut limit = [fast_limit(t_max); PACKET];
+        let mut sp = 0usize;
+        let (mut at, mut count, mut active) = (0u32, 0u32, active);
+        // The children of a node entered by some active ray: entries, rays, slot.
+        let mut hit = [([0f32; PACKET], 0u32, 0usize); WIDTH];
+        loop {
+            if active & (active - 1) == 0 {
+                // One ray: alone, with the single-ray traversal.
+                let r = active.trailing_zeros() as usize;
+                let Some(lane) = &mut lanes[r] else {
+                    unreachable!("active rays have lanes")
+                };
+                let done = if count == 0 {
+                    self.single(lane, (at, count), t_min, t_max).is_some()
+                } else {
+                    self.leaf(lane, (at, count), t_min);
+                    true
+                };
+                if !done {
+                    // Overflowed and traced from the root: its hit is final.
+                    t_max32[r] = f32::NEG_INFINITY;
+                    limit[r] = f32::NEG_INFINITY;
+                } else if lane.best.is_some() {
+                    t_max32[r] = round_up(lane.t_max);
+                    limit[r] = fast_limit(lane.t_max);
+                }
+            } else if count == 0 {
+                let node = &self.nodes[at as usize];
+                let tmax = row(&t_max32);
+                let mut k = 0;
+                // Without a branch per child (which ones are entered is what a
+                // predictor cannot guess): every child's result is written, and kept
+                // when some ray entered it.
+                let mut valid = occupied(node);
+                while valid != 0 {
+                    let c = valid.trailing_zeros() as usize;
+                    valid &= valid - 1;
+                    let (tn, m) = pb.test(node, c, tmax);
+                    let m = m & active;
+                    hit[k] = (lanes_of(tn), m, c);
+                    k += usize::from(m != 0);
+                }
+                let go = |(tn, m, c): ([f32; PACKET], u32, usize)| Entry {
+                    tn,
+                    at: node.child[c],
+                    count: u32::from(node.count[c]),
+                    rays: m,
+                };
+                if k == 1 {
+                    let e = go(hit[0]);
+                    (at, count, active) = (e.at, e.count, e.rays);
+                    continue;
+                }
+                if k > 1 {
+                    if sp + k - 1 > PACKET_STACK {
+                        return Err(Overflow);
+                    }
+                    // Nearest first by each child's least entry among its rays: an
+                    // insertion sort of two to eight.
+                    let mut order = [(0f32, 0usize); WIDTH];
+                    for (j, h) in hit[..k].iter().enumerate() {
+                        let key = min_of(row(&h.0), h.1);
+                        let mut i = j;
+                        while i > 0 && order[i - 1].0 > key {
+                            order[i] = order[i - 1];
+                            i -= 1;
+                        }
+                        order[i] = (key, j);
+                    }
+                    for &(_, j) in order[1..k].iter().rev() {
+                        stack[sp] = go(hit[j]);
+                        sp += 1;
+                    }
+                    let e = go(hit[order[0].1]);
+                    (at, count, active) = (e.at, e.count, e.rays);
+                    continue;
+                }
+            } else {
+                let mut m = self.leaf_packet(tri, lanes, active, (at, count), t_min);
+                while m != 0 {
+                    let r = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if let Some(lane) = &lanes[r] {
+                        t_max32[r] = round_up(lane.t_max);
+                        limit[r] = fast_limit(lane.t_max);
+                    }
+                }
+            }
+            // The next subtree some ray still has to visit: those whose entry is
+            // within their limit.
+            loop {
+                if sp == 0 {
+                    return Ok(());
+                }
+                sp -= 1;
+                let e = &stack[sp];
+                let within =
+                    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(row(&e.tn), row(&limit))) as u32;
+                let rays = e.rays & within;
+                if rays != 0 {
+                    (at, count, active) = (e.at, e.count, rays);
+                    break;
+                }
+            }
+        }
+    }
+}
