@@ -287,8 +287,14 @@ impl MeshAccel {
                 let same = l.is_some_and(|l| key(&l) == key(&first));
                 group |= u32::from(left & (1 << r) != 0 && same) << r;
             }
+            let coherent = group.count_ones() >= PACKET_MIN;
+            if !coherent {
+                // Incoherent rays (random ones: eight sign patterns among eight rays):
+                // the rest go one by one, without looking for more groups.
+                group = left;
+            }
             left &= !group;
-            let packed = group.count_ones() >= PACKET_MIN && {
+            let packed = coherent && {
                 let rt = |r: usize| match &lanes[r] {
                     Some(l) if group & (1 << r) != 0 => l.rt,
                     _ => first.rt,
