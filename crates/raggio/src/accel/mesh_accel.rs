@@ -446,19 +446,16 @@ impl MeshAccel {
         out.reserve(rays.len());
         #[cfg(target_arch = "x86_64")]
         let rays = if self.avx2 && !self.nodes.is_empty() {
-            let mut stack = [packet::Entry::default(); packet::PACKET_STACK];
-            let mut chunks = rays.chunks_exact(packet::PACKET);
-            for chunk in &mut chunks {
-                let packet = chunk.try_into().expect("a chunk of PACKET rays");
-                // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time
-                // CPUID detection of every feature `packet_avx2` enables) said yes.
-                // Why `unsafe` (calling a `#[target_feature]` function needs it): see
-                // `bench/README.md` for the packets' measured gain on coherent rays.
-                #[allow(unsafe_code)]
-                let hits = unsafe { self.packet_avx2(packet, t_min, t_max, &mut stack) };
-                out.extend(hits);
-            }
-            chunks.remainder()
+            let (whole, rest) = rays.split_at(rays.len() - rays.len() % packet::PACKET);
+            // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time CPUID
+            // detection of every feature `many_avx2` enables) said yes.
+            // Why `unsafe` (calling a `#[target_feature]` function needs it): packets
+            // of coherent rays, measured in `bench/README.md`.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.many_avx2(whole, t_min, t_max, out)
+            };
+            rest
         } else {
             rays
         };

@@ -48,10 +48,10 @@ use crate::accel::wide_avx::{prepare, RayParts, Setup};
 use crate::mesh::RayTri;
 use crate::ray::Ray;
 use std::arch::x86_64::{
-    __m128, __m256, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castps_si256,
-    _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpeq_epi32, _mm256_cvtss_f32, _mm256_extract_epi32,
-    _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_permute2f128_ps,
-    _mm256_permute_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setr_ps,
+    __m128, __m256, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castsi256_ps,
+    _mm256_cmp_ps, _mm256_cmpeq_epi32, _mm256_cvtss_f32, _mm256_max_ps, _mm256_min_ps,
+    _mm256_movemask_ps, _mm256_mul_ps, _mm256_permute2f128_ps, _mm256_permute_ps,
+    _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_setzero_ps,
     _mm256_sub_ps, _mm_extract_ps, _CMP_LE_OQ,
 };
 
@@ -60,7 +60,7 @@ pub(super) const PACKET: usize = 8;
 
 /// The packet traversal's stack: up to `WIDTH − 1` entries pushed per level. A packet
 /// that needs more is traced again ray by ray (never seen on the benchmark's rays).
-pub(super) const PACKET_STACK: usize = 48;
+const PACKET_STACK: usize = 48;
 
 /// Eight rays' box-test values, one ray per lane: the lanes of eight [`RayParts`].
 struct PacketBox {
@@ -78,10 +78,10 @@ struct PacketBox {
 
 /// A subtree the packet still has to visit: a node (`count` 0) or a leaf, the rays
 /// that entered it and their entry distances.
-#[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Entry {
+#[derive(Clone, Copy, Debug)]
+struct Entry {
     /// Each ray's entry distance into the subtree's box.
-    tn: [f32; PACKET],
+    tn: __m256,
     /// The node, or the leaf's first table.
     at: u32,
     /// 0 for a node, else the leaf's shape byte.
@@ -92,31 +92,13 @@ pub(super) struct Entry {
 
 /// The packet traversal's stack, reused by the packets of a batch (zeroing it per
 /// packet took 3 kB of stores).
-pub(super) type Stack = [Entry; PACKET_STACK];
+type Stack = [Entry; PACKET_STACK];
 
 /// Eight values as the lanes of a register.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn row(r: &[f32; 8]) -> __m256 {
     _mm256_setr_ps(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7])
-}
-
-/// The eight lanes of `v`.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn lanes_of(v: __m256) -> [f32; 8] {
-    let i = _mm256_castps_si256(v);
-    let f = |b: i32| f32::from_bits(b as u32);
-    [
-        f(_mm256_extract_epi32::<0>(i)),
-        f(_mm256_extract_epi32::<1>(i)),
-        f(_mm256_extract_epi32::<2>(i)),
-        f(_mm256_extract_epi32::<3>(i)),
-        f(_mm256_extract_epi32::<4>(i)),
-        f(_mm256_extract_epi32::<5>(i)),
-        f(_mm256_extract_epi32::<6>(i)),
-        f(_mm256_extract_epi32::<7>(i)),
-    ]
 }
 
 /// Lanes 0–2 of `v`.
@@ -241,10 +223,33 @@ struct Lane {
 const PACKET_MIN: u32 = 4;
 
 impl MeshAccel {
+    /// [`MeshAccel::nearest_many`] of `rays`, a whole number of packets, appended to
+    /// `out`.
+    #[target_feature(enable = "avx2,fma,popcnt")]
+    pub(super) fn many_avx2(
+        &self,
+        rays: &[Ray],
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Option<Hit>>,
+    ) {
+        let empty = Entry {
+            tn: _mm256_setzero_ps(),
+            at: 0,
+            count: 0,
+            rays: 0,
+        };
+        let mut stack = [empty; PACKET_STACK];
+        for chunk in rays.chunks_exact(PACKET) {
+            let packet = chunk.try_into().expect("a chunk of PACKET rays");
+            out.extend(self.packet_avx2(packet, t_min, t_max, &mut stack));
+        }
+    }
+
     /// One packet: the eight rays' nearest hits in `[t_min, t_max]`, with `stack` as
     /// scratch.
     #[target_feature(enable = "avx2,fma,popcnt")]
-    pub(super) fn packet_avx2(
+    fn packet_avx2(
         &self,
         rays: &[Ray; PACKET],
         t_min: f64,
@@ -500,7 +505,7 @@ impl MeshAccel {
         let mut sp = 0usize;
         let (mut at, mut count, mut active) = (0u32, 0u32, active);
         // The children of a node entered by some active ray: entries, rays, slot.
-        let mut hit = [([0f32; PACKET], 0u32, 0usize); WIDTH];
+        let mut hit = [(_mm256_setzero_ps(), 0u32, 0usize); WIDTH];
         loop {
             if active & (active - 1) == 0 {
                 // One ray: alone, with the single-ray traversal.
@@ -535,10 +540,10 @@ impl MeshAccel {
                     valid &= valid - 1;
                     let (tn, m) = pb.test(node, c, tmax);
                     let m = m & active;
-                    hit[k] = (lanes_of(tn), m, c);
+                    hit[k] = (tn, m, c);
                     k += usize::from(m != 0);
                 }
-                let go = |(tn, m, c): ([f32; PACKET], u32, usize)| Entry {
+                let go = |(tn, m, c): (__m256, u32, usize)| Entry {
                     tn,
                     at: node.child[c],
                     count: u32::from(node.count[c]),
@@ -557,7 +562,7 @@ impl MeshAccel {
                     // insertion sort of two to eight.
                     let mut order = [(0f32, 0usize); WIDTH];
                     for (j, h) in hit[..k].iter().enumerate() {
-                        let key = min_of(row(&h.0), h.1);
+                        let key = min_of(h.0, h.1);
                         let mut i = j;
                         while i > 0 && order[i - 1].0 > key {
                             order[i] = order[i - 1];
@@ -593,7 +598,7 @@ impl MeshAccel {
                 sp -= 1;
                 let e = &stack[sp];
                 let within =
-                    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(row(&e.tn), row(&limit))) as u32;
+                    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(e.tn, row(&limit))) as u32;
                 let rays = e.rays & within;
                 if rays != 0 {
                     (at, count, active) = (e.at, e.count, rays);
