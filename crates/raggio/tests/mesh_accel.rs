@@ -2,7 +2,8 @@
 //! `t` bit for bit, a reported triangle that really hits there with the reported
 //! barycentrics, any-hit ⇔ nearest; watertightness (a million rays from inside an
 //! icosphere all hit); the conservative `f32` box test (four- and eight-wide nodes);
-//! the AVX2 and SSE2 traversals bit for bit the same; determinism; memory.
+//! the AVX2 and SSE2 traversals bit for bit the same; the batch query (packets) too;
+//! determinism; memory.
 
 use proptest::prelude::*;
 use raggio::accel::wide::{Node4, Node8, RayBox4};
@@ -25,8 +26,27 @@ fn agree(
     t_min: f64,
     t_max: f64,
 ) -> Result<(), String> {
+    matches_brute(m, ray, t_min, t_max, acc.nearest(ray, t_min, t_max))?;
+    let any = acc.any(ray, t_min, t_max);
+    if any != m.intersect_brute(ray, t_min, t_max).is_some() {
+        return Err(format!(
+            "any {any} but nearest {:?}",
+            acc.nearest(ray, t_min, t_max)
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a nearest hit `got` of `ray` against brute force: the same `t` bit for bit,
+/// and a triangle that is hit there with the reported barycentrics.
+fn matches_brute(
+    m: &TriangleMesh,
+    ray: &Ray,
+    t_min: f64,
+    t_max: f64,
+    got: Option<(f64, u32, [f64; 2])>,
+) -> Result<(), String> {
     let want = m.intersect_brute(ray, t_min, t_max);
-    let got = acc.nearest(ray, t_min, t_max);
     match (want, got) {
         (None, None) => {}
         (Some((_, h)), Some((t, tri, b))) => {
@@ -43,10 +63,6 @@ fn agree(
             }
         }
         (w, g) => return Err(format!("brute {w:?} accel {g:?} ray {ray:?}")),
-    }
-    let any = acc.any(ray, t_min, t_max);
-    if any != want.is_some() {
-        return Err(format!("any {any} but nearest {want:?}"));
     }
     Ok(())
 }
@@ -124,6 +140,52 @@ proptest! {
             );
             prop_assert_eq!(fast.any(&ray, t_min, t_max), sse2.any(&ray, t_min, t_max));
             agree(&sse2, &m, &ray, t_min, t_max).map_err(TestCaseError::fail)?;
+        }
+    }
+
+    /// The batch query (packets of eight coherent rays on AVX2) finds brute force's
+    /// hits: bundles of rays from one origin towards nearby points, some whole packets
+    /// and some not, mixed with the odd rays of `rays()` (zero components, finite ends,
+    /// `t_min > 0`), rays aimed exactly at vertices, and a packet straight down through
+    /// vertices (whose edge functions are exactly zero).
+    #[test]
+    fn nearest_many_equals_brute_force(
+        coords in proptest::collection::vec(-2.0f32..2.0, 0..9 * 150),
+        level in 0u32..4,
+        seed in any::<u64>(),
+        odd in rays(),
+        spread in prop_oneof![Just(1e-3), Just(0.05), Just(0.5)],
+    ) {
+        let m = soup(&coords, level);
+        let acc = MeshAccel::build(&m);
+        let mut rng = Pcg32::new(seed, 7);
+        let mut batch = Vec::new();
+        for (b, (o, d, _, _)) in odd.iter().enumerate().take(12) {
+            // A bundle of 8 or 13 rays from `o` towards points around `o + d`.
+            let o = Vec3::from(*o);
+            let aim = o + Vec3::from(*d) + Vec3::new(0.1, 0.2, -0.3);
+            for _ in 0..[8, 13][b % 2] {
+                let jitter = Vec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64());
+                batch.push(Ray::new(o, aim + (jitter - Vec3::splat(0.5)) * spread - o));
+            }
+            if b % 3 == 0 {
+                let [v, ..] = m.indices()[rng.next_u32() as usize % m.triangle_count()];
+                batch.push(Ray::new(o, vertex(&m, v) - o));
+            }
+        }
+        // A packet straight down through vertices: edge functions of exactly zero.
+        for _ in 0..8 {
+            let v = vertex(&m, rng.next_u32() % m.positions().len() as u32);
+            batch.push(Ray::new(Vec3::new(v.x, v.y, 3.0), Vec3::new(0.0, 0.0, -1.0)));
+        }
+        batch.extend(odd.iter().map(|(o, d, _, _)| Ray::new((*o).into(), (*d).into())));
+        for (t_min, t_max) in [(0.0, f64::INFINITY), (0.25, 2.5)] {
+            let mut got = Vec::new();
+            acc.nearest_many(&batch, t_min, t_max, &mut got);
+            prop_assert_eq!(got.len(), batch.len());
+            for (ray, g) in batch.iter().zip(got) {
+                matches_brute(&m, ray, t_min, t_max, g).map_err(TestCaseError::fail)?;
+            }
         }
     }
 

@@ -58,6 +58,21 @@ use std::arch::x86_64::{
 /// The rays of a packet (the eight `f32` lanes of an AVX2 register).
 pub(super) const PACKET: usize = 8;
 
+/// What the packet code did, counted in test builds so that the tests can show that
+/// each of its paths ran: packets traversed, leaf tables tested a packet at a time,
+/// rays redone with the scalar test for an edge function of zero, subtrees handed to
+/// the single-ray traversal.
+#[cfg(test)]
+pub(super) static COUNTS: [std::sync::atomic::AtomicUsize; 4] =
+    [const { std::sync::atomic::AtomicUsize::new(0) }; 4];
+
+/// Adds one to `COUNTS[i]` in test builds.
+#[inline(always)]
+fn count(_i: usize) {
+    #[cfg(test)]
+    COUNTS[_i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// The packet traversal's stack: up to `WIDTH − 1` entries pushed per level. A packet
 /// that needs more is traced again ray by ray (never seen on the benchmark's rays).
 const PACKET_STACK: usize = 48;
@@ -418,6 +433,7 @@ impl MeshAccel {
         let word = |i: usize| tab[i % TABLE_SPAN];
         let rows = table_words(n, 0);
         let [kx, ky, kz] = lanes_axes(lanes, rays);
+        count(1);
         let mut found = 0u32;
         // Rays with an edge function of zero: the whole table again, alone (what
         // `table_avx2` does for them too).
@@ -469,6 +485,7 @@ impl MeshAccel {
         while scalar != 0 {
             let r = scalar.trailing_zeros() as usize;
             scalar &= scalar - 1;
+            count(2);
             if let Some(lane) = &mut lanes[r] {
                 let hit = self.table_scalar::<false>(
                     &lane.rt,
@@ -500,6 +517,7 @@ impl MeshAccel {
         t_max: f64,
         stack: &mut Stack,
     ) -> Result<(), Overflow> {
+        count(0);
         let mut t_max32 = [round_up(t_max); PACKET];
         let mut limit = [fast_limit(t_max); PACKET];
         let mut sp = 0usize;
@@ -514,6 +532,7 @@ impl MeshAccel {
                     unreachable!("active rays have lanes")
                 };
                 let done = if count == 0 {
+                    self::count(3);
                     self.single(lane, (at, count), t_min, t_max).is_some()
                 } else {
                     self.leaf(lane, (at, count), t_min);
@@ -606,5 +625,146 @@ impl MeshAccel {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::COUNTS;
+    use crate::accel::MeshAccel;
+    use crate::math::{Point3, Vec3};
+    use crate::mesh::grid::grid;
+    use crate::mesh::icosphere::icosphere;
+    use crate::mesh::{RayTri, TriangleMesh};
+    use crate::ray::Ray;
+    use std::sync::atomic::Ordering::Relaxed;
+
+    /// The counters now.
+    fn counts() -> [usize; 4] {
+        COUNTS.each_ref().map(|c| c.load(Relaxed))
+    }
+
+    /// `nearest_many` of `rays` against `nearest` per ray: the same `t` and
+    /// barycentrics bit for bit, and the same triangle or one that `m` says is hit at
+    /// that `t` with those barycentrics (a tie).
+    fn agree(acc: &MeshAccel, m: &TriangleMesh, rays: &[Ray], t_min: f64, t_max: f64) {
+        let mut got = Vec::new();
+        acc.nearest_many(rays, t_min, t_max, &mut got);
+        assert_eq!(got.len(), rays.len());
+        for (ray, &g) in rays.iter().zip(&got) {
+            let want = acc.nearest(ray, t_min, t_max);
+            let bits = |h: Option<(f64, u32, [f64; 2])>| {
+                h.map(|(t, _, b)| (t.to_bits(), b.map(f64::to_bits)))
+            };
+            if let (Some((_, a, _)), Some((t, b, bary))) = (want, g) {
+                if a != b {
+                    let [p, q, r] = m.vertices(b as usize);
+                    let own = RayTri::new(ray)
+                        .and_then(|rt| rt.intersect(p, q, r, t_min, t_max))
+                        .expect("the reported triangle is hit");
+                    assert_eq!((own.t, own.b[1], own.b[2]), (t, bary[0], bary[1]));
+                    continue;
+                }
+            }
+            assert_eq!(bits(g), bits(want), "{ray:?}");
+        }
+    }
+
+    /// A pinhole's `n × n` rays (row by row, as a camera makes them) from `eye` towards
+    /// the origin through a square of half-width `half`.
+    fn pinhole(eye: Vec3, n: usize, half: f64) -> Vec<Ray> {
+        let fwd = (-eye).normalize();
+        let right = fwd.cross(Vec3::new(0.0, 1.0, 0.0)).normalize();
+        let up = right.cross(fwd);
+        let mut rays = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                let s = |k: usize| ((k as f64 + 0.5) / n as f64 * 2.0 - 1.0) * half;
+                rays.push(Ray::new(eye, fwd + right * s(i) - up * s(j)));
+            }
+        }
+        rays
+    }
+
+    /// Camera rays at an icosphere, in packets: every ray's hit is its single-ray hit,
+    /// and the packets did run (packet traversals, packet leaf tests and lone rays
+    /// handed to the single-ray traversal all counted), with `t_max` both infinite and
+    /// cutting the sphere, and a batch that is not a whole number of packets.
+    #[test]
+    fn coherent_packets_find_the_single_ray_hits() {
+        if !MeshAccel::build(&icosphere(0).unwrap()).uses_avx2() {
+            return;
+        }
+        let m = icosphere(5).unwrap();
+        let acc = MeshAccel::build(&m);
+        let before = counts();
+        let rays = pinhole(Vec3::new(0.9, 1.5, 3.0), 61, 0.45);
+        for t_max in [f64::INFINITY, 2.6] {
+            agree(&acc, &m, &rays, 0.0, t_max);
+        }
+        // From inside: every ray hits, in every direction.
+        let inside = pinhole(Vec3::new(0.1, 0.2, 0.3), 40, 2.0);
+        agree(&acc, &m, &inside, 0.0, f64::INFINITY);
+        let after = counts();
+        for (i, what) in ["packets", "packet leaf tables", "", "single-ray subtrees"]
+            .iter()
+            .enumerate()
+        {
+            if !what.is_empty() {
+                assert!(after[i] > before[i], "no {what}");
+            }
+        }
+    }
+
+    /// Rays straight down through the vertices and edges of a grid, eight to a packet:
+    /// their edge functions are exactly zero, so the packet leaf test hands them to the
+    /// scalar test (counted), and every hit is brute force's.
+    #[test]
+    fn zero_edge_functions_in_packets_take_the_exact_test() {
+        if !MeshAccel::build(&icosphere(0).unwrap()).uses_avx2() {
+            return;
+        }
+        let m = grid(16, 16).unwrap();
+        let acc = MeshAccel::build(&m);
+        let before = counts();
+        let mut rays = Vec::new();
+        for j in 0..=32 {
+            for i in 0..32 {
+                let p = Point3::new(f64::from(i) / 32.0, f64::from(j) / 32.0, 1.0);
+                rays.push(Ray::new(p, Vec3::new(0.0, 0.0, -1.0)));
+            }
+        }
+        agree(&acc, &m, &rays, 0.0, f64::INFINITY);
+        let mut got = Vec::new();
+        acc.nearest_many(&rays, 0.0, f64::INFINITY, &mut got);
+        for (ray, g) in rays.iter().zip(got) {
+            let want = m.intersect_brute(ray, 0.0, f64::INFINITY);
+            assert_eq!(g.map(|h| h.0), want.map(|w| w.1.t), "{ray:?}");
+        }
+        let after = counts();
+        assert!(after[2] > before[2], "no ray took the exact test");
+    }
+
+    /// Misses, rays off the `f32` fast path and rays of mixed signs mixed into packets:
+    /// each still gets its single-ray answer.
+    #[test]
+    fn packets_with_odd_rays_find_the_single_ray_hits() {
+        let m = icosphere(3).unwrap();
+        let acc = MeshAccel::build(&m);
+        let mut rays = pinhole(Vec3::new(0.9, 1.5, 3.0), 24, 0.45);
+        for (k, r) in rays.iter_mut().enumerate() {
+            match k % 11 {
+                // A zero direction: no hit.
+                3 => *r = Ray::new(r.origin, Vec3::new(0.0, 0.0, 0.0)),
+                // A huge origin far out along the ray (off the fast path).
+                5 => *r = Ray::new(r.origin - r.direction * 1e31, r.direction),
+                // The other way: a sign change inside the packet.
+                7 => *r = Ray::new(r.origin, -r.direction),
+                _ => {}
+            }
+        }
+        agree(&acc, &m, &rays, 0.0, f64::INFINITY);
+        // t_min < 0 puts every ray off the fast path.
+        agree(&acc, &m, &rays, -1.0, f64::INFINITY);
     }
 }
