@@ -18,8 +18,10 @@ builds raggio and its two benchmark examples, and passes their paths here. Secti
 2. Rays: 2M coherent rays (a 1414×1414 pinhole view of the whole mesh) and 2M random
    ones (origins on the sphere of radius 3, aimed at uniform points of the unit ball),
    written once as raw float32 (origin, direction) files that both sides read; traced
-   by raggio (examples/trace_rays.rs: `accel::MeshAccel` built on 2 threads, rays on 1) and
-   by embreex, alternating, RUNS rounds; Mrays/s per core, hit agreement.
+   by raggio (examples/trace_rays.rs: `accel::MeshAccel` built on 2 threads, rays on 1;
+   through the batch query `nearest_many`, packets of eight coherent rays, and again one
+   by one with `nearest`, with their hits compared bit for bit) and by embreex
+   (rtcIntersect1 per ray), alternating, RUNS rounds; Mrays/s per core, hit agreement.
 
 The final table is printed twice: as Markdown (for bench/README.md) and as `RESULT`
 lines of key=value pairs (for grep). Exit status: 0 unless something failed to run;
@@ -304,26 +306,38 @@ def rays_section(a, ply: Path) -> dict:
     orig = {k: np.ascontiguousarray(r[:, :3]) for k, r in rays.items()}
     dirs = {k: np.ascontiguousarray(r[:, 3:]) for k, r in rays.items()}
 
-    res = {k: {"raggio_wall": [], "raggio_cpu": [], "embree_wall": [], "embree_cpu": [],
-               "embree_proc_cpu": []} for k in rays}
+    res = {k: {"raggio_wall": [], "raggio_cpu": [], "single_wall": [], "single_cpu": [],
+               "embree_wall": [], "embree_cpu": [], "embree_proc_cpu": []} for k in rays}
     builds, mem, e_out = [], None, {}
-    hits_dir = a.tmp / "hits"
+    hits_dir, single_dir = a.tmp / "hits", a.tmp / "hits-single"
     hits_dir.mkdir(exist_ok=True)
+    single_dir.mkdir(exist_ok=True)
     for i in range(a.runs):
-        # raggio: a fresh process (PLY read, 2-thread build, the two ray sets on 1 thread).
-        p = subprocess.run([str(a.trace_rays), str(ply), *map(str, paths), "--hits",
-                            str(hits_dir), "--accel", a.accel], capture_output=True, text=True)
-        if p.returncode != 0:
-            sys.exit(f"bench: trace_rays failed ({p.returncode}):\n{p.stderr}")
-        for line in p.stdout.splitlines():
-            kv = parse_kv(line)
-            if line.startswith("build "):
-                builds.append(float(kv["wall_s"]))
-                mem = kv
-            elif line.startswith("trace "):
-                res[kv["rays"]]["raggio_wall"].append(float(kv["wall_s"]))
-                res[kv["rays"]]["raggio_cpu"].append(float(kv["cpu_s"]))
-                res[kv["rays"]]["raggio_hits"] = int(kv["hits"])
+        # raggio: a fresh process (PLY read, 2-thread build, the two ray sets on 1 thread),
+        # once through the batch query `MeshAccel::nearest_many` (packets of eight
+        # coherent rays: raggio's figure), once ray by ray (`MeshAccel::nearest`, as
+        # embreex's rtcIntersect1 loop).
+        modes = [("raggio", hits_dir, ["--packets"])] if a.accel == "mesh" else []
+        modes.append(("single", single_dir, []))
+        for mode, out_dir, extra in modes:
+            p = subprocess.run([str(a.trace_rays), str(ply), *map(str, paths), "--hits",
+                                str(out_dir), "--accel", a.accel, *extra],
+                               capture_output=True, text=True)
+            if p.returncode != 0:
+                sys.exit(f"bench: trace_rays failed ({p.returncode}):\n{p.stderr}")
+            for line in p.stdout.splitlines():
+                kv = parse_kv(line)
+                if line.startswith("build ") and mode == modes[0][0]:
+                    builds.append(float(kv["wall_s"]))
+                    mem = kv
+                elif line.startswith("trace "):
+                    res[kv["rays"]][f"{mode}_wall"].append(float(kv["wall_s"]))
+                    res[kv["rays"]][f"{mode}_cpu"].append(float(kv["cpu_s"]))
+        if a.accel != "mesh":
+            for k in rays:
+                res[k]["raggio_wall"], res[k]["raggio_cpu"] = (res[k]["single_wall"],
+                                                              res[k]["single_cpu"])
+            hits_dir = single_dir
         # embreex: `run` is a plain loop over rtcIntersect1 in the calling thread (no
         # TBB inside: see bench/README.md), so its per-core rate is rays per second of
         # this thread's CPU time; the process CPU time, all threads, checks that.
@@ -336,7 +350,8 @@ def rays_section(a, ply: Path) -> dict:
             e_out[k] = out
         log(f"  round {i + 1}: raggio build {builds[-1]:.3f} s; "
             + "; ".join(f"{k}: raggio {res[k]['raggio_cpu'][-1]:.3f} s CPU "
-                        f"({res[k]['raggio_wall'][-1]:.3f} wall), embree "
+                        f"({res[k]['raggio_wall'][-1]:.3f} wall; one by one "
+                        f"{res[k]['single_cpu'][-1]:.3f}), embree "
                         f"{res[k]['embree_cpu'][-1]:.3f} s CPU ({res[k]['embree_wall'][-1]:.3f} "
                         f"wall)" for k in rays))
 
@@ -352,10 +367,14 @@ def rays_section(a, ply: Path) -> dict:
         dt = np.abs(t_r[both] - e["tfar"][both].astype(np.float64))
         prim_r = np.fromfile(hits_dir / f"{k}.hits", dtype="<u4", count=n, offset=8 * n)
         same = prim_r[both] == e["primID"][both].astype(np.uint32)
+        # The batch query against ray by ray: the same t, bit for bit, for every ray.
+        t_s = np.fromfile(single_dir / f"{k}.hits", dtype="<f8", count=n)
         s = {
             "n": n,
             "raggio_mrays_cpu": n / med(r["raggio_cpu"]) * 1e-6,
             "raggio_mrays_wall": n / med(r["raggio_wall"]) * 1e-6,
+            "single_mrays_cpu": n / med(r["single_cpu"]) * 1e-6,
+            "t_differ_single": int((t_r.view("<u8") != t_s.view("<u8")).sum()),
             "embree_mrays_cpu": n / med(r["embree_cpu"]) * 1e-6,
             "embree_mrays_wall": n / med(r["embree_wall"]) * 1e-6,
             "embree_threads": med(r["embree_proc_cpu"]) / med(r["embree_cpu"]),
@@ -367,9 +386,12 @@ def rays_section(a, ply: Path) -> dict:
             "max_dt_same": float(dt[same].max()) if same.any() else 0.0,
         }
         s["ratio"] = s["raggio_mrays_cpu"] / s["embree_mrays_cpu"]
+        s["ratio_single"] = s["single_mrays_cpu"] / s["embree_mrays_cpu"]
         out["sets"][k] = s
         log(f"  {k}: raggio {s['raggio_mrays_cpu']:.2f} Mrays/s per core "
-            f"({s['raggio_mrays_wall']:.2f} per wall s), embree {s['embree_mrays_cpu']:.2f} "
+            f"({s['raggio_mrays_wall']:.2f} per wall s; one by one "
+            f"{s['single_mrays_cpu']:.2f}, t differing from the batch's in "
+            f"{s['t_differ_single']} rays), embree {s['embree_mrays_cpu']:.2f} "
             f"({s['embree_mrays_wall']:.2f}; process/thread CPU {s['embree_threads']:.2f}); "
             f"hits {s['hits_raggio']} / {s['hits_embree']} (only raggio {s['only_raggio']}, "
             f"only embree {s['only_embree']}), same triangle {100 * s['same_triangle']:.3f} %, "
@@ -415,13 +437,20 @@ def report(rows: list[dict], rays: dict | None, meta: dict) -> None:
             "thread's CPU time (per wall second in brackets)")
         log("")
         log("| rays | raggio Mrays/s per core | embreex Mrays/s per core | raggio ÷ embreex "
-            "| hits raggio / embreex | only raggio / only embreex | max abs Δt |")
-        log("|---|---:|---:|---:|---:|---:|---:|")
+            "| raggio one by one | ÷ embreex | hits raggio / embreex "
+            "| only raggio / only embreex | max abs Δt |")
+        log("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
         for k, s in rays["sets"].items():
             log(f"| {k} ({s['n']}) | {s['raggio_mrays_cpu']:.2f} ({s['raggio_mrays_wall']:.2f}) | "
                 f"{s['embree_mrays_cpu']:.2f} ({s['embree_mrays_wall']:.2f}) | "
-                f"{s['ratio']:.2f} | {s['hits_raggio']} / {s['hits_embree']} | "
+                f"{s['ratio']:.2f} | {s['single_mrays_cpu']:.2f} | {s['ratio_single']:.2f} | "
+                f"{s['hits_raggio']} / {s['hits_embree']} | "
                 f"{s['only_raggio']} / {s['only_embree']} | {s['max_dt']:.1e} |")
+        log("")
+        log("raggio: the batch query `MeshAccel::nearest_many` (packets of eight coherent "
+            "rays); one by one: `MeshAccel::nearest` per ray, like embreex's rtcIntersect1 "
+            "loop. Rays whose t differs between the two: "
+            + ", ".join(f"{k} {s['t_differ_single']}" for k, s in rays["sets"].items()))
         log("")
         log(f"raggio accelerator ({m['accel']}): build {rays['raggio_build_s']:.3f} s on 2 "
             f"threads (median), memory {m['total_bytes_per_tri']} B/triangle (mesh "
@@ -442,6 +471,8 @@ def report(rows: list[dict], rays: dict | None, meta: dict) -> None:
         for k, s in rays["sets"].items():
             log(f"RESULT rays set={k} n={s['n']} raggio_mrays_core={s['raggio_mrays_cpu']:.4g} "
                 f"embree_mrays_core={s['embree_mrays_cpu']:.4g} ratio={s['ratio']:.4g} "
+                f"single_mrays_core={s['single_mrays_cpu']:.4g} "
+                f"ratio_single={s['ratio_single']:.4g} t_differ_single={s['t_differ_single']} "
                 f"hits_raggio={s['hits_raggio']} hits_embree={s['hits_embree']} "
                 f"max_dt={s['max_dt']:.3g} max_dt_same_triangle={s['max_dt_same']:.3g}")
         m = rays["mem"]

@@ -352,7 +352,7 @@ impl MeshAccel {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn table_avx2<const ANY: bool>(
+    fn table_avx2<const ANY: bool, const N: usize>(
         &self,
         rt: &RayTri,
         r4: &RayTri4,
@@ -629,9 +629,9 @@ impl MeshAccel {
         let fetch = |p: *const u8| _mm_prefetch::<_MM_HINT_T0>(p.cast());
         let r4 = RayTri4::new(rt);
         let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
-            self.table_avx2::<ANY>(rt, &r4, g, t_min, t_max, best)
+            self.table_avx2::<ANY, N>(rt, &r4, g, t_min, t_max, best)
         };
-        let test = |n: &MeshNode, t32, _| r8.test(n, t32);
+        let test = |n: &MeshNode, t32, _| r8.test::<ANY, N>(n, t32);
         let rank = |tn: &[f32; WIDTH], e| below(tn, e);
         self.traverse::<N, ANY, true>(start, fast_limit, t_max, test, rank, fetch, group)
     }

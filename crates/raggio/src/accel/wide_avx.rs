@@ -298,7 +298,11 @@ impl RayBox8 {
     /// the entry distances and the mask of the children hit.
     #[target_feature(enable = "avx2")]
     #[inline]
-    pub fn test(&self, node: &Node8, t_max32: f32) -> ([f32; 8], u32) {
+    pub fn test<const ANY: bool, const N: usize>(
+        &self,
+        node: &Node8,
+        t_max32: f32,
+    ) -> ([f32; 8], u32) {
         let b = &node.bounds;
         let mut tn = self.t_min;
         let mut tf = _mm256_set1_ps(t_max32);

@@ -38,10 +38,9 @@
 
 use super::{
     leaf_shape, table_header, table_words, Hit, MeshAccel, MeshNode, Overflow, QUAD_LANES,
-    SMALL_STACK, TABLE_SPAN, TABLE_VERTICES, WIDTH,
+    TABLE_SPAN, TABLE_VERTICES, WIDTH,
 };
 use crate::accel::bvh::round_up;
-use crate::accel::tri_avx::RayTri4;
 use crate::accel::tri_packet::{lanes as tri_lanes, Projected, RayTriLanes};
 use crate::accel::wide::{fast_limit, EMPTY, SLACK, WIDEN};
 use crate::accel::wide_avx::{prepare, RayParts, Setup};
@@ -60,11 +59,10 @@ pub(super) const PACKET: usize = 8;
 
 /// What the packet code did, counted in test builds so that the tests can show that
 /// each of its paths ran: packets traversed, leaf tables tested a packet at a time,
-/// rays redone with the scalar test for an edge function of zero, subtrees handed to
-/// the single-ray traversal.
+/// rays redone with the scalar test for an edge function of zero.
 #[cfg(test)]
-pub(super) static COUNTS: [std::sync::atomic::AtomicUsize; 4] =
-    [const { std::sync::atomic::AtomicUsize::new(0) }; 4];
+pub(super) static COUNTS: [std::sync::atomic::AtomicUsize; 3] =
+    [const { std::sync::atomic::AtomicUsize::new(0) }; 3];
 
 /// Adds one to `COUNTS[i]` in test builds.
 #[inline(always)]
@@ -272,6 +270,19 @@ impl MeshAccel {
         stack: &mut Stack,
     ) -> [Option<Hit>; PACKET] {
         let mut out = [None; PACKET];
+        // Incoherent rays (random ones: eight sign patterns among eight rays) go one by
+        // one at once, before any packet setup.
+        let signs = |r: &Ray| {
+            let d = r.direction;
+            [d.x, d.y, d.z].map(f64::is_sign_negative)
+        };
+        let alike = |k: usize| rays.iter().filter(|r| signs(r) == signs(&rays[k])).count();
+        if alike(0) < PACKET_MIN as usize && alike(PACKET - 1) < PACKET_MIN as usize {
+            for (o, ray) in out.iter_mut().zip(rays) {
+                *o = self.query_avx2::<false>(ray, t_min, t_max);
+            }
+            return out;
+        }
         let mut lanes = [None; PACKET];
         for (r, ray) in rays.iter().enumerate() {
             match prepare(ray, t_min) {
@@ -328,64 +339,15 @@ impl MeshAccel {
             while m != 0 {
                 let r = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let Some(l) = &mut lanes[r] else { continue };
-                if !packed {
-                    // Alone, from the root (after an overflow, below the nearest hit
-                    // the packet found, which stays right).
-                    let _ = self.single(l, (0, 0), t_min, t_max);
-                }
-                out[r] = l.best;
+                out[r] = match &lanes[r] {
+                    Some(l) if packed => l.best,
+                    // Alone (also after a stack overflow: again from the root).
+                    Some(_) => self.query_avx2::<false>(&rays[r], t_min, t_max),
+                    None => None,
+                };
             }
         }
         out
-    }
-
-    /// The ray of `lane` alone through the subtree `start`, over `[t_min, lane.t_max]`
-    /// (its nearest hit so far): a hit there becomes its nearest. `None` if the
-    /// traversal overflowed the stack; then the ray is traced from the root with the
-    /// full stack, over `[t_min, t_max]`.
-    #[target_feature(enable = "avx2,fma,popcnt")]
-    #[inline]
-    fn single(&self, lane: &mut Lane, start: (u32, u32), t_min: f64, t_max: f64) -> Option<()> {
-        let r8 = lane.parts.broadcast();
-        match self.traverse_avx2::<SMALL_STACK, false>(start, &lane.rt, &r8, t_min, lane.t_max) {
-            Ok(Some(h)) => {
-                lane.t_max = h.0;
-                lane.best = Some(h);
-            }
-            Ok(None) => {}
-            Err(Overflow) => {
-                lane.best = self.query_avx2_deep::<false>(&lane.rt, &r8, t_min, t_max);
-                return None;
-            }
-        }
-        Some(())
-    }
-
-    /// The leaf `(at, count)` against the ray of `lane`: whether it shrank the ray's
-    /// nearest hit.
-    #[target_feature(enable = "avx2,fma,popcnt")]
-    #[inline]
-    fn leaf(&self, lane: &mut Lane, (at, count): (u32, u32), t_min: f64) -> bool {
-        let r4 = RayTri4::new(&lane.rt);
-        let mut found = false;
-        let mut g = at as usize;
-        let (mut n, mut nv, mut last) = leaf_shape(count as u8);
-        loop {
-            found |= self.table_avx2::<false>(
-                &lane.rt,
-                &r4,
-                (g, n, nv),
-                t_min,
-                &mut lane.t_max,
-                &mut lane.best,
-            );
-            if last {
-                return found;
-            }
-            g += table_words(n, nv);
-            (n, nv, last) = table_header(self.leaves[g]);
-        }
     }
 
     /// The leaf `(at, count)` against the packet's rays `rays` (whose values `tri`
@@ -525,28 +487,7 @@ impl MeshAccel {
         // The children of a node entered by some active ray: entries, rays, slot.
         let mut hit = [(_mm256_setzero_ps(), 0u32, 0usize); WIDTH];
         loop {
-            if active & (active - 1) == 0 {
-                // One ray: alone, with the single-ray traversal.
-                let r = active.trailing_zeros() as usize;
-                let Some(lane) = &mut lanes[r] else {
-                    unreachable!("active rays have lanes")
-                };
-                let done = if count == 0 {
-                    self::count(3);
-                    self.single(lane, (at, count), t_min, t_max).is_some()
-                } else {
-                    self.leaf(lane, (at, count), t_min);
-                    true
-                };
-                if !done {
-                    // Overflowed and traced from the root: its hit is final.
-                    t_max32[r] = f32::NEG_INFINITY;
-                    limit[r] = f32::NEG_INFINITY;
-                } else if lane.best.is_some() {
-                    t_max32[r] = round_up(lane.t_max);
-                    limit[r] = fast_limit(lane.t_max);
-                }
-            } else if count == 0 {
+            if count == 0 {
                 let node = &self.nodes[at as usize];
                 let tmax = row(&t_max32);
                 let mut k = 0;
@@ -640,7 +581,7 @@ mod tests {
     use std::sync::atomic::Ordering::Relaxed;
 
     /// The counters now.
-    fn counts() -> [usize; 4] {
+    fn counts() -> [usize; 3] {
         COUNTS.each_ref().map(|c| c.load(Relaxed))
     }
 
@@ -687,8 +628,8 @@ mod tests {
     }
 
     /// Camera rays at an icosphere, in packets: every ray's hit is its single-ray hit,
-    /// and the packets did run (packet traversals, packet leaf tests and lone rays
-    /// handed to the single-ray traversal all counted), with `t_max` both infinite and
+    /// and the packets did run (packet traversals and packet leaf tests counted), with
+    /// `t_max` both infinite and
     /// cutting the sphere, and a batch that is not a whole number of packets.
     #[test]
     fn coherent_packets_find_the_single_ray_hits() {
@@ -706,13 +647,8 @@ mod tests {
         let inside = pinhole(Vec3::new(0.1, 0.2, 0.3), 40, 2.0);
         agree(&acc, &m, &inside, 0.0, f64::INFINITY);
         let after = counts();
-        for (i, what) in ["packets", "packet leaf tables", "", "single-ray subtrees"]
-            .iter()
-            .enumerate()
-        {
-            if !what.is_empty() {
-                assert!(after[i] > before[i], "no {what}");
-            }
+        for (i, what) in ["packets", "packet leaf tables"].iter().enumerate() {
+            assert!(after[i] > before[i], "no {what}");
         }
     }
 
