@@ -10,6 +10,9 @@
 //! surface area by its own two children, until it has [`WIDTH`] or only leaves are left.
 //! The binary build is parallel and deterministic for any thread count, and the
 //! collapse is a sequential pass over it, so the result is too.
+//!
+//! Batches of rays ([`MeshAccel::nearest_many`]) go through the tree eight coherent
+//! rays at a time (`mesh_accel/packet.rs`), with the same hits.
 
 use super::bvh::{round_up, Node, MAX_DEPTH};
 #[cfg(target_arch = "x86_64")]
@@ -348,7 +351,9 @@ impl MeshAccel {
     }
 
     /// [`MeshAccel::table_scalar`] with the four-lane AVX2 test per quad: the same
-    /// hits, bit for bit, in the same order.
+    /// hits, bit for bit, in the same order. `N` is the calling traversal's stack size,
+    /// a tag that gives each traversal its own copy to inline (see
+    /// [`RayBox8::test`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline]

@@ -9,11 +9,13 @@
 //! wide trees as Embree's hybrid traversal does, Benthin, Wald, Woop, Ernst and Mark,
 //! "Combining Single and Packet-Ray Tracing for Arbitrary Ray Distributions on the
 //! Intel MIC Architecture", *IEEE TVCG* 2012). The box arithmetic per ray and node is
-//! the same either way; what the packet shares is everything else: the node's loads,
-//! the choice and ordering of the children, the stack, and the branches (a single
-//! coherent ray mispredicts about ten times). Leaves are tested ray by ray, each ray
-//! only on the leaves its own box test entered, with the single ray's four-triangle
-//! test.
+//! about the same either way; what the packet shares is the rest: the node's loads,
+//! the ordering of the children, the stack and its branches. The large gain is in the
+//! leaves: a leaf table's vertices are projected into the four rays of a half-packet
+//! once each, and every triangle then only computes its edge functions
+//! (`accel/tri_packet.rs`), where one ray's four-triangle test projects every corner
+//! of every triangle. On the benchmark's 2 M coherent rays this is 1.4× the single-ray
+//! rate (6.6 against 4.6 Mrays/s per core, `bench/README.md`).
 //!
 //! # Why every ray gets its single-ray hit
 //!
@@ -25,16 +27,18 @@
 //! the entry distance its own test computed is beyond its limit (`fast_limit` of its
 //! nearest hit so far): the two rules by which the single-ray traversal skips a
 //! subtree, which never skip the leaf of the nearest triangle (the conservative test
-//! of [`super::super::wide`]). Its leaves are tested with its own values and `t_max`.
+//! of [`super::super::wide`]). Its leaves are tested with its own values and `t_max`,
+//! by the same operations as its own test (`accel/tri_packet.rs`), in table order.
 //! So each ray's `t`, and barycentrics, are those of [`MeshAccel::nearest`] bit for
 //! bit; only the order in which leaves are visited differs, so on a tie (a ray through
 //! a shared edge, two triangles at the same `t`) the triangle reported may be the
 //! other one, which `nearest` allows too.
 //!
-//! A packet is traced only when all eight rays are on the `f32` fast path and their
-//! directions have the same signs (so the near and far rows of every box are the same
-//! for all lanes); other rays, and the rest of a batch that is not a multiple of eight,
-//! go one by one.
+//! A packet is traced for four or more rays on the `f32` fast path whose directions
+//! have the same signs and the same dominant axis (so the near and far rows of every
+//! box, and the axes of the triangle test, are the same in all lanes); other rays,
+//! eight rays of which fewer than four share their signs (random rays), and the rest
+//! of a batch that is not a multiple of eight, go one by one.
 
 use super::{
     leaf_shape, table_header, table_words, Hit, MeshAccel, MeshNode, Overflow, QUAD_LANES,
@@ -463,9 +467,8 @@ impl MeshAccel {
     }
 
     /// The traversal of the packet's rays `active`: near-first by the least entry
-    /// distance of the rays that enter a child; each ray's leaves tested with its own
-    /// values, and a subtree that only one ray enters traversed by that ray alone.
-    /// `Err(Overflow)` if `stack` ran out.
+    /// distance of the rays that enter a child, each leaf tested against the rays that
+    /// enter it with [`MeshAccel::leaf_packet`]. `Err(Overflow)` if `stack` ran out.
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
