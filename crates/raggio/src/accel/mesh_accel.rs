@@ -442,10 +442,11 @@ impl MeshAccel {
     /// barycentrics bit for bit (on a tie, a ray through a shared edge, either
     /// triangle may be reported, as there).
     ///
-    /// With the AVX2 traversal, runs of eight rays whose directions have the same signs
-    /// go through the tree as one packet (`accel/mesh_accel/packet.rs`): faster for
-    /// coherent rays such as a camera's through neighbouring pixels, in order; other
-    /// rays go one by one.
+    /// With the AVX2 traversal, each run of eight consecutive rays goes through the tree
+    /// as one packet when at least four of them have the same direction signs and
+    /// dominant axis (`accel/mesh_accel/packet.rs`): faster for coherent rays, such as a
+    /// camera's through neighbouring pixels in order (1.4× on the benchmark's); other
+    /// rays go one by one, at `nearest`'s speed.
     pub fn nearest_many(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut Vec<Option<Hit>>) {
         out.clear();
         out.reserve(rays.len());
@@ -524,15 +525,7 @@ impl MeshAccel {
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
         let rank = |_: &_, _| (0, 0);
-        match self.traverse::<SMALL_STACK, ANY, false>(
-            (0, 0),
-            limit,
-            t_max,
-            test,
-            rank,
-            |_| {},
-            group,
-        ) {
+        match self.traverse::<SMALL_STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group) {
             Ok(hit) => hit,
             Err(Overflow) => self.query_sse2_deep::<ANY>(&rt, &rb, t_min, t_max),
         }
@@ -558,7 +551,7 @@ impl MeshAccel {
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
         let rank = |_: &_, _| (0, 0);
-        self.traverse::<STACK, ANY, false>((0, 0), limit, t_max, test, rank, |_| {}, group)
+        self.traverse::<STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
@@ -586,7 +579,7 @@ impl MeshAccel {
             Setup::Slow => return self.query_slow::<ANY>(ray, t_min, t_max),
             Setup::Fast(rt, r8) => (rt, r8),
         };
-        match self.traverse_avx2::<SMALL_STACK, ANY>((0, 0), &rt, &r8, t_min, t_max) {
+        match self.traverse_avx2::<SMALL_STACK, ANY>(&rt, &r8, t_min, t_max) {
             Ok(hit) => hit,
             Err(Overflow) => self.query_avx2_deep::<ANY>(&rt, &r8, t_min, t_max),
         }
@@ -608,18 +601,16 @@ impl MeshAccel {
     ) -> Option<Hit> {
         #[cfg(test)]
         RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.traverse_avx2::<STACK, ANY>((0, 0), rt, r8, t_min, t_max)
+        self.traverse_avx2::<STACK, ANY>(rt, r8, t_min, t_max)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
-    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries, of
-    /// the subtree `start` (a child `(index, count)`; the whole tree is `(0, 0)`).
+    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
     fn traverse_avx2<const N: usize, const ANY: bool>(
         &self,
-        start: (u32, u32),
         rt: &RayTri,
         r8: &RayBox8,
         t_min: f64,
@@ -638,11 +629,10 @@ impl MeshAccel {
         };
         let test = |n: &MeshNode, t32, _| r8.test::<ANY, N>(n, t32);
         let rank = |tn: &[f32; WIDTH], e| below(tn, e);
-        self.traverse::<N, ANY, true>(start, fast_limit, t_max, test, rank, fetch, group)
+        self.traverse::<N, ANY, true>(fast_limit, t_max, test, rank, fetch, group)
     }
 
-    /// The traversal of the subtree `start` (a child `(index, count)`; the whole tree
-    /// is `(0, 0)`) with a stack of `N` entries, the far limit of box entries for a
+    /// The traversal with a stack of `N` entries, the far limit of box entries for a
     /// `t_max` (`RayBox4::limit`), the box test
     /// `test(node, round_up(t_max), t_max) -> (entries, hit mask)` and the leaf table
     /// test `table((offset, triangles, vertices), &mut t_max, &mut best) -> hit` (which
@@ -657,7 +647,6 @@ impl MeshAccel {
     #[allow(clippy::too_many_arguments)]
     fn traverse<const N: usize, const ANY: bool, const RANK: bool>(
         &self,
-        start: (u32, u32),
         limit_of: impl Fn(f64) -> f32,
         t_max: f64,
         test: impl Fn(&MeshNode, f32, f64) -> ([f32; WIDTH], u32),
@@ -682,7 +671,7 @@ impl MeshAccel {
                 sp += 1;
             }};
         }
-        let (mut at, mut count) = start;
+        let (mut at, mut count) = (0u32, 0u32);
         loop {
             if count == 0 {
                 let node = &self.nodes[at as usize];
