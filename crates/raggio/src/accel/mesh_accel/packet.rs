@@ -227,7 +227,7 @@ impl PacketBox {
 struct Lane {
     /// The triangle test's values.
     rt: RayTri,
-    /// The box test's, for the single-ray traversal of a subtree.
+    /// The box test's, before they go into the packet's lanes.
     parts: RayParts,
     /// The nearest hit's `t` so far (`t_max` before any).
     t_max: f64,
@@ -235,8 +235,9 @@ struct Lane {
     best: Option<Hit>,
 }
 
-/// The fewest rays of the same direction signs traced as a packet; fewer go one by one
-/// (random rays: a packet of two costs more than two single rays).
+/// The fewest rays of the same direction signs and dominant axis traced as a packet;
+/// fewer go one by one (a packet tests every child for all eight lanes, so a packet of
+/// two costs more than two single rays).
 const PACKET_MIN: u32 = 4;
 
 impl MeshAccel {
@@ -684,8 +685,8 @@ mod tests {
         assert!(after[2] > before[2], "no ray took the exact test");
     }
 
-    /// Misses, rays off the `f32` fast path and rays of mixed signs mixed into packets:
-    /// each still gets its single-ray answer.
+    /// Misses, rays off the `f32` fast path and rays of mixed signs mixed into packets,
+    /// and intervals with NaN ends or empty: each ray still gets its single-ray answer.
     #[test]
     fn packets_with_odd_rays_find_the_single_ray_hits() {
         let m = icosphere(3).unwrap();
@@ -705,5 +706,9 @@ mod tests {
         agree(&acc, &m, &rays, 0.0, f64::INFINITY);
         // t_min < 0 puts every ray off the fast path.
         agree(&acc, &m, &rays, -1.0, f64::INFINITY);
+        // Hostile intervals: NaN ends, an empty one.
+        for (t_min, t_max) in [(0.0, f64::NAN), (f64::NAN, 5.0), (3.0, 2.0)] {
+            agree(&acc, &m, &rays, t_min, t_max);
+        }
     }
 }
