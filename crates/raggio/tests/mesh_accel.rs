@@ -147,7 +147,8 @@ proptest! {
     /// hits: bundles of rays from one origin towards nearby points, some whole packets
     /// and some not, mixed with the odd rays of `rays()` (zero components, finite ends,
     /// `t_min > 0`), rays aimed exactly at vertices, and a packet straight down through
-    /// vertices (whose edge functions are exactly zero).
+    /// vertices (whose edge functions are exactly zero); with and without AVX2, into an
+    /// output vector that is not empty at first.
     #[test]
     fn nearest_many_equals_brute_force(
         coords in proptest::collection::vec(-2.0f32..2.0, 0..9 * 150),
@@ -179,12 +180,17 @@ proptest! {
             batch.push(Ray::new(Vec3::new(v.x, v.y, 3.0), Vec3::new(0.0, 0.0, -1.0)));
         }
         batch.extend(odd.iter().map(|(o, d, _, _)| Ray::new((*o).into(), (*d).into())));
+        // And without AVX2 (one by one through the SSE2 traversal).
+        let mut sse2 = acc.clone();
+        sse2.set_avx2(false);
         for (t_min, t_max) in [(0.0, f64::INFINITY), (0.25, 2.5)] {
-            let mut got = Vec::new();
-            acc.nearest_many(&batch, t_min, t_max, &mut got);
-            prop_assert_eq!(got.len(), batch.len());
-            for (ray, g) in batch.iter().zip(got) {
-                matches_brute(&m, ray, t_min, t_max, g).map_err(TestCaseError::fail)?;
+            for a in [&acc, &sse2] {
+                let mut got = vec![None; 3];
+                a.nearest_many(&batch, t_min, t_max, &mut got);
+                prop_assert_eq!(got.len(), batch.len());
+                for (ray, g) in batch.iter().zip(got) {
+                    matches_brute(&m, ray, t_min, t_max, g).map_err(TestCaseError::fail)?;
+                }
             }
         }
     }
