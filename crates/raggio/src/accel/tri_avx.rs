@@ -92,7 +92,7 @@ fn indices(w: u32) -> __m256i {
 /// The four lanes of `v` as an array.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn lanes(v: __m256d) -> [f64; 4] {
+pub(crate) fn lanes(v: __m256d) -> [f64; 4] {
     let i = _mm256_castpd_si256(v);
     [
         _mm256_extract_epi64::<0>(i),

@@ -26,9 +26,8 @@
 
 use crate::mesh::RayTri;
 use std::arch::x86_64::{
-    __m256d, _mm256_castpd_si256, _mm256_cmp_pd, _mm256_extract_epi64, _mm256_movemask_pd,
-    _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd, _mm256_setr_pd, _mm256_setzero_pd, _mm256_sub_pd,
-    _CMP_EQ_OQ,
+    __m256d, _mm256_cmp_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd,
+    _mm256_setr_pd, _mm256_setzero_pd, _mm256_sub_pd, _CMP_EQ_OQ,
 };
 
 /// Four rays' [`RayTri`] values, one ray per lane: the origins on the axes
@@ -52,20 +51,6 @@ pub(crate) struct Lanes4 {
     pub pass: u32,
     /// `u`, `v`, `w`.
     pub e: [__m256d; 3],
-}
-
-/// The four lanes of `v` as an array.
-#[target_feature(enable = "avx2")]
-#[inline]
-pub(crate) fn lanes(v: __m256d) -> [f64; 4] {
-    let i = _mm256_castpd_si256(v);
-    [
-        _mm256_extract_epi64::<0>(i),
-        _mm256_extract_epi64::<1>(i),
-        _mm256_extract_epi64::<2>(i),
-        _mm256_extract_epi64::<3>(i),
-    ]
-    .map(|b| f64::from_bits(b as u64))
 }
 
 impl RayTriLanes {

@@ -311,24 +311,45 @@ impl RayBox8 {
         t_max32: f32,
     ) -> ([f32; 8], u32) {
         let b = &node.bounds;
-        let mut tn = self.t_min;
-        let mut tf = _mm256_set1_ps(t_max32);
+        let mut span = (self.t_min, _mm256_set1_ps(t_max32));
         for a in 0..3 {
             let (lo, hi) = (&b[2 * a], &b[2 * a + 1]);
             let (near, far) = if self.neg[a] { (hi, lo) } else { (lo, hi) };
-            let n = _mm256_mul_ps(_mm256_sub_ps(row(near), self.o_near[a]), self.inv[a]);
-            let f = _mm256_mul_ps(_mm256_sub_ps(row(far), self.o_far[a]), self.inv[a]);
-            // max(n, tn) is `n > tn ? n : tn`: a NaN `n` leaves `tn`, as in `test4`.
-            tn = _mm256_max_ps(n, tn);
-            tf = _mm256_min_ps(f, tf);
+            let ray = (self.o_near[a], self.o_far[a], self.inv[a]);
+            span = slab((row(near), row(far)), ray, span);
         }
-        let far = _mm256_add_ps(
-            _mm256_mul_ps(tf, _mm256_set1_ps(WIDEN)),
-            _mm256_set1_ps(SLACK),
-        );
-        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, far)) as u32;
-        (lanes(tn), mask)
+        (lanes(span.0), entered(span))
     }
+}
+
+/// One axis of the slab test on eight lanes: the interval `(tn, tf)` narrowed by the
+/// planes `(near, far)` for the ray values `(o_near, o_far, 1/d)`. Shared by
+/// [`RayBox8::test`] (eight boxes, one ray) and the packets' test (one box, eight
+/// rays, `accel/mesh_accel/packet.rs`), so that both do the same operations in the
+/// same order, lane for lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn slab(
+    (near, far): (__m256, __m256),
+    (o_near, o_far, inv): (__m256, __m256, __m256),
+    (tn, tf): (__m256, __m256),
+) -> (__m256, __m256) {
+    let n = _mm256_mul_ps(_mm256_sub_ps(near, o_near), inv);
+    let f = _mm256_mul_ps(_mm256_sub_ps(far, o_far), inv);
+    // max(n, tn) is `n > tn ? n : tn`: a NaN `n` leaves `tn`, as in `test4`.
+    (_mm256_max_ps(n, tn), _mm256_min_ps(f, tf))
+}
+
+/// The lanes whose interval `(tn, tf)` after [`slab`] on all three axes is entered:
+/// `tn ≤ tf·W + S` (see [`super::wide`]).
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn entered((tn, tf): (__m256, __m256)) -> u32 {
+    let far = _mm256_add_ps(
+        _mm256_mul_ps(tf, _mm256_set1_ps(WIDEN)),
+        _mm256_set1_ps(SLACK),
+    );
+    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, far)) as u32
 }
 
 /// The lanes of `tn` below `e`, and those equal to it, as bit masks (the rank of a

@@ -45,17 +45,17 @@ use super::{
     TABLE_SPAN, TABLE_VERTICES, WIDTH,
 };
 use crate::accel::bvh::round_up;
-use crate::accel::tri_packet::{lanes as tri_lanes, Projected, RayTriLanes};
-use crate::accel::wide::{fast_limit, EMPTY, SLACK, WIDEN};
-use crate::accel::wide_avx::{prepare, RayParts, Setup};
+use crate::accel::tri_avx::lanes as tri_lanes;
+use crate::accel::tri_packet::{Projected, RayTriLanes};
+use crate::accel::wide::{fast_limit, EMPTY};
+use crate::accel::wide_avx::{entered, prepare, slab, RayParts, Setup};
 use crate::mesh::RayTri;
 use crate::ray::Ray;
 use std::arch::x86_64::{
-    __m128, __m256, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castsi256_ps,
-    _mm256_cmp_ps, _mm256_cmpeq_epi32, _mm256_cvtss_f32, _mm256_max_ps, _mm256_min_ps,
-    _mm256_movemask_ps, _mm256_mul_ps, _mm256_permute2f128_ps, _mm256_permute_ps,
-    _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setr_ps, _mm256_setzero_ps,
-    _mm256_sub_ps, _mm_extract_ps, _CMP_LE_OQ,
+    __m128, __m256, _mm256_and_si256, _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_cmp_ps,
+    _mm256_cmpeq_epi32, _mm256_cvtss_f32, _mm256_min_ps, _mm256_movemask_ps,
+    _mm256_permute2f128_ps, _mm256_permute_ps, _mm256_set1_epi32, _mm256_set1_ps,
+    _mm256_setr_epi32, _mm256_setr_ps, _mm256_setzero_ps, _mm_extract_ps, _CMP_LE_OQ,
 };
 
 /// The rays of a packet (the eight `f32` lanes of an AVX2 register).
@@ -196,29 +196,15 @@ impl PacketBox {
     #[inline]
     fn test(&self, node: &MeshNode, c: usize, t_max32: __m256) -> (__m256, u32) {
         let b = &node.bounds;
-        let mut tn = self.t_min;
-        let mut tf = t_max32;
+        let mut span = (self.t_min, t_max32);
         for a in 0..3 {
             let near = self.near[a];
             // The far row is the other row of the axis.
             let far = near ^ 1;
-            let n = _mm256_mul_ps(
-                _mm256_sub_ps(_mm256_set1_ps(b[near][c]), self.o_near[a]),
-                self.inv[a],
-            );
-            let f = _mm256_mul_ps(
-                _mm256_sub_ps(_mm256_set1_ps(b[far][c]), self.o_far[a]),
-                self.inv[a],
-            );
-            tn = _mm256_max_ps(n, tn);
-            tf = _mm256_min_ps(f, tf);
+            let planes = (_mm256_set1_ps(b[near][c]), _mm256_set1_ps(b[far][c]));
+            span = slab(planes, (self.o_near[a], self.o_far[a], self.inv[a]), span);
         }
-        let far = _mm256_add_ps(
-            _mm256_mul_ps(tf, _mm256_set1_ps(WIDEN)),
-            _mm256_set1_ps(SLACK),
-        );
-        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, far)) as u32;
-        (tn, mask)
+        (span.0, entered(span))
     }
 }
 
