@@ -350,6 +350,17 @@ impl MeshAccel {
         found
     }
 
+    /// The `TABLE_SPAN` words from `g`, for the table there: one bounds check for the
+    /// table (at most 59 words; `leaves` ends with `TABLE_SPAN` spare words) instead of
+    /// one per word read. The offsets read within it are masked or clamped, which never
+    /// changes one that is in the table.
+    #[inline(always)]
+    fn table_span(&self, g: usize) -> &[u32; TABLE_SPAN] {
+        self.leaves[g..g + TABLE_SPAN]
+            .try_into()
+            .expect("TABLE_SPAN spare words")
+    }
+
     /// [`MeshAccel::table_scalar`] with the four-lane AVX2 test per quad: the same
     /// hits, bit for bit, in the same order. `N` is the calling traversal's stack size,
     /// a tag that gives each traversal its own copy to inline (see
@@ -366,12 +377,7 @@ impl MeshAccel {
         t_max: &mut f64,
         best: &mut Option<Hit>,
     ) -> bool {
-        // One bounds check for the table (at most 59 words, `leaves` ends with
-        // `TABLE_SPAN` spare words) instead of one per word read; the offsets within
-        // it are masked or clamped, which never changes one that is in the table.
-        let tab: &[u32; TABLE_SPAN] = self.leaves[g..g + TABLE_SPAN]
-            .try_into()
-            .expect("TABLE_SPAN spare words");
+        let tab = self.table_span(g);
         let word = |i: usize| tab[i % TABLE_SPAN];
         let rows = table_words(n, 0);
         let row = |a: usize| -> &[u32; 8] {

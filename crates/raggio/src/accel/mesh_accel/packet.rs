@@ -379,10 +379,7 @@ impl MeshAccel {
         (g, n, nv): (usize, usize, usize),
         t_min: f64,
     ) -> u32 {
-        // One bounds check for the table, as in `table_avx2`.
-        let tab: &[u32; TABLE_SPAN] = self.leaves[g..g + TABLE_SPAN]
-            .try_into()
-            .expect("TABLE_SPAN spare words");
+        let tab = self.table_span(g);
         let word = |i: usize| tab[i % TABLE_SPAN];
         let rows = table_words(n, 0);
         let [kx, ky, kz] = lanes_axes(lanes, rays);
