@@ -90,7 +90,7 @@ impl RayParts {
     /// The per-axis values broadcast to eight lanes: [`setup`]'s [`RayBox8`].
     #[target_feature(enable = "avx2")]
     #[inline]
-    pub(crate) fn broadcast(&self) -> RayBox8 {
+    fn broadcast(&self) -> RayBox8 {
         let lane =
             |v, a: i32| _mm256_permutevar8x32_ps(_mm256_castps128_ps256(v), _mm256_set1_epi32(a));
         let axes = |v| [lane(v, 0), lane(v, 1), lane(v, 2)];
