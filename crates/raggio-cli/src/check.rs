@@ -1,6 +1,7 @@
 //! `raggio check`: validate a scene and summarise it.
 
-use crate::Failure;
+use crate::stream::{self, printable};
+use crate::{Failure, Stop};
 use raggio::camera::{AnyCamera, Pinhole, Projection, Viewing};
 use raggio::color::Color;
 use raggio::film::Transfer;
@@ -13,9 +14,9 @@ use raggio::math::Vec3;
 use raggio::scene::Scene;
 use std::path::Path;
 
-pub fn run(path: &Path) -> Result<(), Failure> {
+pub fn run(path: &Path) -> Result<(), Stop> {
     let scene = Scene::load(path).map_err(|e| Failure(e.to_string()))?;
-    print!("{}", summary(path, &scene));
+    stream::out(&summary(path, &scene))?;
     Ok(())
 }
 
@@ -49,7 +50,7 @@ fn summary(path: &Path, scene: &Scene) -> String {
     let img = &scene.image;
     let vp = scene.view_plane();
     let w = &scene.world;
-    let mut out = format!("{}: ok\n", path.display());
+    let mut out = format!("{}: ok\n", printable(&path.display().to_string()));
     out += &format!(
         "  image       {}×{} pixels of {} (window {} × {}), {} sample{} per pixel ({})\n",
         img.width,

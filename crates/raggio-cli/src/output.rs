@@ -1,73 +1,199 @@
-//! Writing an image so that the target is never half-written.
+//! The output image: checked completely before any work is done, and written so that it
+//! is never half-written and never one of the render's inputs.
 
-use crate::Failure;
+use crate::staging::{Staging, WriteError};
+use crate::{Failure, Stop};
 use raggio::film::ImageFormat;
-use std::io::Write;
+use std::io;
 use std::path::{Path, PathBuf};
 
-/// Where an image goes: its format and the existing directory it is written in.
+/// Where an image goes: its format, the existing, writable directory it is written in,
+/// and the temporary file it is written to first.
 pub struct Target {
     pub path: PathBuf,
     pub format: ImageFormat,
     dir: PathBuf,
+    staging: Staging,
 }
 
 impl Target {
-    /// Checks the output path before any work is done: a known extension and an existing
-    /// directory.
+    /// Checks the output path before any work is done, so that a mistake in it costs no
+    /// render: a file name (not a directory, no trailing `/`), a known extension, an
+    /// existing directory in which a file can be created (by creating the temporary
+    /// file the image will be written to: the real test, where permission bits, a
+    /// read-only mount or a full quota would each answer differently).
     pub fn new(path: &Path) -> Result<Target, Failure> {
         let shown = path.display();
+        let fail = |what: String| Failure(format!("--output {shown}: {what}"));
+        if !names_a_file(path) {
+            return Err(fail(
+                "is not a file name (it ends with `/`, `.` or `..`)".to_owned(),
+            ));
+        }
         let format = ImageFormat::from_path(path).ok_or_else(|| {
             let ext = path.extension().map_or("no extension".to_owned(), |e| {
                 format!("`.{}`", e.to_string_lossy())
             });
-            Failure(format!(
-                "--output {shown}: unknown image format ({ext}); use .png, .pfm or .exr"
+            fail(format!(
+                "unknown image format ({ext}); use .png, .pfm or .exr"
             ))
         })?;
         let dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        if !dir.is_dir() {
-            return Err(Failure(format!(
-                "--output {shown}: directory {} does not exist",
-                dir.display()
-            )));
+        match std::fs::metadata(&dir) {
+            Ok(m) if m.is_dir() => {}
+            Ok(_) => {
+                return Err(fail(format!("{} is not a directory", dir.display())));
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                return Err(fail(format!("directory {} does not exist", dir.display())));
+            }
+            Err(e) => return Err(fail(format!("cannot use directory {}: {e}", dir.display()))),
         }
-        if path.is_dir() {
-            return Err(Failure(format!("--output {shown}: is a directory")));
+        // `metadata` follows a symbolic link: a link to a directory is refused too. A link
+        // to a file, or a dangling one, is replaced by the image (the rename replaces the
+        // directory entry, as every atomic writer does), never written through, so a link
+        // planted at OUT cannot redirect the write.
+        if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+            return Err(fail("is a directory".to_owned()));
         }
+        let staging = Staging::open(&dir)
+            .map_err(|e| fail(format!("cannot create a file in {}: {e}", dir.display())))?;
         Ok(Target {
             path: path.to_path_buf(),
             format,
             dir,
+            staging,
         })
     }
 
-    /// Writes `bytes` to a temporary file in the target's directory, then renames it onto
-    /// the target: readers see the old file or the whole new one, never a part.
-    pub fn write(&self, bytes: &[u8]) -> Result<(), Failure> {
-        let fail =
-            |e: std::io::Error| Failure(format!("cannot write {}: {e}", self.path.display()));
-        let mut tmp = tempfile::Builder::new()
-            .prefix(".raggio-")
-            .suffix(".tmp")
-            .tempfile_in(&self.dir)
-            .map_err(fail)?;
-        tmp.write_all(bytes).map_err(fail)?;
-        // Temporary files are private (0600); an image should get the permissions of the
-        // file it replaces, or the usual 0644 when it is new.
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let mode =
-                std::fs::metadata(&self.path).map_or(0o644, |m| m.permissions().mode() & 0o7777);
-            std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(mode))
-                .map_err(fail)?;
+    /// Refuses a target that is one of `inputs`, the files the render reads (the scene
+    /// before loading, every file the load read after it): the same file, however it is
+    /// named (`./x` and `x`, a symbolic link, a hard link), since writing OUT would
+    /// destroy it. An input that does not exist cannot be OUT.
+    pub fn refuse_inputs<I>(&self, inputs: I) -> Result<(), Failure>
+    where
+        I: IntoIterator,
+        I::Item: AsRef<Path>,
+    {
+        let Some(out) = identity(&self.path) else {
+            return Ok(());
+        };
+        for input in inputs {
+            let input = input.as_ref();
+            if identity(input).as_ref() == Some(&out) {
+                return Err(Failure(format!(
+                    "--output {}: is the same file as {}, which this render reads; \
+                     choose another output",
+                    self.path.display(),
+                    input.display()
+                )));
+            }
         }
-        tmp.as_file().sync_all().map_err(fail)?;
-        tmp.persist(&self.path).map_err(|e| fail(e.error))?;
         Ok(())
+    }
+
+    /// Writes `bytes` through the temporary file and puts it in place as the target:
+    /// readers see the old file or the whole new one, never a part. A SIGINT or SIGTERM
+    /// meanwhile leaves the target as it was and no temporary file.
+    pub fn write(self, bytes: &[u8]) -> Result<(), Stop> {
+        // An image gets the permissions of the file it replaces, or the usual 0644 when
+        // it is new (a temporary file is private, 0600).
+        #[cfg(unix)]
+        let mode = {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::metadata(&self.path).map_or(0o644, |m| m.permissions().mode() & 0o7777)
+        };
+        #[cfg(not(unix))]
+        let mode = 0o644;
+        self.staging
+            .commit(&self.dir, &self.path, mode, bytes)
+            .map_err(|e| match e {
+                WriteError::Interrupted(signal) => Stop::Signal(signal),
+                WriteError::Io(e) => Stop::Failure(Failure(format!(
+                    "cannot write {}: {e}",
+                    self.path.display()
+                ))),
+            })
+    }
+}
+
+/// Whether `path`'s last component, as written, is its file name: `x.png/`, `x.png/.`
+/// and `..` are not (`Path` would quietly drop the trailing `/` and `.`, and the write
+/// would fail only after the render).
+fn names_a_file(path: &Path) -> bool {
+    let Some(name) = path.file_name() else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        path.as_os_str().as_bytes().ends_with(name.as_bytes())
+    }
+    #[cfg(not(unix))]
+    {
+        let (p, n) = (path.to_string_lossy(), name.to_string_lossy());
+        p.ends_with(&*n)
+    }
+}
+
+/// What makes two names the same file: device and inode on Unix (through symbolic
+/// links; hard links share them), the canonical path elsewhere. `None` if `path` does
+/// not exist.
+#[cfg(unix)]
+fn identity(path: &Path) -> Option<(u64, u64)> {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+}
+
+#[cfg(not(unix))]
+fn identity(path: &Path) -> Option<PathBuf> {
+    std::fs::canonicalize(path).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_last_component_as_written_names_a_file() {
+        for p in ["x.png", "./x.png", "a/b/x.png", "/x.png", "a/./x.png"] {
+            assert!(names_a_file(Path::new(p)), "{p}");
+        }
+        for p in ["x.png/", "x.png//", "x.png/.", "a/..", "..", ".", "/", ""] {
+            assert!(!names_a_file(Path::new(p)), "{p}");
+        }
+    }
+
+    #[test]
+    fn the_same_file_under_other_names_is_refused() {
+        let d = tempfile::tempdir().unwrap();
+        let scene = d.path().join("scene.png");
+        std::fs::write(&scene, "[image]\n").unwrap();
+        let target = Target::new(&scene).unwrap();
+        let dotted = d.path().join(".").join("scene.png");
+        let hard = d.path().join("hard.toml");
+        std::fs::hard_link(&scene, &hard).unwrap();
+        #[cfg(unix)]
+        let soft = {
+            let s = d.path().join("soft.toml");
+            std::os::unix::fs::symlink("scene.png", &s).unwrap();
+            s
+        };
+        #[cfg(not(unix))]
+        let soft = scene.clone();
+        for input in [&scene, &dotted, &hard, &soft] {
+            let e = target.refuse_inputs([input]).err().expect("refused");
+            assert!(e.0.contains("which this render reads"), "{}", e.0);
+        }
+        let other = d.path().join("other.toml");
+        std::fs::write(&other, "[image]\n").unwrap();
+        let missing = d.path().join("missing.toml");
+        assert!(target.refuse_inputs([&other, &missing]).is_ok());
+        // A target that does not exist yet is no input.
+        let new = Target::new(&d.path().join("new.png")).unwrap();
+        assert!(new.refuse_inputs([&scene, &missing]).is_ok());
     }
 }

@@ -1,12 +1,13 @@
 //! `raggio render`.
 
+use crate::interrupt;
 use crate::output::Target;
-use crate::Failure;
+use crate::progress::Bar;
+use crate::stream::{self, printable};
+use crate::{Failure, Stop};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use raggio::render::{render, Flow, Progress, RenderOptions};
-use raggio::scene::Scene;
-use std::io::IsTerminal;
+use raggio::scene::{check_resolution, Scene};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -18,7 +19,9 @@ const MAX_THREADS: u32 = 1024;
 pub struct RenderArgs {
     /// The scene file (.toml, .json, or .nff for an NFF scene).
     scene: PathBuf,
-    /// The image to write: .png (8-bit sRGB), .pfm or .exr (linear float).
+    /// The image to write: .png (8-bit sRGB), .pfm or .exr (linear float). It must be
+    /// a file name in an existing, writable directory, and not the scene or any file the
+    /// scene reads; these are checked before the scene is loaded.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Image width in pixels. Keeps the view window's width and rescales the pixel size;
@@ -43,8 +46,12 @@ pub struct RenderArgs {
     quiet: bool,
 }
 
-pub fn run(args: &RenderArgs) -> Result<(), Failure> {
+pub fn run(args: &RenderArgs) -> Result<(), Stop> {
+    // Every argument is checked before the scene is loaded, so that a mistake in one
+    // costs no load and no render.
     let target = Target::new(&args.output)?;
+    let overrides = Overrides::new(args.width, args.height)?;
+    target.refuse_inputs([&args.scene])?;
     // Loading builds the acceleration structures in parallel: on as many threads as
     // the render will use.
     let pool = rayon::ThreadPoolBuilder::new()
@@ -54,15 +61,8 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
     let mut scene = pool
         .install(|| Scene::load(&args.scene))
         .map_err(|e| Failure(e.to_string()))?;
-    if args.width.is_some() || args.height.is_some() {
-        let flag = if args.width.is_some() {
-            "--width"
-        } else {
-            "--height"
-        };
-        scene
-            .set_resolution(args.width, args.height)
-            .map_err(|m| Failure(format!("{flag}: {m}")))?;
+    if let Some(o) = &overrides {
+        o.apply(&mut scene)?;
     }
     if let Some(n) = args.samples {
         scene
@@ -75,47 +75,49 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
         ..RenderOptions::default()
     };
 
-    let bar = if !args.quiet && std::io::stderr().is_terminal() {
-        let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} rendering [{bar:40}] {percent:>3}% {elapsed_precise} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        Some(bar)
-    } else {
-        None
-    };
+    // From here on a SIGINT or SIGTERM stops the render or the write cleanly.
+    interrupt::install()?;
+    let bar = Bar::new(args.quiet);
     let on_progress = |p: Progress| {
-        if let Some(bar) = &bar {
-            bar.set_length(p.tiles_total as u64);
-            bar.set_position(p.tiles_done as u64);
+        bar.update(p);
+        if interrupt::pending().is_some() {
+            Flow::Cancel
+        } else {
+            Flow::Continue
         }
-        Flow::Continue
     };
-
     let start = Instant::now();
-    let rendered = render(&scene, &options, &on_progress).map_err(|e| Failure(e.to_string()))?;
+    let rendered = render(&scene, &options, &on_progress);
     let seconds = start.elapsed().as_secs_f64();
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
+    let bar_result = bar.finish();
+    if let Some(signal) = interrupt::pending() {
+        return Err(Stop::Signal(signal));
     }
+    let rendered = rendered.map_err(|e| Failure(e.to_string()))?;
 
     let bytes = rendered
         .film
         .encode(target.format, &scene.encoding)
         .map_err(|e| Failure(e.to_string()))?;
+    if let Some(signal) = interrupt::pending() {
+        return Err(Stop::Signal(signal));
+    }
+    let out = target.path.clone();
     target.write(&bytes)?;
+    if let Some(signal) = interrupt::pending() {
+        return Err(Stop::Signal(signal));
+    }
+    // The image is written; a standard error that failed under the bar fails the
+    // command now, and the summary is not tried.
+    bar_result?;
 
     if !args.quiet {
         let s = rendered.stats;
         let mrays = s.total() as f64 / seconds.max(1e-9) / 1e6;
-        eprintln!(
-            "{} → {}: {}×{}, {} spp, {:.3} s; rays: {} primary, {} shadow; {:.1} Mrays/s",
-            args.scene.display(),
-            target.path.display(),
+        let line = format!(
+            "{} → {}: {}×{}, {} spp, {:.3} s; rays: {} primary, {} shadow; {:.1} Mrays/s\n",
+            printable(&args.scene.display().to_string()),
+            printable(&out.display().to_string()),
             scene.image.width,
             scene.image.height,
             scene.image.samples,
@@ -124,6 +126,48 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
             s.shadow,
             mrays
         );
+        stream::err(&line)?;
     }
     Ok(())
+}
+
+/// `--width` and `--height`, named in every error they cause.
+struct Overrides {
+    width: Option<u32>,
+    height: Option<u32>,
+    /// The flags as given, e.g. `--width 800 --height 600`.
+    flags: String,
+}
+
+impl Overrides {
+    /// Checks what can be checked before the scene is loaded: both flags together, or
+    /// one alone (which is at least one pixel in the other direction), against the
+    /// library's pixel limit.
+    fn new(width: Option<u32>, height: Option<u32>) -> Result<Option<Overrides>, Failure> {
+        let (flags, w, h) = match (width, height) {
+            (None, None) => return Ok(None),
+            (Some(w), Some(h)) => (format!("--width {w} --height {h}"), w, h),
+            (Some(w), None) => (format!("--width {w}"), w, 1),
+            (None, Some(h)) => (format!("--height {h}"), 1, h),
+        };
+        check_resolution(w, h).map_err(|e| match (width, height) {
+            (Some(_), Some(_)) => Failure(format!("{flags}: {e}; found {w}×{h}")),
+            _ => Failure(format!("{flags}: {e}; found at least {w}×{h}")),
+        })?;
+        Ok(Some(Overrides {
+            width,
+            height,
+            flags,
+        }))
+    }
+
+    /// Sets the resolution; the film must fit too (a stereo camera's is wider).
+    fn apply(&self, scene: &mut Scene) -> Result<(), Failure> {
+        let fail = |m: String| Failure(format!("{}: {m}", self.flags));
+        scene
+            .set_resolution(self.width, self.height)
+            .map_err(fail)?;
+        let (fw, fh) = scene.film_size();
+        check_resolution(fw, fh).map_err(|e| fail(format!("{e}; the film would be {fw}×{fh}")))
+    }
 }

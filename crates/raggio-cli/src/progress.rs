@@ -1,0 +1,205 @@
+//! The progress bar of a render, on standard error when it is a terminal.
+//!
+//! indicatif ignores the errors of its writes; the bar draws through [`Guarded`], which
+//! keeps the first error, draws nothing after it, and hands it back at the end so that
+//! a broken standard error ends the command as [`crate::stream`] says.
+
+use crate::stream::{Stream, StreamError};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle, TermLike};
+use raggio::render::Progress;
+use std::io::{self, IsTerminal};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// How often the bar is redrawn, per second (indicatif's own default for stderr).
+const REFRESH_HZ: u8 = 20;
+
+/// A progress bar, or nothing when it is not wanted.
+pub struct Bar {
+    bar: Option<ProgressBar>,
+    failed: Arc<Mutex<Option<io::Error>>>,
+}
+
+impl Bar {
+    /// A bar on standard error when it is a terminal and `quiet` is off.
+    pub fn new(quiet: bool) -> Bar {
+        let failed = Arc::new(Mutex::new(None));
+        let bar = (!quiet && io::stderr().is_terminal()).then(|| {
+            let term = Guarded {
+                inner: console::Term::buffered_stderr(),
+                failed: Arc::clone(&failed),
+            };
+            let target = ProgressDrawTarget::term_like_with_hz(Box::new(term), REFRESH_HZ);
+            let bar = ProgressBar::with_draw_target(None, target);
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{spinner} rendering [{bar:40}] {percent:>3}% {elapsed_precise} (eta {eta})",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+            );
+            bar
+        });
+        Bar { bar, failed }
+    }
+
+    pub fn update(&self, p: Progress) {
+        if let Some(bar) = &self.bar {
+            bar.set_length(p.tiles_total as u64);
+            bar.set_position(p.tiles_done as u64);
+        }
+    }
+
+    /// Removes the bar from the terminal; the first write error it met, if any.
+    pub fn finish(self) -> Result<(), StreamError> {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+        match lock(&self.failed).take() {
+            Some(error) => Err(StreamError {
+                stream: Stream::Stderr,
+                error,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // A panic elsewhere while drawing leaves the slot usable: it holds an error or none.
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// A terminal that stops at its first write error and keeps it.
+#[derive(Debug)]
+struct Guarded<T> {
+    inner: T,
+    failed: Arc<Mutex<Option<io::Error>>>,
+}
+
+impl<T: TermLike> Guarded<T> {
+    fn guard(&self, f: impl FnOnce(&T) -> io::Result<()>) -> io::Result<()> {
+        let mut slot = lock(&self.failed);
+        if slot.is_none() {
+            if let Err(e) = f(&self.inner) {
+                *slot = Some(e);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<T: TermLike> TermLike for Guarded<T> {
+    fn width(&self) -> u16 {
+        self.inner.width()
+    }
+    fn height(&self) -> u16 {
+        self.inner.height()
+    }
+    fn move_cursor_up(&self, n: usize) -> io::Result<()> {
+        self.guard(|t| t.move_cursor_up(n))
+    }
+    fn move_cursor_down(&self, n: usize) -> io::Result<()> {
+        self.guard(|t| t.move_cursor_down(n))
+    }
+    fn move_cursor_right(&self, n: usize) -> io::Result<()> {
+        self.guard(|t| t.move_cursor_right(n))
+    }
+    fn move_cursor_left(&self, n: usize) -> io::Result<()> {
+        self.guard(|t| t.move_cursor_left(n))
+    }
+    fn write_line(&self, s: &str) -> io::Result<()> {
+        self.guard(|t| t.write_line(s))
+    }
+    fn write_str(&self, s: &str) -> io::Result<()> {
+        self.guard(|t| t.write_str(s))
+    }
+    fn clear_line(&self) -> io::Result<()> {
+        self.guard(|t| t.clear_line())
+    }
+    fn flush(&self) -> io::Result<()> {
+        self.guard(|t| t.flush())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// A terminal whose writes fail after the first `ok` calls.
+    #[derive(Debug)]
+    struct Failing {
+        ok: usize,
+        calls: AtomicUsize,
+    }
+
+    impl Failing {
+        fn call(&self) -> io::Result<()> {
+            if self.calls.fetch_add(1, Ordering::SeqCst) < self.ok {
+                Ok(())
+            } else {
+                Err(io::Error::from_raw_os_error(28))
+            }
+        }
+    }
+
+    impl TermLike for Failing {
+        fn width(&self) -> u16 {
+            80
+        }
+        fn move_cursor_up(&self, _: usize) -> io::Result<()> {
+            self.call()
+        }
+        fn move_cursor_down(&self, _: usize) -> io::Result<()> {
+            self.call()
+        }
+        fn move_cursor_right(&self, _: usize) -> io::Result<()> {
+            self.call()
+        }
+        fn move_cursor_left(&self, _: usize) -> io::Result<()> {
+            self.call()
+        }
+        fn write_line(&self, _: &str) -> io::Result<()> {
+            self.call()
+        }
+        fn write_str(&self, _: &str) -> io::Result<()> {
+            self.call()
+        }
+        fn clear_line(&self) -> io::Result<()> {
+            self.call()
+        }
+        fn flush(&self) -> io::Result<()> {
+            self.call()
+        }
+    }
+
+    /// A bar drawn on a terminal that fails: the first error is kept for the end, and
+    /// nothing is written after it.
+    #[test]
+    fn a_failing_terminal_is_reported_once_at_the_end() {
+        let failed = Arc::new(Mutex::new(None));
+        let term = Guarded {
+            inner: Failing {
+                ok: 3,
+                calls: AtomicUsize::new(0),
+            },
+            failed: Arc::clone(&failed),
+        };
+        let calls = |t: &Guarded<Failing>| t.inner.calls.load(Ordering::SeqCst);
+        for _ in 0..3 {
+            term.write_str("ok").unwrap();
+        }
+        assert!(lock(&failed).is_none());
+        term.write_line("fails").unwrap();
+        assert_eq!(calls(&term), 4);
+        for _ in 0..10 {
+            term.write_str("not tried").unwrap();
+            term.flush().unwrap();
+        }
+        assert_eq!(calls(&term), 4, "it went on writing after an error");
+        let bar = Bar { bar: None, failed };
+        let e = bar.finish().err().expect("the error is reported");
+        assert_eq!(e.stream, Stream::Stderr);
+        assert_eq!(e.error.raw_os_error(), Some(28));
+    }
+}
