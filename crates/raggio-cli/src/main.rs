@@ -36,13 +36,13 @@ enum Command {
     /// Render a scene to an image (.png, .pfm or .exr, by OUT's extension).
     ///
     /// OUT is checked before the scene is loaded: a file name with a known extension, in
-    /// an existing directory where a file can be created; it must not be the scene or
-    /// another file the scene reads (under any name: a link, `./x`). The image is written
+    /// an existing directory where a file can be created; it must not be the scene
+    /// (under any name: a link, `./x`). The image is written
     /// to a temporary file in OUT's directory and then put in place as OUT, so OUT is
     /// never half-written; a symbolic link at OUT is replaced, not written through. On
     /// Linux the temporary file has no name until it is complete, so nothing is left
-    /// behind even by SIGKILL (when OUT already exists, except in the microseconds of the
-    /// final rename). SIGINT or SIGTERM stops the render or the write, leaves OUT as it
+    /// behind even by SIGKILL (except, when OUT already exists, in the microseconds
+    /// between naming it `.raggio-XXXXXX.tmp` and renaming it to OUT). SIGINT or SIGTERM stops the render or the write, leaves OUT as it
     /// was and no temporary file. A progress bar is shown on a terminal; a last line
     /// reports the time, the rays cast by kind and the speed in Mrays/s.
     Render(render::RenderArgs),

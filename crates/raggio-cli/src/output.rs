@@ -71,8 +71,9 @@ impl Target {
 
     /// Refuses a target that is one of `inputs`, the files the render reads (the scene
     /// before loading, every file the load read after it): the same file, however it is
-    /// named (`./x` and `x`, a symbolic link, a hard link), since writing OUT would
-    /// destroy it. An input that does not exist cannot be OUT.
+    /// named (`./x` and `x`, a symbolic link, a hard link). Under its own name the input
+    /// would be replaced by the image; under a link, that name would become the image
+    /// while the input lived on under its other names: a mistake either way. An input that does not exist cannot be OUT.
     pub fn refuse_inputs<I>(&self, inputs: I) -> Result<(), Failure>
     where
         I: IntoIterator,
@@ -185,7 +186,7 @@ mod tests {
         #[cfg(not(unix))]
         let soft = scene.clone();
         for input in [&scene, &dotted, &hard, &soft] {
-            let e = target.refuse_inputs([input]).err().expect("refused");
+            let e = target.refuse_inputs([input]).expect_err("refused");
             assert!(e.0.contains("which this render reads"), "{}", e.0);
         }
         let other = d.path().join("other.toml");

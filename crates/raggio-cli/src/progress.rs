@@ -198,7 +198,7 @@ mod tests {
         }
         assert_eq!(calls(&term), 4, "it went on writing after an error");
         let bar = Bar { bar: None, failed };
-        let e = bar.finish().err().expect("the error is reported");
+        let e = bar.finish().expect_err("the error is reported");
         assert_eq!(e.stream, Stream::Stderr);
         assert_eq!(e.error.raw_os_error(), Some(28));
     }

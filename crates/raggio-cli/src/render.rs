@@ -20,8 +20,8 @@ pub struct RenderArgs {
     /// The scene file (.toml, .json, or .nff for an NFF scene).
     scene: PathBuf,
     /// The image to write: .png (8-bit sRGB), .pfm or .exr (linear float). It must be
-    /// a file name in an existing, writable directory, and not the scene or any file the
-    /// scene reads; these are checked before the scene is loaded.
+    /// a file name in an existing, writable directory, and not the scene; these are
+    /// checked before the scene is loaded.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Image width in pixels. Keeps the view window's width and rescales the pixel size;
