@@ -8,6 +8,7 @@
 //! that only some faces of a group have are dropped for that group.
 
 use super::{MeshError, MeshReport, TriangleMesh};
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::io::{BufRead, Read};
 use std::path::Path;
@@ -84,14 +85,19 @@ pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, 
         single_index: true,
         ..Default::default()
     };
+    // The first MTL value that fails validation: fatal, unlike an unreadable library.
+    let bad_value: RefCell<Option<MeshError>> = RefCell::new(None);
     let loaded = tobj::load_obj_buf(&mut reader, &options, |p| match base {
         Some(dir) => {
-            let f =
-                std::fs::File::open(dir.join(p)).map_err(|_| tobj::LoadError::OpenFileFailed)?;
-            tobj::load_mtl_buf(&mut std::io::BufReader::new(f))
+            let text = std::fs::read_to_string(dir.join(p))
+                .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+            parse_mtl(p, &text, &bad_value)
         }
         None => Err(tobj::LoadError::OpenFileFailed),
     });
+    if let Some(e) = bad_value.into_inner() {
+        return Err(e);
+    }
     let (models, materials) = loaded.map_err(|e| MeshError {
         // The failing line has been consumed, newline included (unless it is the last).
         line: Some(reader.lines.max(1)),
@@ -151,6 +157,65 @@ pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, 
         report,
         mtl_error,
     })
+}
+
+/// Parses the MTL library `name` (as the OBJ's `mtllib` writes it) from its `text`,
+/// after [`check_mtl`]; a value that fails is recorded in `bad` (naming the file, line
+/// and keyword) and the library is not parsed.
+fn parse_mtl(name: &Path, text: &str, bad: &RefCell<Option<MeshError>>) -> tobj::MTLLoadResult {
+    if let Err((line, message)) = check_mtl(text) {
+        let mut slot = bad.borrow_mut();
+        if slot.is_none() {
+            *slot = Some(MeshError::new(format!(
+                "{}:{line}: {message}",
+                name.display()
+            )));
+        }
+        return Err(tobj::LoadError::MaterialParseError);
+    }
+    tobj::load_mtl_buf(&mut text.as_bytes())
+}
+
+/// Checks the values of an MTL file that raggio reads, as the scene's own values are
+/// checked: `Kd` (the only MTL value a scene uses) must be three finite, non-negative
+/// numbers. The other colour keywords tobj parses (`Ka`, `Ks`, `Ke`) must have three
+/// values, since tobj panics on fewer (tobj 4.0.5, `parse_float3`); their values, and
+/// every other keyword, are ignored. Numbers are read as tobj reads them, as 32-bit
+/// floats, so `1e39` is as infinite as `1e400`. Returns the 1-based line and the message
+/// of the first fault; tobj gives no lines, hence this scan of the text.
+pub(crate) fn check_mtl(text: &str) -> Result<(), (usize, String)> {
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let Some(key @ ("Kd" | "Ka" | "Ks" | "Ke")) = words.next() else {
+            continue;
+        };
+        let fail = |m: String| Err((i + 1, format!("{key}: {m}")));
+        let values: Vec<&str> = words.take(3).collect();
+        if values.len() < 3 {
+            return fail(format!("expected 3 numbers r g b, found {}", values.len()));
+        }
+        if key != "Kd" {
+            continue;
+        }
+        for v in values {
+            let shown: String = v.chars().take(100).flat_map(char::escape_debug).collect();
+            match v.parse::<f32>() {
+                Err(_) => return fail(format!("expected a number, found `{shown}`")),
+                Ok(x) if !x.is_finite() => {
+                    return fail(format!(
+                        "must be a finite number (MTL values are 32-bit floats), found {shown}"
+                    ))
+                }
+                Ok(x) if x < 0.0 => {
+                    return fail(format!(
+                        "colour channels must not be negative, found {shown}"
+                    ))
+                }
+                Ok(_) => {}
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -242,6 +307,41 @@ Kd 0.1 0.2 0.9
         let s = load_obj(&dir.path().join("m.obj")).unwrap();
         assert!(s.mtl_error.is_some());
         assert!(s.groups.iter().all(|g| g.diffuse.is_none()));
+    }
+
+    #[test]
+    fn bad_mtl_values_are_errors_naming_file_line_and_keyword() {
+        let cases = [
+            ("Kd nan 1 1", "mat.mtl:3: Kd: must be a finite number"),
+            ("Kd 0.5 -1 1", "mat.mtl:3: Kd: colour channels must not be negative, found -1"),
+            ("Kd 1 1 1e400", "mat.mtl:3: Kd: must be a finite number (MTL values are 32-bit floats), found 1e400"),
+            ("Kd 1 1 1e39", "found 1e39"),
+            ("Kd 1 1 inf", "found inf"),
+            ("Kd 1 zz 1", "mat.mtl:3: Kd: expected a number, found `zz`"),
+            ("Kd 1 1", "mat.mtl:3: Kd: expected 3 numbers r g b, found 2"),
+            // tobj would panic on these (parse_float3 unwraps a short array).
+            ("Ks 1", "mat.mtl:3: Ks: expected 3 numbers r g b, found 1"),
+            ("  Ka", "mat.mtl:3: Ka: expected 3 numbers r g b, found 0"),
+        ];
+        let obj = "mtllib mat.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl a\nf 1 2 3\n";
+        for (line, want) in cases {
+            let dir = tempfile::tempdir().unwrap();
+            std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+            let mtl = format!("# colours\nnewmtl a\n{line}\n");
+            std::fs::write(dir.path().join("mat.mtl"), mtl).unwrap();
+            let r = std::panic::catch_unwind(|| load_obj(&dir.path().join("m.obj")));
+            let e = r
+                .unwrap_or_else(|_| panic!("{line:?} panicked"))
+                .expect_err(line);
+            assert!(e.to_string().contains(want), "{line:?}: {e}");
+            assert_eq!(e.line, None, "the OBJ's line is not at fault");
+        }
+    }
+
+    #[test]
+    fn good_mtl_values_and_ignored_keywords_pass() {
+        let text = "newmtl a\nKd 0 1e30 3.4e38\nKs nan nan nan\nNs 1e400\nKd 1 2 3 extra\n";
+        assert_eq!(check_mtl(text), Ok(()));
     }
 
     #[test]
