@@ -215,6 +215,7 @@ fn tile_with<C: Camera>(
             let mut sum = Color::BLACK;
             let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
             let mut add = |l: Color, offset: [f64; 2]| {
+                debug_check_sample([l.r, l.g, l.b], col, row);
                 sum += l;
                 if weighted {
                     let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
@@ -282,11 +283,31 @@ fn tile_with<C: Camera>(
             } else {
                 sum / spp as f64
             };
-            out[i] = [c.r as f32, c.g as f32, c.b as f32];
+            out[i] = to_film([c.r, c.g, c.b]);
             i += 1;
         }
     }
     stats
+}
+
+/// Every radiance sample is finite and non-negative: no input the loader accepts may
+/// give a NaN or infinite pixel (issue 12), and a negative radiance is a bug. Checked
+/// where the film accumulates, in debug builds, naming the pixel (row 0 at the top).
+#[inline(always)]
+fn debug_check_sample(l: [f64; 3], col: u32, row: u32) {
+    debug_assert!(
+        l.iter().all(|c| c.is_finite() && *c >= 0.0),
+        "radiance sample {l:?} of the pixel in column {col}, row {row} (0 at the top) is not finite and non-negative"
+    );
+}
+
+/// A pixel's value as the film stores it, in 32-bit floats: saturated at ±`f32::MAX`
+/// (`as f32` would round a finite f64 beyond it to infinity), so that a finite radiance
+/// stays a finite pixel. Values within f32's range are converted exactly as before.
+#[inline(always)]
+fn to_film(c: [f64; 3]) -> [f32; 3] {
+    let max = f64::from(f32::MAX);
+    c.map(|x| x.clamp(-max, max) as f32)
 }
 
 /// What every pixel of a tile starts with: its random stream, seeded from the pixel's
@@ -384,6 +405,7 @@ impl<C: Camera> WithLanes for QuadTile<'_, C> {
                     let l = camera
                         .generate_ray(&vp, &sample)
                         .map_or(scene.world.background, |r| tracer.trace_primary(&r));
+                    debug_check_sample([l.r, l.g, l.b], col, row);
                     [l.r, l.g, l.b, 0.0]
                 };
                 // No lane operation in a closure (see `math/lanes.rs`): loops here.
@@ -398,6 +420,8 @@ impl<C: Camera> WithLanes for QuadTile<'_, C> {
                     match lanes {
                         Some(lanes) => {
                             for l in lanes {
+                                let [r, g, b, _] = l.to_array();
+                                debug_check_sample([r, g, b], col, row);
                                 sum4 += l;
                             }
                         }
@@ -413,7 +437,7 @@ impl<C: Camera> WithLanes for QuadTile<'_, C> {
                 }
                 // The box filter: the mean of the pixel's samples (RTFGU §4.1).
                 let c = (sum4 / spp).to_array();
-                out[i] = [c[0] as f32, c[1] as f32, c[2] as f32];
+                out[i] = to_film([c[0], c[1], c[2]]);
                 i += 1;
             }
         }

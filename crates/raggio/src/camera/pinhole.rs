@@ -43,7 +43,17 @@ impl Projection {
     pub fn view_point(&self, vp: &ViewPlane, s: &CameraSample) -> (f64, f64, f64) {
         let (x, y) = vp.point(s.col, s.row, s.offset[0], s.offset[1]);
         match *self {
-            Projection::Distance { d, zoom } => (x / zoom, y / zoom, d),
+            Projection::Distance { d, zoom } => {
+                let (xz, yz) = (x / zoom, y / zoom);
+                if xz.is_finite() && yz.is_finite() {
+                    (xz, yz, d)
+                } else {
+                    // A zoom of 5e-324 overflows `x/zoom`: the same point scaled by
+                    // `zoom` (every direction of the pinhole and the lens is homogeneous
+                    // in `(x, y, d)`).
+                    (x, y, d * zoom)
+                }
+            }
             Projection::Fov { tan_half, .. } => (x, y, 0.5 * vp.window_width() / tan_half),
         }
     }
@@ -109,6 +119,24 @@ mod tests {
             offset,
             lens: [0.5; 2],
         }
+    }
+
+    #[test]
+    fn a_tiny_zoom_gives_the_direction_of_the_scaled_point() {
+        // x/zoom overflowed for zoom = 5e-324 (found by tests/random_scenes.rs): the
+        // direction is that of (x, y, d·zoom), nearly along the window's point.
+        let frame = Frame::new(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y).unwrap();
+        let cam = Pinhole::new(
+            frame,
+            Projection::Distance {
+                d: 1.0,
+                zoom: 5e-324,
+            },
+        );
+        let r = cam.generate_ray(&vp(), &sample(3, 4, [0.5, 0.5])).unwrap();
+        let (x, y) = vp().point(3, 4, 0.5, 0.5);
+        let want = Vec3::new(x, y, 0.0).normalize();
+        assert!((r.direction - want).length() < 1e-12, "{r:?} vs {want:?}");
     }
 
     #[test]

@@ -64,7 +64,16 @@ impl ThinLens {
         let k = d / self.focal_distance;
         let f = self.pinhole.frame();
         let origin = f.eye + f.to_world(lx, ly, 0.0);
-        let dir = f.to_world(x - lx * k, y - ly * k, -d).normalize();
+        let (a, b) = (x - lx * k, y - ly * k);
+        let dir = if a.is_finite() && b.is_finite() {
+            f.to_world(a, b, -d)
+        } else {
+            // `k = d/f` overflowed (a focal distance of 1e-300): the same direction
+            // scaled by `f/d`, `((x/d) f − lx, (y/d) f − ly, −f)`, which cannot.
+            let fd = self.focal_distance;
+            f.to_world((x / d) * fd - lx, (y / d) * fd - ly, -fd)
+        }
+        .normalize();
         Ray::new(origin, dir)
     }
 }
@@ -97,6 +106,31 @@ mod tests {
 
     fn frame() -> Frame {
         Frame::new(Vec3::new(1.0, 2.0, 9.0), Vec3::new(0.0, -1.0, 0.0), Vec3::Y).unwrap()
+    }
+
+    #[test]
+    fn extreme_focal_distances_give_unit_directions() {
+        // Found by tests/random_scenes.rs: focal_distance = 1e-300 made d/f overflow
+        // and every ray direction NaN.
+        for (d, focal, radius) in [
+            (1.0, 1e-300, 1.5),
+            (1e30, 1e-300, 1e30),
+            (1e-300, 1e30, 0.0),
+        ] {
+            let cam = ThinLens::new(
+                Pinhole::new(frame(), Projection::Distance { d, zoom: 1.0 }),
+                radius,
+                focal,
+            )
+            .unwrap();
+            for lens in [[0.5, 0.5], [0.1, 0.9], [0.0, 0.0]] {
+                let r = cam.ray_through(0.25, -0.5, d, lens);
+                assert!(
+                    (r.direction.length() - 1.0).abs() < 1e-12,
+                    "{d} {focal} {lens:?}: {r:?}"
+                );
+            }
+        }
     }
 
     #[test]

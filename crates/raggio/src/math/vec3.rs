@@ -73,7 +73,20 @@ impl Vec3 {
     /// one use [`Vec3::try_normalize`].
     #[inline]
     pub fn normalize(self) -> Vec3 {
-        self / self.length()
+        let l2 = self.length_squared();
+        // Outside this range `x² + y² + z²` has overflowed or lost its digits to
+        // underflow (a camera ray of components 1e300 or 1e-300 became NaN): divide by
+        // the largest component first. Inside it, the plain quotient, bit for bit.
+        if (1e-280..=1e280).contains(&l2) {
+            return self / l2.sqrt();
+        }
+        let m = self.abs().max_component();
+        if m > 0.0 && m.is_finite() {
+            let s = self / m;
+            s / s.length()
+        } else {
+            self / self.length()
+        }
     }
 
     /// The unit vector along `self`, or `None` when the length is zero or not finite.
@@ -204,6 +217,23 @@ mod tests {
         assert_eq!(Vec3::X.cross(Vec3::Y), Vec3::Z);
         assert_eq!(Vec3::Y.cross(Vec3::Z), Vec3::X);
         assert_eq!(Vec3::Z.cross(Vec3::X), Vec3::Y);
+    }
+
+    #[test]
+    fn normalize_is_unit_for_huge_and_tiny_finite_vectors() {
+        for v in [
+            Vec3::new(-1.5e300, 3e299, -1.0),
+            Vec3::new(1e-300, 0.0, -2e-300),
+            Vec3::new(0.0, 0.0, -5e-324),
+            Vec3::new(f64::MAX, f64::MAX, 1.0),
+        ] {
+            let n = v.normalize();
+            assert!((n.length() - 1.0).abs() < 1e-15, "{v:?} → {n:?}");
+            assert!(n.dot(v) > 0.0, "{v:?} → {n:?}");
+        }
+        // The ordinary range is the plain quotient.
+        let v = Vec3::new(1.0, 2.0, 3.0);
+        assert_eq!(v.normalize(), v / v.length());
     }
 
     #[test]

@@ -128,8 +128,10 @@ impl TriangleMesh {
             .iter()
             .position(|p| !p.iter().all(|c| c.is_finite()))
         {
+            // A file's 1e300 is finite, but infinite once rounded to f32.
             return Err(MeshError::new(format!(
-                "vertex {i}: position is not finite"
+                "vertex {i}: position is not finite (vertices are 32-bit floats, at most {:e} in magnitude)",
+                f32::MAX
             )));
         }
         if let Some(n) = &normals {

@@ -22,6 +22,7 @@
 //! import uses (it keeps polygons and patches of a fill apart, so patches stay smooth).
 
 use super::{fan, MeshError, MeshReport, TriangleMesh};
+use crate::scene::{MAX_MAGNITUDE, MIN_MAGNITUDE};
 use std::fmt;
 
 /// An NFF syntax or value error, with its 1-based position.
@@ -228,6 +229,15 @@ impl<'a> Tokens<'a> {
     fn number(&mut self, what: &str) -> Result<f64, NffError> {
         let t = self.take(what)?;
         match t.text.parse::<f64>() {
+            // The range of scene numbers (docs/scene-format.md), as for TOML and JSON.
+            Ok(x) if x.is_finite() && x != 0.0 && !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&x.abs()) => {
+                Err(self.error_at(
+                    Some(t),
+                    format!(
+                        "expected {what} (0 or between {MIN_MAGNITUDE:e} and {MAX_MAGNITUDE:e} in magnitude), found {x:e}"
+                    ),
+                ))
+            }
             Ok(x) if x.is_finite() => Ok(x),
             _ => Err(self.error_at(
                 Some(t),

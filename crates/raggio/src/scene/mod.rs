@@ -13,6 +13,7 @@ mod toml;
 
 pub use error::{Pos, SceneError};
 pub use nff::NFF_MAX_DEPTH;
+pub use reader::{MAX_MAGNITUDE, MIN_MAGNITUDE};
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Encoding, MAX_PIXELS};

@@ -12,6 +12,7 @@ use crate::filter::Filter;
 use crate::geometry::{Cone, Cylinder, Geometry, Instance, Mesh, Sphere};
 use crate::integrator::Integrator;
 use crate::light::{Falloff, Light, PointLight};
+use crate::material::btdf::{IOR_MAX, IOR_MIN};
 use crate::material::{Material, Matte, Phong, Reflective, Transparent};
 use crate::math::{Transform, Vec3};
 use crate::mesh::nff::{parse_nff, NffFill, NffObject, NffScene, NffShape};
@@ -188,6 +189,12 @@ fn material(f: &NffFill, file: &Source) -> Result<Material> {
         if !(f.ior > 0.0) {
             return Err(bad(&format!(
                 "the index of refraction must be positive, found {}",
+                f.ior
+            )));
+        }
+        if !(IOR_MIN..=IOR_MAX).contains(&f.ior) {
+            return Err(bad(&format!(
+                "the index of refraction must be between {IOR_MIN} and {IOR_MAX}, found {}",
                 f.ior
             )));
         }

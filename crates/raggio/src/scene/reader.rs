@@ -261,8 +261,26 @@ static NULL: Node = Node {
     pos: Pos { line: 0, column: 0 },
 };
 
+/// The largest magnitude of a number in a scene: 10³⁰ (the observable universe is
+/// 10²⁷ m across). Any product of ten such numbers stays below f64's overflow at
+/// 1.8·10³⁰⁸, so squared distances, quartic coefficients, colour × intensity × 1/η²
+/// and the like stay finite (a vertex at 10³⁰⁰ overflowed the cross product, and was
+/// reported as collinear).
+pub const MAX_MAGNITUDE: f64 = 1e30;
+
+/// The smallest magnitude of a non-zero number in a scene, `1/MAX_MAGNITUDE`: so that
+/// quotients and squares stay normal floats too (a `pixel_size`, `zoom` or texture
+/// `scale` of 5e-324 made rays and texture points NaN).
+pub const MIN_MAGNITUDE: f64 = 1e-30;
+
 fn number(node: &Node) -> Result<f64, String> {
     match node.value {
+        Value::Float(f) if f.is_finite() && f.abs() > MAX_MAGNITUDE => Err(format!(
+            "must be at most {MAX_MAGNITUDE:e} in magnitude (the range of scene numbers), found {f:e}"
+        )),
+        Value::Float(f) if f != 0.0 && f.abs() < MIN_MAGNITUDE => Err(format!(
+            "must be 0 or at least {MIN_MAGNITUDE:e} in magnitude (the range of scene numbers), found {f:e}"
+        )),
         Value::Float(f) if f.is_finite() => Ok(f),
         Value::Float(f) => Err(format!("must be a finite number, found {f}")),
         Value::Integer(i) => Ok(i as f64),

@@ -8,6 +8,17 @@ pub use perfect_transmitter::PerfectTransmitter;
 
 use crate::math::Vec3;
 
+/// The smallest index of refraction a scene may give (`ior`, `ior_out`).
+///
+/// Real media lie between about 1 − 10⁻⁶ (X-rays) and 4 (germanium in the infrared);
+/// `[10⁻³, 10³]` is far wider, yet keeps every relative index `η` within `[10⁻⁶, 10⁶]`,
+/// so that `η²` and the radiance factor `1/η²` stay finite and normal (an `ior` of
+/// 10³⁰⁰ made `η²` infinite inside, `0` leaving, and `(1 − cos²)/η²` a `0/0`: NaN).
+pub const IOR_MIN: f64 = 1e-3;
+
+/// The largest index of refraction a scene may give; see [`IOR_MIN`].
+pub const IOR_MAX: f64 = 1e3;
+
 /// The direction of the ray refracted from unit `wo` (pointing away from the surface,
 /// on the side `n` points to) through a surface with unit normal `n` into a medium whose
 /// index of refraction is `eta` times that of `wo`'s medium; `None` under total internal
@@ -89,6 +100,31 @@ mod tests {
     fn orientation_flips_inside() {
         assert_eq!(oriented(Vec3::Z, Vec3::Z, 1.5, 1.0), (Vec3::Z, 1.5));
         assert_eq!(oriented(-Vec3::Z, Vec3::Z, 1.5, 1.0), (-Vec3::Z, 1.0 / 1.5));
+    }
+
+    #[test]
+    fn refraction_and_fresnel_are_finite_at_the_ior_bounds() {
+        // The extreme relative indices: going in and out of IOR_MAX glass in IOR_MIN.
+        let eta_max = IOR_MAX / IOR_MIN;
+        for eta in [eta_max, 1.0 / eta_max, IOR_MAX, IOR_MIN] {
+            for theta in [0.0, 1e-9, 0.3, 1.0, 1.5, std::f64::consts::FRAC_PI_2] {
+                let wo = Vec3::new(-f64::sin(theta), 0.0, f64::cos(theta));
+                let t = refract(wo, Vec3::Z, eta);
+                let f = fresnel_dielectric(wo.z.max(1e-300), eta);
+                assert_eq!(t.is_some(), f.is_some(), "η {eta}, θ {theta}");
+                if let (Some(t), Some(f)) = (t, f) {
+                    // Unit to within 1e-6: at η = 1e-6 a 1e-9 rad incidence has
+                    // cos² θi = 1 in f64, and `1 − cos²` loses the 1e-3 of sin θt.
+                    assert!((t.length() - 1.0).abs() < 1e-6, "η {eta}, θ {theta}: {t:?}");
+                    let scale = f.transmittance / (eta * eta);
+                    assert!(
+                        f.reflectance.is_finite() && scale.is_finite(),
+                        "η {eta}: {f:?}"
+                    );
+                    assert!((0.0..=1.0).contains(&f.reflectance), "η {eta}: {f:?}");
+                }
+            }
+        }
     }
 
     proptest! {

@@ -3,6 +3,7 @@
 use super::texture::texture;
 use super::{type_of, Result};
 use crate::color::Color;
+use crate::material::btdf::{IOR_MAX, IOR_MIN};
 use crate::material::{
     Dielectric, Emissive, Flat, GlossyReflector, Material, Matte, Phong, Reflective, Transparent,
 };
@@ -63,7 +64,7 @@ pub(super) fn material(file: &Source, path: &str, node: &Node) -> Result<Materia
                 kr: f.non_negative("kr")?.unwrap_or(0.1),
                 cr: white_unless(&f, "cr")?,
                 kt: f.non_negative("kt")?.unwrap_or(0.9),
-                ior: f.positive("ior")?.unwrap_or(1.5),
+                ior: ior(&f, "ior", 1.5)?,
             })
         }
         "dielectric" => {
@@ -75,8 +76,8 @@ pub(super) fn material(file: &Source, path: &str, node: &Node) -> Result<Materia
             )?;
             Material::Dielectric(Dielectric {
                 phong: phong(&f, CLEAR)?,
-                ior: f.positive("ior")?.unwrap_or(1.5),
-                ior_out: f.positive("ior_out")?.unwrap_or(1.0),
+                ior: ior(&f, "ior", 1.5)?,
+                ior_out: ior(&f, "ior_out", 1.0)?,
                 cf_in: filter(&f, "cf_in")?,
                 cf_out: filter(&f, "cf_out")?,
             })
@@ -145,5 +146,18 @@ fn filter(f: &Fields<'_>, key: &str) -> Result<Color> {
         )),
         (Some(c), _) => Ok(c),
         (None, _) => Ok(Color::WHITE),
+    }
+}
+
+/// An index of refraction: positive, and within `[IOR_MIN, IOR_MAX]` so that the
+/// Fresnel terms and the `1/η²` radiance factor stay finite.
+fn ior(f: &Fields<'_>, key: &str, default: f64) -> Result<f64> {
+    match (f.positive(key)?, f.get(key)) {
+        (Some(x), Some(node)) if !(IOR_MIN..=IOR_MAX).contains(&x) => Err(f.error(
+            key,
+            node,
+            format!("an index of refraction must be between {IOR_MIN} and {IOR_MAX}, found {x}"),
+        )),
+        (v, _) => Ok(v.unwrap_or(default)),
     }
 }

@@ -292,6 +292,12 @@ fn shape(f: &Fields, kind: &str, node: &Node) -> Result<Geometry> {
             let v2 = f.required("v2", f.vec3("v2")?)?;
             match Triangle::new(v0, v1, v2) {
                 Some(t) => Geometry::Triangle(t),
+                None if !(v1 - v0).cross(v2 - v0).length_squared().is_finite() => return Err(f
+                    .error(
+                    "v2",
+                    at("v2"),
+                    "coordinates too large: the triangle's normal (v1 − v0) × (v2 − v0) overflows",
+                )),
                 None => {
                     return Err(f.error(
                         "v2",

@@ -163,7 +163,25 @@ fn fractal(f: &Fields<'_>, default_octaves: u32) -> Result<Fractal> {
         octaves: f
             .int_in("octaves", 1, 16)?
             .map_or(default_octaves, |o| o as u32),
-        lacunarity: f.positive("lacunarity")?.unwrap_or(2.0),
-        gain: f.non_negative("gain")?.unwrap_or(0.5),
+        lacunarity: within(f, "lacunarity", f.positive("lacunarity")?, 1.0 / MAX_RATIO)?
+            .unwrap_or(2.0),
+        gain: within(f, "gain", f.non_negative("gain")?, 0.0)?.unwrap_or(0.5),
     })
+}
+
+/// The largest `lacunarity` and `gain` (and the smallest `lacunarity`, its inverse):
+/// raised to the 15th power over 16 octaves they stay within 1e45 (a `gain` of 1e30
+/// made `Σ gainⁱ` infinite and `fbm/Σ gainⁱ` NaN).
+const MAX_RATIO: f64 = 1e3;
+
+/// `v`, read from `key`, unless it lies outside `[lo, MAX_RATIO]`.
+fn within(f: &Fields<'_>, key: &str, v: Option<f64>, lo: f64) -> Result<Option<f64>> {
+    match (v, f.get(key)) {
+        (Some(x), Some(n)) if !(lo..=MAX_RATIO).contains(&x) => Err(f.error(
+            key,
+            n,
+            format!("must be between {lo:e} and {MAX_RATIO:e}, found {x:e}"),
+        )),
+        _ => Ok(v),
+    }
 }
