@@ -486,3 +486,62 @@ fn whitted_recursion_multiplies_the_mirrors_and_stops_at_max_depth() {
     let film = render_text(&scene(1));
     assert!(film.pixels().iter().all(|p| *p == [0.0; 3]));
 }
+
+#[test]
+fn a_sample_casts_at_most_the_secondary_ray_budget_however_deep_the_glass() {
+    // Two glass spheres inside a mirror sphere: every ray hits something for ever, and
+    // every glass hit splits into a reflected and a refracted ray, so the tree of one
+    // camera sample at max_depth = 64 would hold ~2^64 rays. The budget bounds it, and
+    // the deep render is the same image for any thread count.
+    let text = |depth: u32| {
+        format!(
+            r#"
+[image]
+width = 2
+height = 2
+pixel_size = 0.2
+[camera]
+type = "orthographic"
+eye = [0, 0, 0.5]
+[integrator]
+type = "whitted"
+max_depth = {depth}
+[[lights]]
+type = "point"
+position = [0, 0.5, 0]
+intensity = 1
+[[objects]]
+type = "sphere"
+center = [0, 0, 0]
+radius = 10
+material = {{ type = "reflective", color = [0.5, 0.5, 0.5], kr = 0.9 }}
+[[objects]]
+type = "sphere"
+center = [0, 0, -2]
+radius = 1
+material = {{ type = "dielectric", ior = 1.5 }}
+[[objects]]
+type = "sphere"
+center = [0, 0, -4.5]
+radius = 1
+material = {{ type = "dielectric", ior = 1.5 }}
+"#
+        )
+    };
+    let budget = u64::from(raggio::integrator::MAX_SECONDARY_RAYS);
+    let run = |depth: u32, threads: usize| {
+        let scene = Scene::parse(&text(depth), Syntax::Toml, "deep.toml").unwrap();
+        let options = RenderOptions {
+            threads,
+            ..RenderOptions::default()
+        };
+        render(&scene, &options, &|_| Flow::Continue).unwrap()
+    };
+    let deep = run(64, 1);
+    assert!(deep.stats.secondary <= 4 * budget, "{:?}", deep.stats);
+    // The budget is spent: far more than a shallow tree casts.
+    assert!(deep.stats.secondary > 4 * budget / 2, "{:?}", deep.stats);
+    assert_eq!(deep.film, run(64, 2).film);
+    // A tree that fits the budget is traced whole: depth 6 casts more than depth 5.
+    assert!(run(6, 1).stats.secondary > run(5, 1).stats.secondary);
+}

@@ -57,6 +57,13 @@ impl Integrator {
     }
 }
 
+/// The most secondary rays one camera sample may cast. Glass branches into a reflected
+/// and a refracted ray at every bounce, so the tree of a sample can hold `2^max_depth`
+/// rays: at the largest `max_depth` that would never end. The tree is walked depth
+/// first, and once the budget is spent every further branch is black, so the image stays
+/// deterministic; any tree of `max_depth` ≤ 15 fits whole.
+pub const MAX_SECONDARY_RAYS: u32 = 1 << 16;
+
 /// The state of one camera sample's radiance computation.
 pub struct Tracer<'a> {
     /// What is rendered.
@@ -65,6 +72,8 @@ pub struct Tracer<'a> {
     pub integrator: Integrator,
     /// Bounces taken so far: 0 for the primary ray.
     pub depth: u32,
+    /// Secondary rays this camera sample may still cast ([`MAX_SECONDARY_RAYS`]).
+    secondary_left: u32,
     /// The random stream of this pixel (deterministic: seeded from the pixel index).
     pub rng: &'a mut Pcg32,
     /// Rays cast, by kind.
@@ -84,6 +93,7 @@ impl<'a> Tracer<'a> {
             world,
             integrator,
             depth: 0,
+            secondary_left: MAX_SECONDARY_RAYS,
             rng,
             stats,
         }
@@ -93,6 +103,7 @@ impl<'a> Tracer<'a> {
     #[inline]
     pub fn trace_primary(&mut self, ray: &Ray) -> Color {
         self.depth = 0;
+        self.secondary_left = MAX_SECONDARY_RAYS;
         self.stats.count(RayKind::Primary);
         self.radiance(ray)
     }
@@ -106,18 +117,20 @@ impl<'a> Tracer<'a> {
         self.stats.count(RayKind::Primary);
         self.stats.count(RayKind::Primary);
         let hits = self.world.nearest_t2(rays, f64::INFINITY);
-        [
-            self.shade_nearest(&rays[0], hits[0]).0,
-            self.shade_nearest(&rays[1], hits[1]).0,
-        ]
+        self.secondary_left = MAX_SECONDARY_RAYS;
+        let first = self.shade_nearest(&rays[0], hits[0]).0;
+        self.secondary_left = MAX_SECONDARY_RAYS;
+        [first, self.shade_nearest(&rays[1], hits[1]).0]
     }
 
     /// The radiance arriving along a reflected or refracted ray, one bounce deeper, or
-    /// black beyond the integrator's maximum depth.
+    /// black beyond the integrator's maximum depth or the sample's
+    /// [`MAX_SECONDARY_RAYS`].
     pub fn trace_secondary(&mut self, ray: &Ray) -> Color {
-        if self.depth >= self.integrator.max_depth() {
+        if self.depth >= self.integrator.max_depth() || self.secondary_left == 0 {
             return Color::BLACK;
         }
+        self.secondary_left -= 1;
         self.stats.count(RayKind::Secondary);
         self.depth += 1;
         let c = self.radiance(ray);
@@ -129,9 +142,10 @@ impl<'a> Tracer<'a> {
     /// hit (infinite when it hits nothing or is not traced): the path length through a
     /// medium for Beer–Lambert attenuation (RTFGU §28.6). `ray.direction` must be unit.
     pub fn trace_secondary_with_distance(&mut self, ray: &Ray) -> (Color, f64) {
-        if self.depth >= self.integrator.max_depth() {
+        if self.depth >= self.integrator.max_depth() || self.secondary_left == 0 {
             return (Color::BLACK, f64::INFINITY);
         }
+        self.secondary_left -= 1;
         self.stats.count(RayKind::Secondary);
         self.depth += 1;
         let c = self.radiance_and_distance(ray);
