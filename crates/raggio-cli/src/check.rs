@@ -10,11 +10,11 @@ use raggio::integrator::Integrator;
 use raggio::light::{Emitter, Falloff, Light};
 use raggio::material::Material;
 use raggio::math::Vec3;
-use raggio::scene::Scene;
+use raggio::scene::{Limits, Scene};
 use std::path::Path;
 
-pub fn run(path: &Path) -> Result<(), Failure> {
-    let scene = Scene::load(path).map_err(|e| Failure(e.to_string()))?;
+pub fn run(path: &Path, limits: &Limits) -> Result<(), Failure> {
+    let scene = Scene::load_with(path, limits).map_err(|e| Failure(e.to_string()))?;
     print!("{}", summary(path, &scene));
     Ok(())
 }

@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 
 mod check;
+mod limits;
 mod output;
 mod render;
 
@@ -38,6 +39,8 @@ enum Command {
     Check {
         /// The scene file (.toml, .json, or .nff for an NFF scene).
         scene: PathBuf,
+        #[command(flatten)]
+        limits: limits::LimitArgs,
     },
 }
 
@@ -48,7 +51,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
-        Command::Check { scene } => check::run(&scene),
+        Command::Check { scene, limits } => check::run(&scene, &limits.limits()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

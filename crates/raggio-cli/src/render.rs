@@ -41,6 +41,8 @@ pub struct RenderArgs {
     /// Print nothing but errors: no progress bar, no summary line.
     #[arg(short, long)]
     quiet: bool,
+    #[command(flatten)]
+    limits: crate::limits::LimitArgs,
 }
 
 pub fn run(args: &RenderArgs) -> Result<(), Failure> {
@@ -52,7 +54,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Failure> {
         .build()
         .map_err(|e| Failure(format!("--threads: {e}")))?;
     let mut scene = pool
-        .install(|| Scene::load(&args.scene))
+        .install(|| Scene::load_with(&args.scene, &args.limits.limits()))
         .map_err(|e| Failure(e.to_string()))?;
     if args.width.is_some() || args.height.is_some() {
         let flag = if args.width.is_some() {

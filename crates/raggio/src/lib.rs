@@ -46,6 +46,7 @@ pub mod film;
 pub mod filter;
 pub mod geometry;
 pub mod hit;
+pub mod input;
 pub mod integrator;
 pub mod light;
 pub mod material;

@@ -517,18 +517,20 @@ impl FlatColors {
 }
 
 /// A rendered tile: where it goes, its pixels and the rays it cast.
-type TileResult = (Tile, Vec<[f32; 3]>, RayStats);
-
 /// Renders the whole image on a pool of `options.threads` threads made for this call,
 /// calling `progress` after each tile (from whichever thread finished it). The
 /// callback returns [`Flow::Cancel`] to stop the render.
+///
+/// Each thread renders into one tile buffer of its own, reused, and copies each tile
+/// into the film as it finishes, so the render needs the film and a tile per thread,
+/// not a second copy of the image in tiles.
 pub fn render(
     scene: &Scene,
     options: &RenderOptions,
     progress: &(dyn Fn(Progress) -> Flow + Sync),
 ) -> Result<Rendered, RenderError> {
     let (width, height) = scene.film_size();
-    let mut film = Film::new(width, height).map_err(RenderError::Film)?;
+    let film = std::sync::Mutex::new(Film::new(width, height).map_err(RenderError::Film)?);
     let all = tiles(width, height, options.tile_size);
     let total = all.len();
     let done = AtomicUsize::new(0);
@@ -537,40 +539,63 @@ pub fn render(
         .num_threads(options.threads)
         .build()
         .map_err(|e| RenderError::Threads(e.to_string()))?;
-    let results: Vec<Option<TileResult>> = pool.install(|| {
+    let tile_pixels = all.iter().map(Tile::pixel_count).max().unwrap_or(0);
+    let stats: Result<RayStats, FilmError> = pool.install(|| {
         all.par_iter()
-            .map_init(Vec::new, |samples, &tile| {
-                if cancelled.load(Ordering::Relaxed) {
-                    return None;
-                }
-                let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
-                let stats = render_tile(scene, options.seed, tile, &mut out, samples);
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                let p = Progress {
-                    tiles_done: n,
-                    tiles_total: total,
-                };
-                if progress(p) == Flow::Cancel {
-                    cancelled.store(true, Ordering::Relaxed);
-                }
-                Some((tile, out, stats))
+            .map_init(
+                || {
+                    // Reserved once per thread, fallibly: the tile side is the caller's.
+                    let mut out: Vec<[f32; 3]> = Vec::new();
+                    let ok = out.try_reserve_exact(tile_pixels).is_ok();
+                    (Vec::new(), out, ok)
+                },
+                |(samples, out, ok), &tile| {
+                    if !*ok {
+                        return Err(FilmError::OutOfMemory {
+                            width: tile.x1 - tile.x0,
+                            height: tile.y1 - tile.y0,
+                            bytes: tile_pixels as u64 * 12,
+                        });
+                    }
+                    if cancelled.load(Ordering::Relaxed) {
+                        return Ok(RayStats::default());
+                    }
+                    out.clear();
+                    out.resize(tile.pixel_count(), [0.0f32; 3]);
+                    let stats = render_tile(scene, options.seed, tile, out, samples);
+                    {
+                        // A panicking thread cannot leave the film half-copied in a
+                        // way that matters: the render fails as a whole then.
+                        let mut film = film.lock().unwrap_or_else(|e| e.into_inner());
+                        let pixels = film.pixels_mut();
+                        let tw = (tile.x1 - tile.x0) as usize;
+                        for (r, src) in out.chunks_exact(tw).enumerate() {
+                            let start = (tile.y0 as usize + r) * width as usize + tile.x0 as usize;
+                            pixels[start..start + tw].copy_from_slice(src);
+                        }
+                    }
+                    let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    let p = Progress {
+                        tiles_done: n,
+                        tiles_total: total,
+                    };
+                    if progress(p) == Flow::Cancel {
+                        cancelled.store(true, Ordering::Relaxed);
+                    }
+                    Ok(stats)
+                },
+            )
+            // Sums of integers: the same in any order, so the same for any threads.
+            .try_reduce(RayStats::default, |mut a, b| {
+                a.merge(&b);
+                Ok(a)
             })
-            .collect()
     });
+    let stats = stats.map_err(RenderError::Film)?;
     if cancelled.load(Ordering::Relaxed) {
         return Err(RenderError::Cancelled);
     }
-    let mut stats = RayStats::default();
-    let width = width as usize;
-    let pixels = film.pixels_mut();
-    for (tile, out, s) in results.into_iter().flatten() {
-        stats.merge(&s);
-        let tw = (tile.x1 - tile.x0) as usize;
-        for (r, src) in out.chunks_exact(tw).enumerate() {
-            let start = (tile.y0 as usize + r) * width + tile.x0 as usize;
-            pixels[start..start + tw].copy_from_slice(src);
-        }
-    }
+    let film = film.into_inner().unwrap_or_else(|e| e.into_inner());
     Ok(Rendered { film, stats })
 }
 

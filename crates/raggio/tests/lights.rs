@@ -82,10 +82,7 @@ fn furnace_with_a_coloured_map_sees_the_map_on_misses() {
         radius = 1.0
         material = { type = "matte", color = [1.0, 1.0, 1.0] }
         "#;
-    let source = raggio::scene::Source {
-        name: "env.toml".into(),
-        base: dir.clone(),
-    };
+    let source = raggio::scene::Source::new("env.toml", dir.clone());
     let scene = Scene::parse_source(text, Syntax::Toml, &source).unwrap();
     let out = render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
         .unwrap()

@@ -23,10 +23,7 @@ use std::sync::Arc;
 
 /// Parses `text` as a TOML scene whose relative file names resolve in `dir`.
 fn scene_in(dir: &Path, text: &str) -> Scene {
-    let source = Source {
-        name: "test.toml".into(),
-        base: dir.to_path_buf(),
-    };
+    let source = Source::new("test.toml", dir.to_path_buf());
     Scene::parse_source(text, Syntax::Toml, &source).unwrap_or_else(|e| panic!("{e}"))
 }
 

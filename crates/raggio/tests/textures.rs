@@ -51,10 +51,7 @@ fn write_image(dir: &Path, name: &str) -> PathBuf {
 }
 
 fn load(dir: &Path, text: &str) -> Result<Scene, String> {
-    let source = Source {
-        name: "t.toml".into(),
-        base: dir.to_path_buf(),
-    };
+    let source = Source::new("t.toml", dir.to_path_buf());
     Scene::parse_source(text, Syntax::Toml, &source).map_err(|e| e.to_string())
 }
 

@@ -25,12 +25,22 @@ pub struct Film {
 /// Why a film could not be made or written.
 #[derive(Debug)]
 pub enum FilmError {
-    /// The image has more pixels than [`MAX_PIXELS`], or memory for it ran out.
+    /// The image has more pixels than [`MAX_PIXELS`].
     TooLarge {
         /// Requested width.
         width: u32,
         /// Requested height.
         height: u32,
+    },
+    /// Memory ran out for a buffer of the image (the film, or an encoder's buffer),
+    /// under whatever limit the process runs with.
+    OutOfMemory {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The bytes asked for.
+        bytes: u64,
     },
     /// The encoder failed (out of memory or an internal encoder error).
     Encode(String),
@@ -42,6 +52,15 @@ impl fmt::Display for FilmError {
             FilmError::TooLarge { width, height } => write!(
                 f,
                 "image of {width}×{height} pixels is too large for memory (at most {MAX_PIXELS} pixels)"
+            ),
+            FilmError::OutOfMemory {
+                width,
+                height,
+                bytes,
+            } => write!(
+                f,
+                "out of memory: a {width}×{height} image needs {bytes} bytes ({} MiB) here, which could not be allocated",
+                bytes.div_ceil(1 << 20)
             ),
             FilmError::Encode(m) => write!(f, "cannot encode the image: {m}"),
         }
@@ -102,7 +121,11 @@ impl Film {
         let mut pixels = Vec::new();
         pixels
             .try_reserve_exact(n as usize)
-            .map_err(|_| FilmError::TooLarge { width, height })?;
+            .map_err(|_| FilmError::OutOfMemory {
+                width,
+                height,
+                bytes: n * 12,
+            })?;
         pixels.resize(n as usize, [0.0; 3]);
         Ok(Film {
             width,
@@ -141,7 +164,7 @@ impl Film {
     pub fn encode(&self, format: ImageFormat, encoding: &Encoding) -> Result<Vec<u8>, FilmError> {
         match format {
             ImageFormat::Png => png::encode(self, encoding),
-            ImageFormat::Pfm => Ok(pfm::encode(self)),
+            ImageFormat::Pfm => pfm::encode(self),
             ImageFormat::Exr => exr::encode(self),
         }
     }

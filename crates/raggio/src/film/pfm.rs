@@ -2,13 +2,21 @@
 //! RGB rows from the bottom of the image to the top (the format's definition, as in
 //! Paul Debevec's HDRShop and netpbm's `pfm`).
 
-use super::Film;
+use super::{Film, FilmError};
 
 /// Encodes the film as a colour PFM.
-pub(super) fn encode(film: &Film) -> Vec<u8> {
+pub(super) fn encode(film: &Film) -> Result<Vec<u8>, FilmError> {
     let header = format!("PF\n{} {}\n-1.0\n", film.width(), film.height());
     let w = film.width() as usize;
-    let mut out = vec![0u8; header.len() + film.pixels().len() * 12];
+    let n = header.len() + film.pixels().len() * 12;
+    let mut out = Vec::new();
+    out.try_reserve_exact(n)
+        .map_err(|_| FilmError::OutOfMemory {
+            width: film.width(),
+            height: film.height(),
+            bytes: n as u64,
+        })?;
+    out.resize(n, 0);
     out[..header.len()].copy_from_slice(header.as_bytes());
     // Pixel by pixel into a buffer sized once: a push per float took 16 ms for a
     // 1920×1080 film, more than writing the file.
@@ -19,7 +27,7 @@ pub(super) fn encode(film: &Film) -> Vec<u8> {
             b.copy_from_slice(&c.to_le_bytes());
         }
     }
-    out
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -31,7 +39,7 @@ mod tests {
         let mut film = Film::new(2, 2).unwrap();
         film.pixels_mut()[0] = [1.0, 2.0, 3.0]; // top-left
         film.pixels_mut()[2] = [4.0, 5.0, 6.0]; // bottom-left
-        let bytes = encode(&film);
+        let bytes = encode(&film).unwrap();
         let header = b"PF\n2 2\n-1.0\n";
         assert_eq!(&bytes[..header.len()], header);
         let floats: Vec<f32> = bytes[header.len()..]

@@ -10,9 +10,10 @@ use image::{ExtendedColorType, ImageEncoder};
 pub(super) fn encode(film: &Film, enc: &Encoding) -> Result<Vec<u8>, FilmError> {
     let mut rgb = Vec::new();
     rgb.try_reserve_exact(film.pixels().len() * 3)
-        .map_err(|_| FilmError::TooLarge {
+        .map_err(|_| FilmError::OutOfMemory {
             width: film.width(),
             height: film.height(),
+            bytes: film.pixels().len() as u64 * 3,
         })?;
     // A flat image has few distinct colours: a one-entry cache makes the transfer curve
     // cost nothing on the seed's scenes.

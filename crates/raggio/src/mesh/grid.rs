@@ -2,7 +2,7 @@
 //! into two triangles: `(nx + 1)(ny + 1)` shared vertices, `2·nx·ny` triangles, normal
 //! +z and uv = (x, y). A flat test mesh with many interior edges and vertices.
 
-use super::{MeshError, TriangleMesh};
+use super::{try_vec, MeshError, TriangleMesh};
 
 /// The grid of `nx × ny` cells. Errors for a zero size or more than 2³² − 1 vertices.
 pub fn grid(nx: u32, ny: u32) -> Result<TriangleMesh, MeshError> {
@@ -13,8 +13,9 @@ pub fn grid(nx: u32, ny: u32) -> Result<TriangleMesh, MeshError> {
     if w.checked_mul(h).is_none_or(|n| n > u64::from(u32::MAX)) {
         return Err(MeshError::new("more than 2^32 − 1 vertices"));
     }
-    let mut positions = Vec::with_capacity((w * h) as usize);
-    let mut uvs = Vec::with_capacity((w * h) as usize);
+    let n = (w * h) as usize;
+    let mut positions = try_vec(n, "vertices")?;
+    let mut uvs = try_vec(n, "uvs")?;
     for j in 0..=ny {
         for i in 0..=nx {
             // i/nx in f64, then rounded once to f32.
@@ -27,7 +28,7 @@ pub fn grid(nx: u32, ny: u32) -> Result<TriangleMesh, MeshError> {
         }
     }
     let at = |i: u32, j: u32| j * (nx + 1) + i;
-    let mut indices = Vec::with_capacity(2 * nx as usize * ny as usize);
+    let mut indices = try_vec(2 * nx as usize * ny as usize, "triangles")?;
     for j in 0..ny {
         for i in 0..nx {
             let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
@@ -36,7 +37,8 @@ pub fn grid(nx: u32, ny: u32) -> Result<TriangleMesh, MeshError> {
             indices.push([a, c, d]);
         }
     }
-    let normals = vec![[0.0, 0.0, 1.0]; positions.len()];
+    let mut normals = try_vec(n, "normals")?;
+    normals.resize(n, [0.0, 0.0, 1.0]);
     let (mesh, _) = TriangleMesh::new(positions, Some(normals), Some(uvs), indices)?;
     Ok(mesh)
 }

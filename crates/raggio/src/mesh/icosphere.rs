@@ -6,7 +6,7 @@
 //! triangles of an edge index the same vertices: the mesh is closed and consistently
 //! oriented (counter-clockwise seen from outside), which the watertightness tests need.
 
-use super::{MeshError, TriangleMesh};
+use super::{try_collect, try_vec, MeshError, TriangleMesh};
 use crate::math::Vec3;
 use std::collections::HashMap;
 
@@ -65,9 +65,13 @@ pub fn icosphere(level: u32) -> Result<TriangleMesh, MeshError> {
         [9, 8, 1],
     ];
     for _ in 0..level {
-        let mut cache: HashMap<u64, u32> = HashMap::with_capacity(faces.len() * 3 / 2);
-        let mut next = Vec::with_capacity(faces.len() * 4);
-        verts.reserve(faces.len() * 3 / 2);
+        let oom = || MeshError::new(format!("out of memory for {} triangles", faces.len() * 4));
+        let mut cache: HashMap<u64, u32> = HashMap::new();
+        cache.try_reserve(faces.len() * 3 / 2).map_err(|_| oom())?;
+        let mut next = try_vec(faces.len() * 4, "triangles")?;
+        verts
+            .try_reserve_exact(faces.len() * 3 / 2)
+            .map_err(|_| oom())?;
         let mut mid = |a: u32, b: u32, verts: &mut Vec<Vec3>| -> u32 {
             let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
             *cache.entry(key).or_insert_with(|| {
@@ -83,11 +87,13 @@ pub fn icosphere(level: u32) -> Result<TriangleMesh, MeshError> {
         }
         faces = next;
     }
-    let positions: Vec<[f32; 3]> = verts
-        .iter()
-        .map(|v| [v.x as f32, v.y as f32, v.z as f32])
-        .collect();
-    let normals = positions.clone();
+    let positions = try_collect(
+        verts.iter().map(|v| [v.x as f32, v.y as f32, v.z as f32]),
+        "vertices",
+    )?;
+    drop(verts);
+    let mut normals = try_vec(positions.len(), "normals")?;
+    normals.extend_from_slice(&positions);
     let (mesh, _) = TriangleMesh::new(positions, Some(normals), None, faces)?;
     Ok(mesh)
 }

@@ -158,7 +158,7 @@ impl TriangleMesh {
         }
         let n = positions.len();
         let mut report = MeshReport::default();
-        let mut kept = Vec::with_capacity(indices.len());
+        let mut kept = try_vec(indices.len(), "triangles")?;
         for (f, tri) in indices.into_iter().enumerate() {
             if let Some(&bad) = tri.iter().find(|&&i| i as usize >= n) {
                 return Err(MeshError::new(format!(
@@ -361,6 +361,26 @@ impl TriangleMesh {
             .extend(other.indices.iter().map(|t| t.map(|i| i + base)));
         Ok(())
     }
+}
+
+/// An empty vector with room for `n` items, or the error that memory ran out for the
+/// `n` `what`s: the big arrays of a mesh are reserved this way, so that a mesh within the
+/// budget but beyond the memory available is an error, not an abort.
+pub(crate) fn try_vec<T>(n: usize, what: &str) -> Result<Vec<T>, MeshError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| MeshError::new(format!("out of memory for {n} {what}")))?;
+    Ok(v)
+}
+
+/// The items of `iter` in a vector reserved with [`try_vec`].
+pub(crate) fn try_collect<T>(
+    iter: impl ExactSizeIterator<Item = T>,
+    what: &str,
+) -> Result<Vec<T>, MeshError> {
+    let mut v = try_vec(iter.len(), what)?;
+    v.extend(iter);
+    Ok(v)
 }
 
 /// Triangulates polygon `poly` (vertex indices in order) as a fan from its first vertex,

@@ -8,9 +8,15 @@
 //! that only some faces of a group have are dropped for that group.
 
 use super::{MeshError, MeshReport, TriangleMesh};
+use crate::input::{self, InputError, Kind};
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::io::{BufRead, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The most `o`, `g` and `usemtl` statements an OBJ file may have: each can start a
+/// model of its own in the reader, a few hundred bytes before it has any triangle.
+pub const MAX_OBJ_GROUPS: u64 = 1 << 16;
 
 /// The meshes of an OBJ file, one per material.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,6 +28,8 @@ pub struct ObjScene {
     /// Why the MTL library could not be read, when the OBJ names one that fails; the
     /// groups then have no colours.
     pub mtl_error: Option<String>,
+    /// The MTL libraries the OBJ names (read or tried), resolved against its folder.
+    pub mtl_files: Vec<PathBuf>,
 }
 
 /// The triangles of an OBJ file that share a material.
@@ -35,50 +43,187 @@ pub struct ObjGroup {
     pub mesh: TriangleMesh,
 }
 
-/// Reads the OBJ file at `path`; `mtllib` files are found relative to its folder.
+/// Reads the OBJ file at `path`; `mtllib` files are found relative to its folder. At
+/// most [`crate::scene::DEFAULT_TRIANGLES`] triangles (see [`load_obj_within`]).
 pub fn load_obj(path: &Path) -> Result<ObjScene, MeshError> {
-    let f = std::fs::File::open(path)
+    load_obj_within(path, crate::scene::DEFAULT_TRIANGLES)
+}
+
+/// [`load_obj`] refusing, as it reads, a file of more than `max_triangles` triangles or
+/// vertices (or more than [`MAX_OBJ_GROUPS`] groups), so that the reader's memory stays
+/// within the budget. The files are opened through [`crate::input`].
+pub fn load_obj_within(path: &Path, max_triangles: u64) -> Result<ObjScene, MeshError> {
+    let f = input::open(path, Kind::MESH)
         .map_err(|e| MeshError::new(format!("cannot open {}: {e}", path.display())))?;
-    read_obj(std::io::BufReader::new(f), path.parent())
+    read_obj_within(std::io::BufReader::new(f), path.parent(), max_triangles)
+}
+
+/// Counts, as the reader consumes them, what the lines of an OBJ file will cost once
+/// parsed (triangles of `f` and `l` statements, vertex lines, groups), and stops the
+/// read once a count passes its limit: tobj keeps everything until the end of the file,
+/// so the check cannot wait for it. A token is a run of bytes between blanks.
+#[derive(Debug, Default)]
+struct Census {
+    max_triangles: u64,
+    triangles: u64,
+    vertices: u64,
+    groups: u64,
+    /// Tokens seen on the current line, and whether a token is being read.
+    tokens: u64,
+    in_token: bool,
+    /// The first token of the line, as far as it matters (`f`, `l`, `v`, `vt`, `vn`,
+    /// `o`, `g`, `usemtl`), and whether it was longer.
+    head: [u8; 6],
+    head_len: usize,
+    /// Why the read was stopped.
+    over: Option<String>,
+}
+
+impl Census {
+    fn head(&self) -> &[u8] {
+        if self.head_len > self.head.len() {
+            b""
+        } else {
+            &self.head[..self.head_len]
+        }
+    }
+
+    fn feed(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            match b {
+                b'\n' => {
+                    self.tokens = 0;
+                    self.in_token = false;
+                    self.head_len = 0;
+                }
+                b' ' | b'\t' | b'\r' => self.in_token = false,
+                _ => {
+                    if !self.in_token {
+                        self.in_token = true;
+                        self.tokens += 1;
+                        self.token_starts();
+                    }
+                    if self.tokens == 1 {
+                        if let Some(slot) = self.head.get_mut(self.head_len) {
+                            *slot = b;
+                        }
+                        self.head_len += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// A new token, the `tokens`-th of the line, starts.
+    fn token_starts(&mut self) {
+        let n = self.tokens;
+        match self.head() {
+            // `f a b c d …` is a fan of (vertices − 2) triangles, `l a b c …` becomes one
+            // (degenerate) triangle per segment.
+            b"f" if n >= 4 => self.triangles += 1,
+            b"l" if n >= 3 => self.triangles += 1,
+            b"v" | b"vt" | b"vn" if n == 2 => self.vertices += 1,
+            b"o" | b"g" | b"usemtl" if n == 2 => self.groups += 1,
+            _ => return,
+        }
+        let max = self.max_triangles;
+        if self.triangles > max {
+            self.over = Some(format!(
+                "more than {max} triangles, over the triangle budget ({max})"
+            ));
+        } else if self.vertices > max.saturating_mul(3) {
+            self.over = Some(format!(
+                "more than {} vertex lines (`v`, `vt`, `vn`), over three times the triangle budget",
+                max.saturating_mul(3)
+            ));
+        } else if self.groups > MAX_OBJ_GROUPS {
+            self.over = Some(format!(
+                "more than {MAX_OBJ_GROUPS} `o`, `g` and `usemtl` statements"
+            ));
+        }
+    }
 }
 
 /// A reader that counts the lines tobj has consumed, so that its errors, which carry no
-/// position, can be given the line they stopped at.
+/// position, can be given the line they stopped at, and takes the [`Census`] of what it
+/// passes on.
 struct LineCounter<R> {
     inner: R,
     lines: usize,
+    census: Census,
+    /// The error of the input file that stopped the read, which tobj does not keep.
+    failed: Option<InputError>,
+}
+
+impl<R: BufRead> LineCounter<R> {
+    fn stopped(&self) -> std::io::Result<()> {
+        match self.census.over {
+            Some(_) => Err(std::io::Error::other("over budget")),
+            None => Ok(()),
+        }
+    }
+
+    fn keep(&mut self, e: std::io::Error) -> std::io::Error {
+        let kind = e.kind();
+        self.failed = Some(InputError::from(e));
+        std::io::Error::from(kind)
+    }
 }
 
 impl<R: BufRead> Read for LineCounter<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
+        self.stopped()?;
+        let n = self.inner.read(buf).map_err(|e| self.keep(e))?;
         self.lines += buf[..n].iter().filter(|&&b| b == b'\n').count();
+        self.census.feed(&buf[..n]);
         Ok(n)
     }
 }
 
 impl<R: BufRead> BufRead for LineCounter<R> {
     fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        self.stopped()?;
+        if let Err(e) = self.inner.fill_buf() {
+            return Err(self.keep(e));
+        }
         self.inner.fill_buf()
     }
     fn consume(&mut self, amt: usize) {
         if let Ok(b) = self.inner.fill_buf() {
-            self.lines += b[..amt.min(b.len())]
-                .iter()
-                .filter(|&&c| c == b'\n')
-                .count();
+            let b = &b[..amt.min(b.len())];
+            self.lines += b.iter().filter(|&&c| c == b'\n').count();
+            self.census.feed(b);
         }
         self.inner.consume(amt);
     }
 }
 
 /// Reads an OBJ from `source`; `mtllib` names are resolved against `base` (no MTL is
-/// read when `base` is `None`).
+/// read when `base` is `None`). At most [`crate::scene::DEFAULT_TRIANGLES`] triangles.
 pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, MeshError> {
+    read_obj_within(source, base, crate::scene::DEFAULT_TRIANGLES)
+}
+
+/// [`read_obj`] within a budget of `max_triangles` (see [`load_obj_within`]).
+pub fn read_obj_within<R: BufRead>(
+    source: R,
+    base: Option<&Path>,
+    max_triangles: u64,
+) -> Result<ObjScene, MeshError> {
     let mut reader = LineCounter {
         inner: source,
         lines: 0,
+        census: Census {
+            max_triangles,
+            ..Census::default()
+        },
+        failed: None,
     };
+    // The MTL libraries named, and the first one that is there but must not be read
+    // (not a regular file, or too large): that is an error, where a missing library
+    // only loses the colours.
+    let mtl_files = RefCell::new(Vec::new());
+    let mtl_refused: RefCell<Option<(PathBuf, InputError)>> = RefCell::new(None);
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
@@ -86,15 +231,37 @@ pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, 
     };
     let loaded = tobj::load_obj_buf(&mut reader, &options, |p| match base {
         Some(dir) => {
-            let f =
-                std::fs::File::open(dir.join(p)).map_err(|_| tobj::LoadError::OpenFileFailed)?;
+            let path = dir.join(p);
+            mtl_files.borrow_mut().push(path.clone());
+            let f = input::open(&path, Kind::MTL).map_err(|e| {
+                if !matches!(e, InputError::NotFound) {
+                    mtl_refused.borrow_mut().get_or_insert((path, e));
+                }
+                tobj::LoadError::OpenFileFailed
+            })?;
             tobj::load_mtl_buf(&mut std::io::BufReader::new(f))
         }
         None => Err(tobj::LoadError::OpenFileFailed),
     });
+    if let Some((path, e)) = mtl_refused.into_inner() {
+        return Err(MeshError::new(format!("mtllib {}: {e}", path.display())));
+    }
+    let line = Some(reader.lines.max(1));
+    if let Some(over) = reader.census.over {
+        return Err(MeshError {
+            line,
+            message: over,
+        });
+    }
+    if let Some(e) = reader.failed {
+        return Err(MeshError {
+            line,
+            message: e.to_string(),
+        });
+    }
     let (models, materials) = loaded.map_err(|e| MeshError {
         // The failing line has been consumed, newline included (unless it is the last).
-        line: Some(reader.lines.max(1)),
+        line,
         message: format!("invalid OBJ: {e}"),
     })?;
     let (materials, mtl_error) = match materials {
@@ -150,6 +317,7 @@ pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, 
         groups,
         report,
         mtl_error,
+        mtl_files: mtl_files.into_inner(),
     })
 }
 

@@ -7,17 +7,29 @@
 //! triangulated as fans; faces of fewer than three vertices are counted as degenerate.
 //! Other elements and properties are ignored.
 
-use super::{fan, MeshError, MeshReport, TriangleMesh};
+use super::{fan, try_collect, MeshError, MeshReport, TriangleMesh};
+use crate::input::{self, Kind};
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{BeginList, DefaultElement, PropertyAccess, PropertyAccessResult};
 use std::io::{BufReader, Read};
 use std::path::Path;
 
-/// Reads the PLY file at `path`.
+/// Reads the PLY file at `path`, of at most [`crate::scene::DEFAULT_TRIANGLES`]
+/// triangles (see [`load_ply_within`]).
 pub fn load_ply(path: &Path) -> Result<(TriangleMesh, MeshReport), MeshError> {
-    let mut f = std::fs::File::open(path)
+    load_ply_within(path, crate::scene::DEFAULT_TRIANGLES)
+}
+
+/// [`load_ply`] refusing a file whose header claims more than `max_triangles` faces or
+/// vertices, before its payload is read, or whose faces make more triangles. The file is
+/// opened through [`crate::input`].
+pub fn load_ply_within(
+    path: &Path,
+    max_triangles: u64,
+) -> Result<(TriangleMesh, MeshReport), MeshError> {
+    let mut f = input::open(path, Kind::MESH)
         .map_err(|e| MeshError::new(format!("cannot open {}: {e}", path.display())))?;
-    read_ply(&mut f)
+    read_ply_within(&mut f, max_triangles)
 }
 
 /// The uv property pairs recognised, in order of preference.
@@ -185,12 +197,38 @@ fn invalid(e: ply_rs_bw::parser::ParseError) -> MeshError {
     }
 }
 
-/// Reads a PLY mesh from `source`.
+/// Reads a PLY mesh from `source`, of at most [`crate::scene::DEFAULT_TRIANGLES`]
+/// triangles.
 pub fn read_ply<R: Read>(source: &mut R) -> Result<(TriangleMesh, MeshReport), MeshError> {
+    read_ply_within(source, crate::scene::DEFAULT_TRIANGLES)
+}
+
+/// The error for a PLY file of more than `max` `what`s.
+fn too_many(what: &str, n: impl std::fmt::Display, max: u64) -> MeshError {
+    MeshError::new(format!(
+        "the file has {n} {what}, over the triangle budget ({max})"
+    ))
+}
+
+/// [`read_ply`] within a budget of `max_triangles` (see [`load_ply_within`]).
+pub fn read_ply_within<R: Read>(
+    source: &mut R,
+    max_triangles: u64,
+) -> Result<(TriangleMesh, MeshReport), MeshError> {
     let mut reader = Reader::new(BufReader::with_capacity(1 << 16, source));
     let header = Parser::<DefaultElement>::new()
         .read_header(&mut reader)
         .map_err(invalid)?;
+    // The header's counts are untrusted: checked before the payload is read (ply-rs
+    // grows its vectors as it reads rather than reserving the count, but a true count
+    // over the budget would still fill them).
+    for (name, what) in [("vertex", "vertices"), ("face", "faces")] {
+        if let Some(def) = header.elements.get(name) {
+            if def.count as u64 > max_triangles {
+                return Err(too_many(what, def.count, max_triangles));
+            }
+        }
+    }
     let vertex_def = header
         .elements
         .get("vertex")
@@ -226,25 +264,36 @@ pub fn read_ply<R: Read>(source: &mut R) -> Result<(TriangleMesh, MeshReport), M
             }
         }
     }
-    let positions = vertices
-        .iter()
-        .map(|v| [v.values[0], v.values[1], v.values[2]])
-        .collect();
-    let normals = with_normals.then(|| {
+    let positions = try_collect(
         vertices
             .iter()
-            .map(|v| [v.values[3], v.values[4], v.values[5]])
-            .collect()
-    });
-    let uvs = uv.map(|k| {
-        let (u, v) = (6 + 2 * k, 7 + 2 * k);
-        vertices
-            .iter()
-            .map(|x| [x.values[u], x.values[v]])
-            .collect()
-    });
+            .map(|v| [v.values[0], v.values[1], v.values[2]]),
+        "vertices",
+    )?;
+    let normals = match with_normals {
+        true => Some(try_collect(
+            vertices
+                .iter()
+                .map(|v| [v.values[3], v.values[4], v.values[5]]),
+            "normals",
+        )?),
+        false => None,
+    };
+    let uvs = match uv {
+        Some(k) => {
+            let (u, v) = (6 + 2 * k, 7 + 2 * k);
+            Some(try_collect(
+                vertices.iter().map(|x| [x.values[u], x.values[v]]),
+                "uvs",
+            )?)
+        }
+        None => None,
+    };
     drop(vertices);
-    let mut indices = Vec::with_capacity(faces.len());
+    let mut indices = Vec::new();
+    indices
+        .try_reserve_exact(faces.len())
+        .map_err(|_| MeshError::new(format!("out of memory for {} triangles", faces.len())))?;
     let mut short = 0;
     let mut signed = Vec::new();
     for (f, face) in faces.iter().enumerate() {
@@ -276,6 +325,13 @@ pub fn read_ply<R: Read>(source: &mut R) -> Result<(TriangleMesh, MeshReport), M
         }
         if poly.len() < 3 {
             short += 1;
+        }
+        if (indices.len() + poly.len().saturating_sub(2)) as u64 > max_triangles {
+            return Err(too_many(
+                "triangles (the faces' fans)",
+                format!("more than {max_triangles}"),
+                max_triangles,
+            ));
         }
         fan(poly, &mut indices);
     }

@@ -5,6 +5,7 @@
 
 mod error;
 mod json;
+mod limits;
 mod load;
 mod nff;
 mod node;
@@ -12,11 +13,13 @@ mod reader;
 mod toml;
 
 pub use error::{Pos, SceneError};
+pub use limits::{Limits, DEFAULT_TEXELS, DEFAULT_TRIANGLES};
 pub use nff::NFF_MAX_DEPTH;
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Encoding, MAX_PIXELS};
 use crate::filter::Filter;
+use crate::input::{self, InputError, Kind};
 use crate::integrator::Integrator;
 use crate::sampling::SamplerKind;
 use crate::world::World;
@@ -56,19 +59,50 @@ pub struct Scene {
     pub encoding: Encoding,
     /// How radiance is computed.
     pub integrator: Integrator,
+    /// Every file the load read, in the order first read: the scene file itself (as
+    /// given), then meshes, MTL libraries, image textures and environment maps (resolved
+    /// against the scene's directory). Empty for parsed text that names no file.
+    pub inputs: Vec<PathBuf>,
 }
 
 /// Where scene text came from: the name used in error messages, and the directory that
-/// relative file names in the scene (image textures, meshes) are resolved against.
+/// relative file names in the scene (image textures, meshes) are resolved against; with
+/// the budgets of the load ([`Limits`]) and what it has used of them.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Source {
     /// The file name as given, for messages.
     pub name: String,
     /// The directory of the scene file (the working directory for parsed strings).
     pub base: PathBuf,
+    budget: limits::Budget,
 }
 
 impl Source {
+    /// A source named `name` whose files are resolved against `base`, with the default
+    /// [`Limits`].
+    pub fn new(name: impl Into<String>, base: impl Into<PathBuf>) -> Source {
+        Source {
+            name: name.into(),
+            base: base.into(),
+            budget: limits::Budget::default(),
+        }
+    }
+
+    /// The same source with the budgets `limits`.
+    pub fn with_limits(mut self, limits: Limits) -> Source {
+        self.budget.limits = limits;
+        self
+    }
+
+    /// The budgets of loads from this source.
+    pub fn limits(&self) -> Limits {
+        self.budget.limits
+    }
+
+    pub(crate) fn budget(&self) -> &limits::Budget {
+        &self.budget
+    }
+
     /// The path of a file the scene refers to: absolute as given, relative to the
     /// scene's directory otherwise.
     pub fn resolve(&self, file: &str) -> PathBuf {
@@ -108,13 +142,19 @@ impl Syntax {
 }
 
 impl Scene {
-    /// Reads and validates a scene file.
+    /// Reads and validates a scene file, with the default [`Limits`].
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Scene::load_with(path, &Limits::default())
+    }
+
+    /// Reads and validates a scene file; the images and meshes it names may use at most
+    /// `limits`.
+    pub fn load_with(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| {
-            let msg = match e.kind() {
-                std::io::ErrorKind::NotFound => "no such file".to_owned(),
-                _ => format!("cannot read: {e}"),
+        let bytes = input::read(path, Kind::SCENE).map_err(|e| {
+            let msg = match e {
+                InputError::NotFound => "no such file".to_owned(),
+                e => e.to_string(),
             };
             SceneError::new(&name, None, None, msg)
         })?;
@@ -131,27 +171,26 @@ impl Scene {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        Scene::parse_source(text, Syntax::from_path(path), &Source { name, base })
+        let source = Source::new(name, base).with_limits(*limits);
+        source.budget.read(path.to_path_buf());
+        Scene::parse_source(text, Syntax::from_path(path), &source)
     }
 
     /// Parses and validates scene text; `name` is used in error messages, and relative
     /// file names in the scene are resolved against the working directory.
     pub fn parse(text: &str, syntax: Syntax, name: &str) -> Result<Scene, SceneError> {
-        let source = Source {
-            name: name.to_owned(),
-            base: PathBuf::from("."),
-        };
-        Scene::parse_source(text, syntax, &source)
+        Scene::parse_source(text, syntax, &Source::new(name, "."))
     }
 
-    /// Parses and validates scene text from `source`.
+    /// Parses and validates scene text from `source` (within its limits).
     pub fn parse_source(text: &str, syntax: Syntax, source: &Source) -> Result<Scene, SceneError> {
-        let root = match syntax {
-            Syntax::Toml => toml::parse(text, source)?,
-            Syntax::Json => json::parse(text, source)?,
-            Syntax::Nff => return nff::scene(text, source),
+        let mut scene = match syntax {
+            Syntax::Toml => load::scene(&toml::parse(text, source)?, source)?,
+            Syntax::Json => load::scene(&json::parse(text, source)?, source)?,
+            Syntax::Nff => nff::scene(text, source)?,
         };
-        load::scene(&root, source)
+        scene.inputs = source.budget.usage.borrow().inputs.clone();
+        Ok(scene)
     }
 
     /// The view plane the image settings describe.

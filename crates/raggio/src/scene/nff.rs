@@ -152,6 +152,7 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
         integrator: Integrator::Whitted {
             max_depth: NFF_MAX_DEPTH,
         },
+        inputs: Vec::new(),
     })
 }
 

@@ -2,6 +2,7 @@
 //! textures and environment maps.
 
 use crate::color::Color;
+use crate::input::{self, InputError, Kind};
 use std::path::Path;
 
 /// A linear RGB image held in memory, row 0 at the top.
@@ -26,47 +27,134 @@ impl ImageMap {
     }
 
     /// Loads a PNG (8- or 16-bit, sRGB-encoded: decoded to linear) or an OpenEXR file
-    /// (linear, used as is), by extension. The error is a message for the user.
+    /// (linear, used as is), by extension, refusing an image of more texels than the
+    /// default texel budget ([`crate::scene::Limits`]). The error is a message for the
+    /// user.
     pub fn load(path: &Path) -> Result<ImageMap, String> {
+        Self::load_within(path, crate::scene::Limits::default().texels).map_err(|e| e.message)
+    }
+
+    /// [`ImageMap::load`] refusing an image of more than `max_texels` texels, before its
+    /// pixels are decoded: the size in a file's header is untrusted (a 530-byte EXR can
+    /// claim 65536 × 65536 pixels). The file is opened through [`crate::input`].
+    pub fn load_within(path: &Path, max_texels: u64) -> Result<ImageMap, ImageError> {
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .unwrap_or("")
             .to_ascii_lowercase();
+        let shown = path.display();
         match ext.as_str() {
-            "exr" => Self::load_exr(path),
-            "png" => Self::load_png(path),
-            _ => Err(format!(
-                "{}: unknown image format (use .png or .exr)",
-                path.display()
-            )),
+            "exr" => Self::load_exr(path, max_texels),
+            "png" => Self::load_png(path, max_texels),
+            _ => Err(LoadError::Format),
         }
+        .map_err(|e| ImageError {
+            over_budget: matches!(e, LoadError::TooMany { .. }),
+            message: match e {
+            LoadError::Input(e) => format!("{shown}: {e}"),
+            LoadError::Decode(e) => format!("cannot read {shown}: {e}"),
+            LoadError::TooMany { width, height } => format!(
+                "{shown}: the image is {width}×{height} = {} texels, over the texel budget ({max_texels})",
+                u64::from(width) * u64::from(height)
+            ),
+            LoadError::Memory { width, height } => format!(
+                "{shown}: out of memory for the {width}×{height} texels ({} bytes)",
+                u64::from(width) * u64::from(height) * 12
+            ),
+            LoadError::Empty => format!("{shown}: empty image"),
+            LoadError::Format => format!("{shown}: unknown image format (use .png or .exr)"),
+        }})
     }
 
-    fn load_png(path: &Path) -> Result<ImageMap, String> {
-        let img = image::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let rgb = img.to_rgb32f();
-        let (w, h) = rgb.dimensions();
-        // PNG texels are sRGB-encoded; shading works on linear values.
-        let texels = rgb.pixels().map(|p| p.0.map(srgb_to_linear)).collect();
-        ImageMap::from_texels(w, h, texels)
-            .ok_or_else(|| format!("{}: empty image", path.display()))
+    fn load_png(path: &Path, max_texels: u64) -> Result<ImageMap, LoadError> {
+        use image::codecs::png::PngDecoder;
+        use image::ImageDecoder;
+        let file = std::io::BufReader::new(input::open(path, Kind::IMAGE)?);
+        // image's own allocation limit, a second guard behind the texel check below: a
+        // decoded texel is at most 8 bytes (16-bit RGBA).
+        let mut limits = image::Limits::default();
+        limits.max_alloc = Some(max_texels.saturating_mul(8).max(1 << 20));
+        let decoder = PngDecoder::with_limits(file, limits).map_err(LoadError::decode)?;
+        let (width, height) = decoder.dimensions();
+        check_size(width, height, max_texels)?;
+        let img = image::DynamicImage::from_decoder(decoder).map_err(LoadError::decode)?;
+        let mut texels = reserve(width, height)?;
+        // PNG texels are sRGB-encoded; shading works on linear values. The conversions
+        // to [0, 1] are image's (`FromPrimitive`): v / 255 and v / 65535.
+        let lut: Vec<f32> = (0..=255u8)
+            .map(|v| srgb_to_linear(f32::from(v) / 255.0))
+            .collect();
+        let from8 = |v: u8| lut[usize::from(v)];
+        let from16 = |v: u16| srgb_to_linear(f32::from(v) / 65535.0);
+        use image::DynamicImage as D;
+        match &img {
+            D::ImageLuma8(b) => fill(&mut texels, b.as_raw(), 1, from8),
+            D::ImageLumaA8(b) => fill(&mut texels, b.as_raw(), 2, from8),
+            D::ImageRgb8(b) => fill(&mut texels, b.as_raw(), 3, from8),
+            D::ImageRgba8(b) => fill(&mut texels, b.as_raw(), 4, from8),
+            D::ImageLuma16(b) => fill(&mut texels, b.as_raw(), 1, from16),
+            D::ImageLumaA16(b) => fill(&mut texels, b.as_raw(), 2, from16),
+            D::ImageRgb16(b) => fill(&mut texels, b.as_raw(), 3, from16),
+            D::ImageRgba16(b) => fill(&mut texels, b.as_raw(), 4, from16),
+            // PNG decodes to the types above only; any other goes through image's
+            // conversion.
+            other => fill(&mut texels, other.to_rgb32f().as_raw(), 3, srgb_to_linear),
+        }
+        ImageMap::from_texels(width, height, texels).ok_or(LoadError::Empty)
     }
 
-    fn load_exr(path: &Path) -> Result<ImageMap, String> {
+    fn load_exr(path: &Path, max_texels: u64) -> Result<ImageMap, LoadError> {
         use exr::prelude::*;
-        let image = read_first_rgba_layer_from_file(
-            path,
-            |res, _| (res.width(), vec![[0.0f32; 3]; res.width() * res.height()]),
-            |(w, texels), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-                texels[pos.y() * *w + pos.x()] = [r, g, b]
-            },
+        // The headers first (they are a few hundred bytes), so that no layer is decoded,
+        // and nothing allocated for it, before its size is checked.
+        let meta = exr::meta::MetaData::read_from_buffered(
+            std::io::BufReader::new(input::open(path, Kind::IMAGE)?),
+            false,
         )
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        .map_err(LoadError::decode)?;
+        for h in &meta.headers {
+            let size = h.layer_size;
+            let (w, h) = (
+                u32::try_from(size.width()).unwrap_or(u32::MAX),
+                u32::try_from(size.height()).unwrap_or(u32::MAX),
+            );
+            check_size(w, h, max_texels)?;
+        }
+        let file = std::io::BufReader::new(input::open(path, Kind::IMAGE)?);
+        let image = read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .rgba_channels(
+                |res, _| {
+                    // Checked above, so the product fits; the reservation may still fail
+                    // under a memory limit, which is reported after reading.
+                    let n = res.width() * res.height();
+                    let mut texels: Vec<[f32; 3]> = Vec::new();
+                    let ok = texels.try_reserve_exact(n).is_ok();
+                    if ok {
+                        texels.resize(n, [0.0; 3]);
+                    }
+                    (res.width(), ok.then_some(texels))
+                },
+                |(w, texels), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                    if let Some(t) = texels {
+                        t[pos.y() * *w + pos.x()] = [r, g, b];
+                    }
+                },
+            )
+            .first_valid_layer()
+            .all_attributes()
+            .from_buffered(file)
+            .map_err(LoadError::decode)?;
         let size = image.layer_data.size;
+        let (w, h) = (size.width() as u32, size.height() as u32);
         let (_, texels) = image.layer_data.channel_data.pixels;
-        ImageMap::from_texels(size.width() as u32, size.height() as u32, texels)
-            .ok_or_else(|| format!("{}: empty image", path.display()))
+        let texels = texels.ok_or(LoadError::Memory {
+            width: w,
+            height: h,
+        })?;
+        ImageMap::from_texels(w, h, texels).ok_or(LoadError::Empty)
     }
 
     /// Width in texels.
@@ -101,6 +189,76 @@ impl ImageMap {
         let bottom = self.texel(xa, yb) * (1.0 - fx) + self.texel(xb, yb) * fx;
         top * (1.0 - fy) + bottom * fy
     }
+}
+
+/// Why [`ImageMap::load_within`] failed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ImageError {
+    /// What is wrong, naming the file.
+    pub message: String,
+    /// Whether the image has more texels than the budget allowed.
+    pub over_budget: bool,
+}
+
+impl std::fmt::Display for ImageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ImageError {}
+
+/// Why an image file could not be loaded (made an [`ImageError`] by
+/// [`ImageMap::load_within`]).
+enum LoadError {
+    Format,
+    Input(InputError),
+    Decode(String),
+    TooMany { width: u32, height: u32 },
+    Memory { width: u32, height: u32 },
+    Empty,
+}
+
+impl LoadError {
+    fn decode(e: impl std::fmt::Display) -> LoadError {
+        LoadError::Decode(e.to_string())
+    }
+}
+
+impl From<InputError> for LoadError {
+    fn from(e: InputError) -> LoadError {
+        LoadError::Input(e)
+    }
+}
+
+/// Refuses a `width × height` image of more than `max_texels` texels.
+fn check_size(width: u32, height: u32, max_texels: u64) -> Result<(), LoadError> {
+    if u64::from(width) * u64::from(height) > max_texels {
+        return Err(LoadError::TooMany { width, height });
+    }
+    Ok(())
+}
+
+/// Room for `width × height` texels, or the error that memory ran out.
+fn reserve(width: u32, height: u32) -> Result<Vec<[f32; 3]>, LoadError> {
+    let mut v = Vec::new();
+    usize::try_from(u64::from(width) * u64::from(height))
+        .ok()
+        .and_then(|n| v.try_reserve_exact(n).ok())
+        .ok_or(LoadError::Memory { width, height })?;
+    Ok(v)
+}
+
+/// Appends the texels of `raw` (`channels` samples each; grey is copied to r, g and b,
+/// alpha dropped), each sample decoded by `f`.
+fn fill<T: Copy>(out: &mut Vec<[f32; 3]>, raw: &[T], channels: usize, f: impl Fn(T) -> f32) {
+    out.extend(raw.chunks_exact(channels).map(|p| {
+        if channels < 3 {
+            [f(p[0]); 3]
+        } else {
+            [f(p[0]), f(p[1]), f(p[2])]
+        }
+    }));
 }
 
 /// The sRGB decoding curve (IEC 61966-2-1).

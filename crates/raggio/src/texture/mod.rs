@@ -19,7 +19,7 @@ mod wood;
 pub use checker3d::{Checker3d, BOUNDARY_OFFSET};
 pub use checker_plane::CheckerPlane;
 pub use fractal::Fractal;
-pub use image::ImageMap;
+pub use image::{ImageError, ImageMap};
 pub use image_texture::ImageTexture;
 pub use mapping::Mapping;
 pub use marble::Marble;

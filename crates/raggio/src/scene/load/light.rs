@@ -2,6 +2,7 @@
 //! ambient occluder.
 
 use super::object::{disk, rectangle};
+use super::texture::image_map;
 use super::{type_of, Result};
 use crate::color::Color;
 use crate::geometry::{Geometry, Sphere};
@@ -12,7 +13,6 @@ use crate::material::{Emissive, Material};
 use crate::scene::node::Node;
 use crate::scene::reader::{join, Fields};
 use crate::scene::Source;
-use crate::texture::ImageMap;
 use crate::world::{Object, World};
 use std::sync::Arc;
 
@@ -106,7 +106,7 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
             let image = match f.str("image")? {
                 None => None,
                 Some(name) => {
-                    let img = ImageMap::load(&file.resolve(name))
+                    let img = image_map(file, name)
                         .map_err(|m| f.error("image", f.get("image").unwrap_or(node), m))?;
                     Some(Arc::new(img))
                 }

@@ -7,9 +7,10 @@ use crate::color::Color;
 use crate::geometry::Mesh;
 use crate::mesh::grid::grid;
 use crate::mesh::icosphere::icosphere;
-use crate::mesh::obj::load_obj;
-use crate::mesh::ply::load_ply;
+use crate::mesh::obj::load_obj_within;
+use crate::mesh::ply::load_ply_within;
 use crate::mesh::{MeshError, TriangleMesh};
+use crate::scene::limits::Budget;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::Fields;
 use std::collections::HashMap;
@@ -20,11 +21,13 @@ use std::sync::Arc;
 pub(super) const KEYS: &[&str] = &["type", "file", "icosphere", "grid", "smooth"];
 
 /// The deepest icosphere a scene may ask for: level 10 has 20 971 520 triangles
-/// (≈ 1.3 GB with its hierarchy); deeper levels would not fit this machine's memory.
+/// (≈ 1.3 GB with its hierarchy), above the default triangle budget, so it needs a
+/// raised budget; deeper levels would not fit this machine's memory.
 pub(super) const MAX_ICOSPHERE: i64 = 10;
 
-/// The most grid cells a scene may ask for (2²⁴, 33.5M triangles).
-const MAX_GRID_CELLS: i64 = 1 << 24;
+/// The most grid cells a scene may ask for (2²², 8 388 608 triangles: the default
+/// triangle budget).
+const MAX_GRID_CELLS: i64 = 1 << 22;
 
 /// Where a mesh comes from, the key of the per-scene cache.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -101,8 +104,24 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
         }
         _ => grid_size(f, at("grid"))?,
     };
+    let budget = f.file.budget();
+    if source == "file" {
+        budget.read(f.file.resolve(written));
+    }
     if !cache.loaded.contains_key(&key) {
-        let loaded = load(&key, written).map_err(|m| f.error(source, at(source), m))?;
+        let loaded = load(&key, written, budget).map_err(|m| {
+            // The readers say when a mesh is over the budget; the advice is the scene's.
+            let m = match m.contains("triangle budget") {
+                true => format!("{m}; {}", budget.triangle_advice()),
+                false => m,
+            };
+            f.error(source, at(source), m)
+        })?;
+        let triangles: usize = loaded
+            .iter()
+            .map(|p| p.mesh.triangles().triangle_count())
+            .sum();
+        budget.use_triangles(triangles as u64);
         cache.loaded.insert(key.clone(), loaded);
     }
     let parts = &cache.loaded[&key];
@@ -148,16 +167,36 @@ fn grid_size(f: &Fields, node: &Node) -> Result<Key> {
     }
 }
 
+/// Refuses a generated mesh of `n` triangles over what is left of the budget.
+fn generated(what: &str, n: u64, left: u64) -> std::result::Result<(), String> {
+    if n > left {
+        return Err(format!(
+            "{what} has {n} triangles, over the triangle budget ({left})"
+        ));
+    }
+    Ok(())
+}
+
 /// Loads or generates the mesh `key` names, as parts with their hierarchies built;
-/// `written` is the file name as the scene gives it, for messages.
-fn load(key: &Key, written: &str) -> std::result::Result<Vec<Part>, String> {
+/// `written` is the file name as the scene gives it, for messages. Sizes are checked
+/// against what is left of `budget` before anything is allocated for them.
+fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Part>, String> {
     let whole = |m: std::result::Result<TriangleMesh, MeshError>| -> std::result::Result<Vec<Part>, String> {
         let m = m.map_err(|e| e.to_string())?;
         Ok(vec![part(m, None, None)])
     };
+    let left = budget.triangles_left();
     match key {
-        Key::Icosphere(level) => whole(icosphere(*level)),
-        Key::Grid(nx, ny) => whole(grid(*nx, *ny)),
+        Key::Icosphere(level) => {
+            let n = 20 * 4u64.pow(*level);
+            generated(&format!("an icosphere of level {level}"), n, left)?;
+            whole(icosphere(*level))
+        }
+        Key::Grid(nx, ny) => {
+            let n = 2 * u64::from(*nx) * u64::from(*ny);
+            generated(&format!("a grid of {nx}×{ny} cells"), n, left)?;
+            whole(grid(*nx, *ny))
+        }
         Key::File(path) => {
             let shown = written;
             // The readers' messages (ply-rs's span several lines) on one line, with the
@@ -178,11 +217,14 @@ fn load(key: &Key, written: &str) -> std::result::Result<Vec<Part>, String> {
                 .map(str::to_ascii_lowercase);
             let parts = match ext.as_deref() {
                 Some("ply") => {
-                    let (m, _) = load_ply(path).map_err(with_file)?;
+                    let (m, _) = load_ply_within(path, left).map_err(with_file)?;
                     vec![part(m, None, None)]
                 }
                 Some("obj") => {
-                    let s = load_obj(path).map_err(with_file)?;
+                    let s = load_obj_within(path, left).map_err(with_file)?;
+                    for m in &s.mtl_files {
+                        budget.read(m.clone());
+                    }
                     s.groups
                         .into_iter()
                         .filter(|g| g.mesh.triangle_count() > 0)

@@ -108,6 +108,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         world,
         encoding,
         integrator,
+        inputs: Vec::new(),
     })
 }
 

@@ -6,6 +6,7 @@ use crate::color::Color;
 use crate::math::Vec3;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{join, Fields};
+use crate::scene::Source;
 use crate::texture::{
     Checker3d, CheckerPlane, Fractal, ImageMap, ImageTexture, LatticeNoise, Mapping, Marble,
     NoisePattern, NoiseTexture, Texture, TextureSpace, Wood,
@@ -96,7 +97,7 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
                     Some(_) => Mapping::Planar,
                 };
             let name = f.required("file", f.str("file")?)?;
-            let image = ImageMap::load(&file.resolve(name))
+            let image = image_map(file, name)
                 .map_err(|m| f.error("file", f.get("file").unwrap_or(node), m))?;
             Texture::Image(ImageTexture {
                 image: Arc::new(image),
@@ -131,6 +132,23 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
             space,
         }),
     })
+}
+
+/// Loads the image file `name` of the scene `file`, within what is left of the texel
+/// budget, and counts its texels as used.
+pub(super) fn image_map(file: &Source, name: &str) -> std::result::Result<ImageMap, String> {
+    let path = file.resolve(name);
+    let budget = file.budget();
+    budget.read(path.clone());
+    let image = ImageMap::load_within(&path, budget.texels_left()).map_err(|e| {
+        if e.over_budget {
+            format!("{}; {}", e.message, budget.texel_advice())
+        } else {
+            e.message
+        }
+    })?;
+    budget.use_texels(u64::from(image.width()) * u64::from(image.height()));
+    Ok(image)
 }
 
 /// `center` (vec3, default origin) and `scale` (a number or three numbers, all `> 0`,
