@@ -161,13 +161,13 @@ fn generated_meshes_are_checked_against_the_triangle_budget() {
     let dir = tempfile::tempdir().unwrap();
     let d = Limits::default();
     // The old documented maximum, and just above the new one, are refused at once.
-    for grid in ["[16777216, 1]", "[4194305, 1]", "[2049, 2048]"] {
+    for grid in ["[16777216, 1]", "[2097153, 1]", "[2049, 1024]"] {
         let e = load_err(dir.path(), "g.toml", &mesh(&format!("grid = {grid}")), &d);
-        assert!(e.contains("nx·ny at most 4194304"), "{grid}: {e}");
+        assert!(e.contains("nx·ny at most 2097152"), "{grid}: {e}");
     }
     let e = load_err(dir.path(), "i.toml", &mesh("icosphere = 10"), &d);
     assert!(
-        e.contains("level 10 has 20971520 triangles, over the triangle budget (8388608)"),
+        e.contains("level 10 has 20971520 triangles, over the triangle budget (4194304)"),
         "{e}"
     );
     assert!(e.contains("--max-triangles"), "{e}");
@@ -194,7 +194,7 @@ property float y\nproperty float z\nelement face 1\nproperty list uchar int vert
     );
     let e = load_err(dir.path(), "p.toml", &mesh("file = \"huge.ply\""), &d);
     assert!(
-        e.contains("4000000000 vertices, over the triangle budget (8388608)"),
+        e.contains("4000000000 vertices, over the triangle budget (4194304)"),
         "{e}"
     );
     // A pentagon and a triangle: 4 triangles.

@@ -14,10 +14,11 @@ use std::path::PathBuf;
 /// texel in memory, 15 while an 8-bit PNG is decoded).
 pub const DEFAULT_TEXELS: u64 = 1 << 25;
 
-/// The default triangle budget: 2²³ triangles (an icosphere of level 9 has 5 242 880, a
-/// `grid = [2048, 2048]` 8 388 608). A mesh with its hierarchy takes about 64 bytes a
-/// triangle, and loading a PLY file about twice that for a moment.
-pub const DEFAULT_TRIANGLES: u64 = 1 << 23;
+/// The default triangle budget: 2²² triangles (an icosphere of level 8 has 1 310 720, a
+/// `grid = [2048, 1024]` 4 194 304). A mesh with its hierarchy takes about 64 bytes a
+/// triangle, and building it about twice that for a moment: at this budget, a mesh and
+/// an image at the texel budget load together within a 2 GB address space.
+pub const DEFAULT_TRIANGLES: u64 = 1 << 22;
 
 /// What a scene load may allocate for the images and meshes it reads, over the whole
 /// scene (every image texture and environment map, every distinct mesh).

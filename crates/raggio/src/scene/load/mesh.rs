@@ -21,13 +21,14 @@ use std::sync::Arc;
 pub(super) const KEYS: &[&str] = &["type", "file", "icosphere", "grid", "smooth"];
 
 /// The deepest icosphere a scene may ask for: level 10 has 20 971 520 triangles
-/// (≈ 1.3 GB with its hierarchy), above the default triangle budget, so it needs a
-/// raised budget; deeper levels would not fit this machine's memory.
+/// (≈ 1.3 GB with its hierarchy). Levels 9 and 10 are above the default triangle
+/// budget, so they need a raised budget; deeper levels would not fit this machine's
+/// memory.
 pub(super) const MAX_ICOSPHERE: i64 = 10;
 
-/// The most grid cells a scene may ask for (2²², 8 388 608 triangles: the default
+/// The most grid cells a scene may ask for (2²¹, 4 194 304 triangles: the default
 /// triangle budget).
-const MAX_GRID_CELLS: i64 = 1 << 22;
+const MAX_GRID_CELLS: i64 = 1 << 21;
 
 /// Where a mesh comes from, the key of the per-scene cache.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
