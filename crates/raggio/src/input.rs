@@ -26,11 +26,12 @@ pub struct Kind {
 pub const MIB: u64 = 1 << 20;
 
 impl Kind {
-    /// A scene file (TOML, JSON or NFF): read whole into memory and parsed into a tree
-    /// of a few dozen bytes per value, so its size bounds the loader's memory.
+    /// A scene file (TOML, JSON or NFF): read whole into memory and parsed into trees
+    /// of several dozen bytes per value (`[0,0,…]` costs them every two bytes), so its
+    /// size bounds the loader's memory.
     pub const SCENE: Kind = Kind {
         what: "scene files",
-        cap: 64 * MIB,
+        cap: 16 * MIB,
     };
     /// An MTL library: a few hundred bytes of memory per `newmtl` statement.
     pub const MTL: Kind = Kind {

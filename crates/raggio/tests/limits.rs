@@ -266,7 +266,10 @@ fn fifos_are_refused_without_blocking() {
         let d = d.clone();
         move || Scene::load(&d.join("fifo.toml")).unwrap_err().to_string()
     });
-    assert!(e.ends_with("fifo.toml: not a regular file (a FIFO)"), "{e}");
+    assert!(
+        e.ends_with("fifo.toml: cannot read: not a regular file (a FIFO)"),
+        "{e}"
+    );
     for (name, _) in cases {
         let d = d.clone();
         let e = within_seconds(move || {
@@ -297,12 +300,30 @@ fn devices_are_refused_without_reading_them() {
         move || Scene::load(&d.join("zero.toml")).unwrap_err().to_string()
     });
     assert!(
-        e.ends_with("zero.toml: not a regular file (a character device)"),
+        e.ends_with("zero.toml: cannot read: not a regular file (a character device)"),
         "{e}"
     );
     let e = within_seconds(move || Scene::load(&d.join("o.toml")).unwrap_err().to_string());
     assert!(
         e.contains("mtllib") && e.contains("not a regular file (a character device)"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_scene_file_over_its_cap_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("big.toml");
+    // Sparse: 16 MiB and one byte of nothing, made without writing them.
+    std::fs::File::create(&p)
+        .unwrap()
+        .set_len((16 << 20) + 1)
+        .unwrap();
+    let e = Scene::load(&p).unwrap_err().to_string();
+    assert!(
+        e.ends_with(
+            "big.toml: cannot read: the file is 17 MiB, larger than the 16 MiB limit for scene files"
+        ),
         "{e}"
     );
 }

@@ -154,7 +154,8 @@ impl Scene {
         let bytes = input::read(path, Kind::SCENE).map_err(|e| {
             let msg = match e {
                 InputError::NotFound => "no such file".to_owned(),
-                e => e.to_string(),
+                e @ InputError::Io(_) => e.to_string(),
+                e => format!("cannot read: {e}"),
             };
             SceneError::new(&name, None, None, msg)
         })?;

@@ -52,7 +52,8 @@ impl ImageMap {
         .map_err(|e| ImageError {
             over_budget: matches!(e, LoadError::TooMany { .. }),
             message: match e {
-            LoadError::Input(e) => format!("{shown}: {e}"),
+            LoadError::Input(InputError::Io(e)) => format!("cannot read {shown}: {e}"),
+            LoadError::Input(e) => format!("cannot read {shown}: {e}"),
             LoadError::Decode(e) => format!("cannot read {shown}: {e}"),
             LoadError::TooMany { width, height } => format!(
                 "{shown}: the image is {width}×{height} = {} texels, over the texel budget ({max_texels})",
