@@ -20,15 +20,31 @@ fn film_bytes(w: u32, h: u32, format: ImageFormat) -> Vec<u8> {
     film.encode(format, &Default::default()).unwrap()
 }
 
-/// A valid 4×4 EXR whose header then claims 65536 × 65536 pixels.
+/// A valid 4×4 EXR of one 4×4 tile whose header then claims 65536 × 65536 pixels in one
+/// 65536 × 65536 tile: one chunk, as the offset table says, so the file passes the exr
+/// crate's checks and only the size tells it is hostile (the old loader then asked for
+/// 51 GB and aborted).
 fn huge_exr() -> Vec<u8> {
-    let mut d = film_bytes(4, 4, ImageFormat::Exr);
-    for name in [&b"dataWindow\0box2i\0"[..], b"displayWindow\0box2i\0"] {
+    use exr::prelude::*;
+    let channels = SpecificChannels::rgb(|_: Vec2<usize>| (0.0f32, 0.0f32, 0.0f32));
+    let encoding = Encoding {
+        compression: Compression::Uncompressed,
+        blocks: Blocks::Tiles(Vec2(4, 4)),
+        line_order: LineOrder::Increasing,
+    };
+    let image = Image::from_encoded_channels((4, 4), encoding, channels);
+    let mut out = std::io::Cursor::new(Vec::new());
+    image.write().to_buffered(&mut out).unwrap();
+    let mut d = out.into_inner();
+    let mut patch = |name: &[u8], values: &[i32]| {
         let at = d.windows(name.len()).position(|w| w == name).unwrap() + name.len() + 4;
-        for (i, v) in [0i32, 0, 65535, 65535].iter().enumerate() {
+        for (i, v) in values.iter().enumerate() {
             d[at + 4 * i..at + 4 * i + 4].copy_from_slice(&v.to_le_bytes());
         }
-    }
+    };
+    patch(b"dataWindow\0box2i\0", &[0, 0, 65535, 65535]);
+    patch(b"displayWindow\0box2i\0", &[0, 0, 65535, 65535]);
+    patch(b"tiles\0tiledesc\0", &[65536, 65536]);
     d
 }
 
