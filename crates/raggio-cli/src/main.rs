@@ -4,6 +4,7 @@
 
 mod check;
 mod interrupt;
+mod limits;
 mod output;
 mod progress;
 mod render;
@@ -50,6 +51,8 @@ enum Command {
     Check {
         /// The scene file (.toml, .json, or .nff for an NFF scene).
         scene: PathBuf,
+        #[command(flatten)]
+        limits: limits::LimitArgs,
     },
 }
 
@@ -86,7 +89,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
-        Command::Check { scene } => check::run(&scene),
+        Command::Check { scene, limits } => check::run(&scene, &limits.limits()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -20,8 +20,9 @@ pub struct RenderArgs {
     /// The scene file (.toml, .json, or .nff for an NFF scene).
     scene: PathBuf,
     /// The image to write: .png (8-bit sRGB), .pfm or .exr (linear float). It must be
-    /// a file name in an existing, writable directory, and not the scene; these are
-    /// checked before the scene is loaded.
+    /// a file name in an existing, writable directory, and neither the scene nor any
+    /// file the scene reads (meshes, MTLs, textures, maps); all but the last are checked
+    /// before the scene is loaded.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
     /// Image width in pixels. Keeps the view window's width and rescales the pixel size;
@@ -44,6 +45,8 @@ pub struct RenderArgs {
     /// Print nothing but errors: no progress bar, no summary line.
     #[arg(short, long)]
     quiet: bool,
+    #[command(flatten)]
+    limits: crate::limits::LimitArgs,
 }
 
 pub fn run(args: &RenderArgs) -> Result<(), Stop> {
@@ -59,8 +62,9 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         .build()
         .map_err(|e| Failure(format!("--threads: {e}")))?;
     let mut scene = pool
-        .install(|| Scene::load(&args.scene))
+        .install(|| Scene::load_with(&args.scene, &args.limits.limits()))
         .map_err(|e| Failure(e.to_string()))?;
+    target.refuse_inputs(&scene.inputs)?;
     if let Some(o) = &overrides {
         o.apply(&mut scene)?;
     }
