@@ -11,7 +11,7 @@ mod vec3;
 
 pub use aabb::Aabb;
 pub use onb::Onb;
-pub use transform::{Matrix4, Transform};
+pub use transform::{Conditioning, Matrix4, Transform};
 pub use vec3::{Point3, Vec3};
 
 /// γ(n) = nε/(1 − nε), the bound on the relative error of n chained floating-point

@@ -27,6 +27,20 @@ fn mul(a: &Matrix4, b: &Matrix4) -> Matrix4 {
     r
 }
 
+/// Whether a [`Transform`] can be used: see [`Transform::conditioning`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Conditioning {
+    /// Finite and far from singular.
+    Good,
+    /// A matrix entry, the determinant or the size of the transform is beyond the
+    /// largest `f64` (about 1.8e308).
+    Overflow,
+    /// The determinant or the size of the transform is below the smallest `f64`.
+    Underflow,
+    /// It flattens space: the determinant is negligible against the size.
+    Singular,
+}
+
 /// An affine transform `m` and its inverse `inv`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
@@ -156,24 +170,52 @@ impl Transform {
     }
 
     /// Whether the forward and inverse matrices are finite and the transform is far from
-    /// singular: `|det|` not negligible against the product of the row lengths
-    /// (Hadamard's bound), so the inverse does not amplify rounding beyond ~1e-12.
+    /// singular (see [`Transform::conditioning`]).
     pub fn is_well_conditioned(&self) -> bool {
-        let finite = self
+        self.conditioning() == Conditioning::Good
+    }
+
+    /// Whether the transform can be used, and if not why: a matrix entry, the
+    /// determinant or the product of the row lengths beyond the range of `f64`
+    /// (overflow, or underflow to zero), or `|det|` negligible against the product of
+    /// the row lengths (Hadamard's bound), so that the inverse would amplify rounding
+    /// beyond ~1e-12. That last ratio is computed from the rows scaled to unit length
+    /// (the determinant is linear in each row), so that a huge or tiny scale, which
+    /// does not make a transform singular, is not mistaken for one.
+    pub fn conditioning(&self) -> Conditioning {
+        if !self
             .m
             .iter()
             .chain(&self.inv)
             .flatten()
-            .all(|x| x.is_finite());
-        let rows: f64 = (0..3)
-            .map(|i| {
-                (0..3)
-                    .map(|j| self.m[i][j] * self.m[i][j])
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .product();
-        finite && rows > 0.0 && self.determinant().abs() > 1e-12 * rows
+            .all(|x| x.is_finite())
+        {
+            return Conditioning::Overflow;
+        }
+        let mut unit = [[0.0; 3]; 3];
+        let mut rows = 1.0;
+        for (i, u) in unit.iter_mut().enumerate() {
+            let row = [self.m[i][0], self.m[i][1], self.m[i][2]];
+            // The length without overflow in the squares: scaled by the largest entry.
+            let big = row.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            if big == 0.0 {
+                return Conditioning::Singular;
+            }
+            let len = big * row.iter().map(|x| (x / big).powi(2)).sum::<f64>().sqrt();
+            *u = row.map(|x| x / len);
+            rows *= len;
+        }
+        if !(det3(&unit).abs() > 1e-12) {
+            return Conditioning::Singular;
+        }
+        let det = self.determinant();
+        if !(det.is_finite() && rows.is_finite()) {
+            Conditioning::Overflow
+        } else if det == 0.0 || rows == 0.0 {
+            Conditioning::Underflow
+        } else {
+            Conditioning::Good
+        }
     }
 
     /// The image of the point `p`.
@@ -346,6 +388,29 @@ mod tests {
             }
         }
         assert!(t.is_well_conditioned());
+    }
+
+    #[test]
+    fn conditioning_tells_range_from_singularity() {
+        let scale = |s: f64| Transform::scale(Vec3::splat(s)).unwrap();
+        assert_eq!(scale(1e300).conditioning(), Conditioning::Overflow);
+        assert_eq!(scale(1e-300).conditioning(), Conditioning::Underflow);
+        assert_eq!(scale(1e100).conditioning(), Conditioning::Good);
+        assert_eq!(scale(1e-100).conditioning(), Conditioning::Good);
+        // Two equal rows (the inverse does not matter here).
+        let mut flat = Transform::IDENTITY;
+        flat.m[1] = flat.m[0];
+        assert_eq!(flat.conditioning(), Conditioning::Singular);
+        // A scale alone is never singular, however uneven.
+        let uneven = Transform::scale(Vec3::new(1.0, 1.0, 1e-13)).unwrap();
+        assert_eq!(uneven.conditioning(), Conditioning::Good);
+        // Singular at any size: a huge scale of a flat transform is still flat.
+        assert_eq!(
+            flat.then(&scale(1e200)).conditioning(),
+            Conditioning::Singular
+        );
+        let far = Transform::translate(Vec3::splat(1e308)).then(&scale(10.0));
+        assert_eq!(far.conditioning(), Conditioning::Overflow);
     }
 
     #[test]

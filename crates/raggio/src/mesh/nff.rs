@@ -173,31 +173,58 @@ struct Tokens<'a> {
 }
 
 impl<'a> Tokens<'a> {
+    /// Splits `src` into tokens in one pass, counting lines and columns as it goes (a
+    /// column counted from the line's start for every token would be quadratic in a
+    /// long line). Lines end at `\n`, `\r\n` or a lone `\r` (classic Mac OS files, the
+    /// SPD's era); `#` starts a comment to the end of the line.
     fn new(src: &'a str) -> Tokens<'a> {
         let mut tokens = Vec::new();
-        let mut last_line = 1;
-        for (l, line) in src.lines().enumerate() {
-            last_line = l + 1;
-            let line = line.split('#').next().unwrap_or("");
-            let mut rest = line;
-            let mut offset = 0;
-            while let Some(start) = rest.find(|c: char| !c.is_whitespace()) {
-                let tail = &rest[start..];
-                let len = tail.find(char::is_whitespace).unwrap_or(tail.len());
-                let byte = offset + start;
+        let (mut line, mut column) = (1, 1);
+        // The byte and column where the current token began.
+        let mut open: Option<(usize, usize)> = None;
+        let mut comment = false;
+        let mut after_cr = false;
+        let mut close = |open: &mut Option<(usize, usize)>, end: usize, line: usize| {
+            if let Some((start, col)) = open.take() {
                 tokens.push(Token {
-                    text: &tail[..len],
-                    line: l + 1,
-                    column: line[..byte].chars().count() + 1,
+                    text: &src[start..end],
+                    line,
+                    column: col,
                 });
-                offset = byte + len;
-                rest = &line[offset..];
             }
+        };
+        for (i, c) in src.char_indices() {
+            if c == '\n' || c == '\r' {
+                close(&mut open, i, line);
+                comment = false;
+                if !(c == '\n' && after_cr) {
+                    line += 1;
+                }
+                column = 1;
+                after_cr = c == '\r';
+                continue;
+            }
+            after_cr = false;
+            if !comment {
+                if c == '#' {
+                    close(&mut open, i, line);
+                    comment = true;
+                } else if c.is_whitespace() {
+                    close(&mut open, i, line);
+                } else if open.is_none() {
+                    open = Some((i, column));
+                }
+            }
+            column += 1;
         }
+        close(&mut open, src.len(), line);
+        // "Unexpected end" is reported at the start of the last line.
+        let ends_in_newline = src.ends_with(['\n', '\r']);
+        let last_line = if ends_in_newline { line - 1 } else { line };
         Tokens {
             tokens,
             next: 0,
-            end: (last_line, 1),
+            end: (last_line.max(1), 1),
         }
     }
 
@@ -551,6 +578,18 @@ pp 3
             assert_eq!((e.line, e.column), (line, column), "{src:?}: {e}");
             assert!(e.message.contains(msg), "{src:?}: {e}");
         }
+    }
+
+    #[test]
+    fn lines_end_at_lf_crlf_and_cr() {
+        let s = parse_nff("# c\r\ns 0 0 0 1\rs 1 1 1 1\n\n  s 2 2 2 2 # x\n").unwrap();
+        let at: Vec<_> = s.objects.iter().map(|o| (o.line, o.column)).collect();
+        assert_eq!(at, [(2, 1), (3, 1), (5, 3)]);
+        let e = parse_nff("s 0 0 0 1\r\ns 0 0 0 x\r\n").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 9), "{e}");
+        // Columns count characters.
+        let e = parse_nff("s 0 0\u{a0}0 1 é").unwrap_err();
+        assert_eq!((e.line, e.column), (1, 11), "{e}");
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! Scene errors that name the file, the line and the key.
 
+use super::echo;
 use std::fmt;
 
 /// A position in a scene file, 1-based.
@@ -40,17 +41,44 @@ impl SceneError {
     }
 }
 
+/// One line, whatever the parts hold: the file name, the key path and the message have
+/// their control characters escaped (a key or a file name may hold a newline), and the
+/// key path, which may hold a 10 MB key, is cut short (see [`echo`]).
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file)?;
+        write!(f, "{}", echo::escape_controls(&self.file))?;
         if let Some(p) = self.pos {
             write!(f, ":{}:{}", p.line, p.column)?;
         }
         if let Some(k) = &self.key {
-            write!(f, ": key `{k}`")?;
+            write!(f, ": key `{}`", echo::plain(k))?;
         }
-        write!(f, ": {}", self.message)
+        write!(f, ": {}", echo::escape_controls(&self.message))
     }
 }
 
 impl std::error::Error for SceneError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_is_one_line_whatever_the_parts_hold() {
+        let e = SceneError::new(
+            "a\nb.toml",
+            Some(Pos { line: 3, column: 4 }),
+            Some("materials.x\nerror: forged"),
+            "unknown material \u{1b}[2J\u{7}",
+        );
+        let s = e.to_string();
+        assert_eq!(
+            s,
+            "a\\nb.toml:3:4: key `materials.x\\nerror: forged`: unknown material \\u{1b}[2J\\u{7}"
+        );
+        assert!(!s.chars().any(char::is_control), "{s}");
+        let long = SceneError::new("f", None, Some(&"k".repeat(10_000)), "m").to_string();
+        assert!(long.len() < 200, "{long}");
+        assert!(long.contains("(10000 characters)"), "{long}");
+    }
+}

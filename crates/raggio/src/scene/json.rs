@@ -1,9 +1,12 @@
 //! JSON into the positioned document: a small recursive-descent parser of RFC 8259,
 //! written here because the JSON crates do not report where each value is.
 
+use super::echo;
 use super::error::{Pos, SceneError};
 use super::node::{Node, Value};
 use super::reader::join;
+use std::collections::HashSet;
+use std::fmt::Write;
 
 /// Deeper nesting than this is refused, so hostile input cannot exhaust the stack.
 const MAX_DEPTH: usize = 128;
@@ -124,6 +127,8 @@ impl Parser<'_> {
     fn object(&mut self, depth: usize, pos: Pos) -> Result<Node, SceneError> {
         self.bump();
         let mut entries: Vec<(String, Pos, Node)> = Vec::new();
+        // Hashed, so that an object of n keys is checked in time linear in n.
+        let mut seen: HashSet<String> = HashSet::new();
         self.ws();
         if self.peek() == Some(b'}') {
             self.bump();
@@ -139,7 +144,7 @@ impl Parser<'_> {
                 return Err(self.err("expected a string key"));
             }
             let key = self.string()?;
-            if entries.iter().any(|(k, _, _)| *k == key) {
+            if !seen.insert(key.clone()) {
                 return Err(SceneError::new(
                     self.file,
                     Some(key_pos),
@@ -150,8 +155,13 @@ impl Parser<'_> {
             self.ws();
             self.expect(b':')?;
             self.ws();
+            // Extended and cut back in place: a copy per key would be quadratic under
+            // a long key.
             let outer = self.path.len();
-            self.path = join(&self.path, &key);
+            if outer > 0 {
+                self.path.push('.');
+            }
+            self.path.push_str(&key);
             let v = self.value(depth + 1)?;
             self.path.truncate(outer);
             entries.push((key, key_pos, v));
@@ -182,7 +192,7 @@ impl Parser<'_> {
         loop {
             self.ws();
             let outer = self.path.len();
-            self.path += &format!("[{}]", items.len());
+            let _ = write!(self.path, "[{}]", items.len());
             items.push(self.value(depth + 1)?);
             self.path.truncate(outer);
             self.ws();
@@ -294,12 +304,23 @@ impl Parser<'_> {
         }
         // Only ASCII digits, signs, '.' and 'e' were consumed.
         let text = std::str::from_utf8(&self.s[start..self.i]).unwrap_or("");
+        // An integer beyond `i64` is kept as a float, as JSON does not tell the two
+        // apart (RFC 8259 §6); one beyond `f64` is an error here, as JSON has no
+        // infinity.
         let value = match (is_float, text.parse::<i64>()) {
             (false, Ok(i)) => Value::Integer(i),
-            _ => Value::Float(
-                text.parse::<f64>()
-                    .map_err(|_| self.err("malformed number"))?,
-            ),
+            _ => match text.parse::<f64>() {
+                Ok(f) if f.is_finite() => Value::Float(f),
+                Ok(_) => {
+                    let mut e = self.err(&format!(
+                        "number out of range for a 64-bit float (at most about 1.8e308): `{}`",
+                        echo::plain(text)
+                    ));
+                    e.pos = Some(pos);
+                    return Err(e);
+                }
+                Err(_) => return Err(self.err("malformed number")),
+            },
         };
         Ok(Node { value, pos })
     }

@@ -3,6 +3,7 @@
 //! The schema is documented key by key in `docs/scene-format.md`. Every error names the
 //! file, the line and the key (see [`SceneError`]); unknown keys are errors.
 
+mod echo;
 mod error;
 mod json;
 mod load;

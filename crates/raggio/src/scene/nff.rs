@@ -43,9 +43,20 @@ pub(super) fn scene(text: &str, file: &Source) -> Result<Scene> {
 
 /// The mapping itself (see the module docs).
 pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
-    let view = nff
-        .view
-        .ok_or_else(|| error(file, (1, 1), "the NFF file has no viewpoint (`v`)"))?;
+    let view = nff.view.ok_or_else(|| {
+        // Where the file's first entity is (where SPD files give the viewpoint).
+        let first = [
+            nff.objects.first().map(|o| (o.line, o.column)),
+            nff.lights.first().map(|l| l.at_keyword),
+            nff.fills.first().map(|f| f.at_keyword),
+            nff.background.map(|_| nff.background_at),
+        ]
+        .into_iter()
+        .flatten()
+        .min()
+        .unwrap_or((1, 1));
+        error(file, first, "the NFF file has no viewpoint (`v`)")
+    })?;
     let [width, height] = view.resolution;
     check_resolution(width, height).map_err(|m| error(file, view.at_keyword, m))?;
     // Square pixels of size 1: the view-plane distance makes the image's height
@@ -264,9 +275,23 @@ fn polygons(nff: &NffScene, file: &Source, world: &mut World) -> Result<()> {
                     return Err(error(file, (o.line, o.column), "too many polygon vertices"));
                 };
                 let base = base - verts.len() as u32;
+                // Meshes are stored in f32: a coordinate beyond its range would become
+                // infinite (and the polygon look degenerate).
+                if let Some(c) = verts.iter().flatten().find(|c| !(**c as f32).is_finite()) {
+                    return Err(error(
+                        file,
+                        (o.line, o.column),
+                        format!("the vertex coordinate {c:e} is beyond the range of the 32-bit floats meshes are stored in (about 3.4e38)"),
+                    ));
+                }
                 positions.extend(verts.iter().map(|v| v.map(|c| c as f32)));
                 if let Some(ns) = ns {
-                    normals.extend(ns.iter().map(|v| v.map(|c| c as f32)));
+                    // Only the direction matters: scaled first, so a long normal fits.
+                    normals.extend(ns.iter().map(|v| {
+                        let big = v.iter().map(|c| c.abs()).fold(0.0, f64::max);
+                        let s = if big > 0.0 { big } else { 1.0 };
+                        v.map(|c| (c / s) as f32)
+                    }));
                 }
                 let ring: Vec<u32> = (0..verts.len() as u32).map(|k| base + k).collect();
                 let before = indices.len();

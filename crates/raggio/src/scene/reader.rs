@@ -1,6 +1,7 @@
 //! Typed access to a table of the document, with errors that name the file, line and
 //! key, and a check that every key present is one the table knows.
 
+use super::echo;
 use super::error::{Pos, SceneError};
 use super::node::{Node, Value};
 use super::Source;
@@ -35,12 +36,7 @@ impl<'a> Fields<'a> {
         allowed: &[&str],
     ) -> Result<Fields<'a>, SceneError> {
         let Value::Table(entries) = &node.value else {
-            return Err(SceneError::new(
-                file,
-                Some(node.pos),
-                Some(path),
-                format!("expected a table, found {}", node.value.type_name()),
-            ));
+            return Err(not_a_table(file, path, node));
         };
         for (k, pos, _) in entries {
             if !allowed.contains(&k.as_str()) {
@@ -56,6 +52,25 @@ impl<'a> Fields<'a> {
                 ));
             }
         }
+        Ok(Fields {
+            file,
+            path: path.to_owned(),
+            pos: node.pos,
+            entries,
+        })
+    }
+
+    /// Reads `node` as a table of any keys, to look at one key (a `type`) before the
+    /// keys allowed are known. Checking its keys against the list of all of them, as
+    /// [`Fields::new`] would, is quadratic in a table of many keys.
+    pub(crate) fn any(
+        file: &'a Source,
+        path: &str,
+        node: &'a Node,
+    ) -> Result<Fields<'a>, SceneError> {
+        let Value::Table(entries) = &node.value else {
+            return Err(not_a_table(file, path, node));
+        };
         Ok(Fields {
             file,
             path: path.to_owned(),
@@ -137,6 +152,13 @@ impl<'a> Fields<'a> {
                 node,
                 format!("must be between {lo} and {hi}, found {i}"),
             )),
+            // A JSON integer beyond `i64` is read as a float: out of range, not a
+            // fraction.
+            Value::Float(f) if f.fract() == 0.0 && f.abs() >= 2f64.powi(63) => Err(self.error(
+                key,
+                node,
+                format!("must be between {lo} and {hi}, found {f}"),
+            )),
             _ => Err(self.error(
                 key,
                 node,
@@ -180,7 +202,8 @@ impl<'a> Fields<'a> {
             key,
             self.get(key).unwrap_or(&NULL),
             format!(
-                "unknown value \"{s}\"{hint}; expected one of: {}",
+                "unknown value {}{hint}; expected one of: {}",
+                echo::quoted(s),
                 choices.join(", ")
             ),
         ))
@@ -256,6 +279,15 @@ impl<'a> Fields<'a> {
     }
 }
 
+fn not_a_table(file: &Source, path: &str, node: &Node) -> SceneError {
+    SceneError::new(
+        file,
+        Some(node.pos),
+        Some(path),
+        format!("expected a table, found {}", node.value.type_name()),
+    )
+}
+
 static NULL: Node = Node {
     value: Value::Null,
     pos: Pos { line: 0, column: 0 },
@@ -270,29 +302,74 @@ fn number(node: &Node) -> Result<f64, String> {
     }
 }
 
+/// The longest word for which a near miss is suggested: typos are of short names, and
+/// the distance costs the product of the two lengths.
+pub(crate) const MAX_SUGGEST_LEN: usize = 64;
+
+/// The most choices a suggestion is searched among (a scene may name 10⁵ materials).
+pub(crate) const MAX_SUGGEST_CHOICES: usize = 1000;
+
+/// The largest edit distance that counts as a plausible typo.
+const MAX_TYPO: usize = 2;
+
 /// The allowed word closest to `word`, if it is a plausible typo (edit distance ≤ 2).
+/// Only for a word of at most [`MAX_SUGGEST_LEN`] characters among at most
+/// [`MAX_SUGGEST_CHOICES`] choices, so that the search stays bounded.
 pub(crate) fn suggest<'c>(word: &str, choices: &[&'c str]) -> Option<&'c str> {
+    if word.len() > 4 * MAX_SUGGEST_LEN || choices.len() > MAX_SUGGEST_CHOICES {
+        return None;
+    }
+    let word: Vec<char> = word.chars().collect();
+    if word.len() > MAX_SUGGEST_LEN {
+        return None;
+    }
+    let mut rows = (Vec::new(), Vec::new());
     choices
         .iter()
-        .map(|c| (edit_distance(word, c), *c))
-        .filter(|&(d, _)| d <= 2)
+        .filter_map(|c| edit_distance_within(&word, c, MAX_TYPO, &mut rows).map(|d| (d, *c)))
         .min_by_key(|&(d, _)| d)
         .map(|(_, c)| c)
 }
 
-/// Levenshtein distance.
-fn edit_distance(a: &str, b: &str) -> usize {
+/// The Levenshtein distance of `a` and `b` if it is at most `max`: the lengths differ
+/// by at most `max`, `b` is no longer than [`MAX_SUGGEST_LEN`], and the search stops as
+/// soon as a row's minimum exceeds `max` (no later row can be smaller). `rows` are
+/// reused buffers.
+fn edit_distance_within(
+    a: &[char],
+    b: &str,
+    max: usize,
+    (prev, cur): &mut (Vec<usize>, Vec<usize>),
+) -> Option<usize> {
+    if b.len() > 4 * MAX_SUGGEST_LEN {
+        return None;
+    }
     let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1];
+    if a.len().abs_diff(b.len()) > max {
+        return None;
+    }
+    prev.clear();
+    prev.extend(0..=b.len());
+    for (i, ca) in a.iter().enumerate() {
+        cur.clear();
+        cur.push(i + 1);
         for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
+            let sub = prev[j] + usize::from(ca != cb);
             cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
         }
-        prev = cur;
+        if cur.iter().min().is_some_and(|&m| m > max) {
+            return None;
+        }
+        std::mem::swap(prev, cur);
     }
-    prev[b.len()]
+    Some(prev[b.len()]).filter(|&d| d <= max)
+}
+
+/// Levenshtein distance (unbounded; for tests of the bounded one).
+#[cfg(test)]
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    edit_distance_within(&a, b, usize::MAX / 2, &mut (Vec::new(), Vec::new())).unwrap_or(0)
 }
 
 #[cfg(test)]
@@ -304,5 +381,14 @@ mod tests {
         assert_eq!(suggest("raduis", &["center", "radius"]), Some("radius"));
         assert_eq!(suggest("zzz", &["center", "radius"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(suggest("mat", &["matte", "mate", "flat"]), Some("mate"));
+        // Bounded: long words and long lists get no suggestion.
+        let long = "r".repeat(MAX_SUGGEST_LEN + 1);
+        assert_eq!(suggest(&long, &[long.as_str()]), None);
+        let many: Vec<String> = (0..=MAX_SUGGEST_CHOICES).map(|i| format!("m{i}")).collect();
+        let many: Vec<&str> = many.iter().map(String::as_str).collect();
+        assert_eq!(suggest("m1x", &many), None);
+        assert_eq!(suggest("m1x", &many[..10]), Some("m1"));
     }
 }

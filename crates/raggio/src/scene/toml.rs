@@ -1,8 +1,9 @@
 //! TOML into the positioned document, through `toml-span` (which keeps every span).
 
+use super::echo;
 use super::error::{Pos, SceneError};
 use super::node::{LineIndex, Node, Value};
-use super::reader::join;
+use std::fmt::Write;
 use toml_span::ErrorKind;
 
 /// Parses TOML text.
@@ -11,20 +12,26 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Node, SceneError> {
     let mut root = toml_span::parse(text).map_err(|e| {
         // toml-span's own `line_info` counts columns in bytes; the span's offset through
         // `LineIndex` counts characters, like every other position in a message.
-        let pos = index.pos(e.span.start);
-        let (key, detail) = match &e.kind {
+        let mut pos = index.pos(e.span.start);
+        let (key, message) = match &e.kind {
             ErrorKind::DuplicateKey { first, .. } | ErrorKind::DuplicateTable { first, .. } => (
                 path_before(text, &index, e.span.start, first.start),
-                format!(" (first defined on line {})", index.pos(first.start).line),
+                format!(
+                    "invalid TOML: {e} (first defined on line {})",
+                    index.pos(first.start).line
+                ),
             ),
-            _ => (None, String::new()),
+            ErrorKind::InvalidNumber => {
+                let bad = bad_number(text, e.span.start);
+                pos = index.pos(bad.start);
+                (
+                    path_of_value(text, &index, &bad),
+                    format!("invalid TOML: {}", bad.what),
+                )
+            }
+            _ => (None, format!("invalid TOML: {e}")),
         };
-        SceneError::new(
-            file,
-            Some(pos),
-            key.as_deref(),
-            format!("invalid TOML: {e}{detail}"),
-        )
+        SceneError::new(file, Some(pos), key.as_deref(), message)
     })?;
     Ok(convert(&mut root, &index, text))
 }
@@ -36,23 +43,182 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Node, SceneError> {
 fn path_before(text: &str, index: &LineIndex<'_>, dup: usize, first: usize) -> Option<String> {
     let line_start = text.get(..dup)?.rfind('\n').map_or(0, |i| i + 1);
     let mut prefix = toml_span::parse(text.get(..line_start)?).ok()?;
-    find(&convert(&mut prefix, index, text), index.pos(first), "")
+    find(&convert(&mut prefix, index, text), index.pos(first))
 }
 
-/// The path of the key, or of the table header, at `pos` inside `node` at `path`. The
-/// deepest match wins: `[materials.red]` also starts the implicit table `materials`.
-fn find(node: &Node, pos: Pos, path: &str) -> Option<String> {
-    match &node.value {
-        Value::Table(entries) => entries.iter().find_map(|(k, key_pos, child)| {
-            let p = join(path, k);
-            find(child, pos, &p).or_else(|| (*key_pos == pos || child.pos == pos).then_some(p))
-        }),
-        Value::Array(items) => items
+/// A value toml-span refused as a number: the bytes of its token and what is wrong.
+struct BadNumber {
+    start: usize,
+    end: usize,
+    what: String,
+}
+
+/// The characters a TOML number or date-time token is made of (toml-span reports the
+/// error at a byte inside it, not always at its start).
+fn in_token(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || matches!(b, b'_' | b'+' | b'-' | b'.' | b':')
+}
+
+/// What is wrong with the number token around byte `at`: toml-span says only "invalid
+/// number" for a float that overflows (`1e309`), an integer beyond `i64` and a
+/// date-time (which it does not support), and a message should say which.
+fn bad_number(text: &str, at: usize) -> BadNumber {
+    let b = text.as_bytes();
+    let at = at.min(b.len());
+    let start = b[..at]
+        .iter()
+        .rposition(|&c| !in_token(c))
+        .map_or(0, |i| i + 1);
+    let mut end = b[at..]
+        .iter()
+        .position(|&c| !in_token(c))
+        .map_or(b.len(), |i| at + i);
+    let token = &text[start..end];
+    let date = is_date(token);
+    // TOML allows a space between a date and its time (RFC 3339 §5.6, TOML 1.0
+    // "Offset Date-Time"): `1979-05-27 07:32:00` is one value.
+    if date && b.get(end) == Some(&b' ') && b.get(end + 1..end + 4).is_some_and(is_time) {
+        end += 1 + b[end + 1..]
             .iter()
-            .enumerate()
-            .find_map(|(i, item)| find(item, pos, &format!("{path}[{i}]"))),
-        _ => None,
+            .position(|&c| !in_token(c))
+            .map_or(b.len() - end - 1, |i| i);
     }
+    let token = &text[start..end];
+    let shown = echo::plain(token);
+    let digits: String = token.chars().filter(|&c| c != '_').collect();
+    let what = if date || b.get(start..start + 3).is_some_and(is_time) {
+        format!("a date-time, expected a number: `{shown}` (scene files have no dates)")
+    } else if !underscores_ok(token) {
+        format!("invalid number `{shown}`")
+    } else if overflows_i64(&digits) {
+        format!("integer beyond the 64-bit range (±9223372036854775807): `{shown}`")
+    } else if digits.parse::<f64>().is_ok_and(f64::is_infinite) && !digits.contains(['i', 'n']) {
+        format!("number out of range for a 64-bit float (at most about 1.8e308): `{shown}`")
+    } else {
+        format!("invalid number `{shown}`")
+    };
+    BadNumber { start, end, what }
+}
+
+/// `1979-05-27…`: four digits, a dash, two digits, a dash.
+fn is_date(t: &str) -> bool {
+    let b = t.as_bytes();
+    b.len() >= 10
+        && b[..4].iter().all(u8::is_ascii_digit)
+        && b[4] == b'-'
+        && b[5..7].iter().all(u8::is_ascii_digit)
+        && b[7] == b'-'
+}
+
+/// `07:…`: two digits and a colon.
+fn is_time(b: &[u8]) -> bool {
+    b.len() >= 3 && b[0].is_ascii_digit() && b[1].is_ascii_digit() && b[2] == b':'
+}
+
+/// Whether every `_` of a number stands between two digits, as TOML requires.
+fn underscores_ok(t: &str) -> bool {
+    let b = t.as_bytes();
+    b.iter().enumerate().all(|(i, &c)| {
+        c != b'_'
+            || (i > 0
+                && b[i - 1].is_ascii_hexdigit()
+                && b.get(i + 1).is_some_and(u8::is_ascii_hexdigit))
+    })
+}
+
+/// Whether `t` (underscores removed) is a well-formed integer literal — decimal with an
+/// optional sign and no leading zero, or `0x`, `0o`, `0b` — too large for an `i64`.
+fn overflows_i64(t: &str) -> bool {
+    use std::num::IntErrorKind::{NegOverflow, PosOverflow};
+    let (digits, radix) = match t.get(..2) {
+        Some("0x") => (&t[2..], 16),
+        Some("0o") => (&t[2..], 8),
+        Some("0b") => (&t[2..], 2),
+        _ => (t, 10),
+    };
+    let unsigned = digits.strip_prefix(['+', '-']).unwrap_or(digits);
+    if radix == 10 && unsigned.len() > 1 && unsigned.starts_with('0') {
+        return false;
+    }
+    if radix != 10 && unsigned.len() != digits.len() {
+        return false;
+    }
+    matches!(
+        i64::from_str_radix(digits, radix).map_err(|e| e.kind().clone()),
+        Err(PosOverflow | NegOverflow)
+    )
+}
+
+/// The key path of the refused value `bad`: the text is parsed again with the token
+/// replaced by a `0` of the same length (so every position stays), and the value at
+/// its position searched. When something later in the file is wrong too, the text up
+/// to the end of the value's line is tried. `None` when neither parses.
+fn path_of_value(text: &str, index: &LineIndex<'_>, bad: &BadNumber) -> Option<String> {
+    let mut patched = String::with_capacity(text.len());
+    patched.push_str(&text[..bad.start]);
+    patched.push('0');
+    patched.extend(std::iter::repeat_n(' ', bad.end - bad.start - 1));
+    patched.push_str(&text[bad.end..]);
+    let line_end = patched[bad.end..]
+        .find('\n')
+        .map_or(patched.len(), |i| bad.end + i);
+    let mut root = toml_span::parse(&patched)
+        .or_else(|_| toml_span::parse(&patched[..line_end]))
+        .ok()?;
+    find(&convert(&mut root, index, &patched), index.pos(bad.start))
+}
+
+/// One step of a key path.
+enum Step<'a> {
+    Key(&'a str),
+    Index(usize),
+}
+
+/// The path of the key, the table header or the value at `pos` inside `root`. The
+/// deepest match wins: `[materials.red]` also starts the implicit table `materials`.
+/// The path is built once, from the steps to the match, so a search is linear in the
+/// document whatever the length of its keys.
+fn find(root: &Node, pos: Pos) -> Option<String> {
+    fn walk<'a>(node: &'a Node, pos: Pos, steps: &mut Vec<Step<'a>>) -> bool {
+        match &node.value {
+            Value::Table(entries) => entries.iter().any(|(k, key_pos, child)| {
+                steps.push(Step::Key(k));
+                let hit = walk(child, pos, steps) || *key_pos == pos || child.pos == pos;
+                if !hit {
+                    steps.pop();
+                }
+                hit
+            }),
+            Value::Array(items) => items.iter().enumerate().any(|(i, item)| {
+                steps.push(Step::Index(i));
+                let hit = walk(item, pos, steps) || item.pos == pos;
+                if !hit {
+                    steps.pop();
+                }
+                hit
+            }),
+            _ => false,
+        }
+    }
+    let mut steps = Vec::new();
+    if !walk(root, pos, &mut steps) {
+        return None;
+    }
+    let mut path = String::new();
+    for step in steps {
+        match step {
+            Step::Key(k) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+            }
+            Step::Index(i) => {
+                let _ = write!(path, "[{i}]");
+            }
+        }
+    }
+    Some(path)
 }
 
 /// Where the string whose contents start at byte `start` opens: toml-span's spans of

@@ -1,6 +1,6 @@
 //! `[camera]`: one function per camera type, sharing the frame keys.
 
-use super::{allow_all, Result};
+use super::Result;
 use crate::camera::{
     AnyCamera, Camera, Eye, Fisheye, Frame, Orthographic, Pinhole, Projection, Spherical, Stereo,
     ThinLens, ViewPlane, Viewing,
@@ -40,7 +40,7 @@ pub(super) fn default_camera() -> AnyCamera {
 }
 
 pub(super) fn camera(file: &Source, node: &Node, image: &ImageSettings) -> Result<AnyCamera> {
-    let any = Fields::new(file, "camera", node, &allow_all(node))?;
+    let any = Fields::any(file, "camera", node)?;
     let kind = any.choice("type", TYPES)?.unwrap_or("orthographic");
     let path = "camera";
     Ok(match kind {
@@ -198,7 +198,7 @@ fn stereo(file: &Source, node: &Node, image: &ImageSettings) -> Result<Stereo> {
         &["type", "base", "viewing", "pixel_gap", "stereo_angle"],
     )?;
     let base_node = f.get("base").ok_or_else(|| f.missing("base"))?;
-    let any = Fields::new(file, "camera.base", base_node, &allow_all(base_node))?;
+    let any = Fields::any(file, "camera.base", base_node)?;
     let kind = any.required("type", any.choice("type", &["pinhole", "thin_lens"])?)?;
     let mut allowed = FRAME.to_vec();
     allowed.extend_from_slice(PINHOLE);

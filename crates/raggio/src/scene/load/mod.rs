@@ -7,10 +7,12 @@ mod integrator;
 mod light;
 mod material;
 mod mesh;
+mod names;
 mod object;
 mod texture;
 mod transform;
 
+use super::echo;
 use super::error::SceneError;
 use super::node::{Node, Value};
 use super::reader::{join, suggest, Fields};
@@ -56,7 +58,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
     world.epsilon = top.positive("epsilon")?.unwrap_or(EPSILON);
 
     // Named materials first, so objects can refer to them in any order.
-    let mut names: Vec<&str> = Vec::new();
+    let mut names = names::Names::default();
     if let Some(n) = top.get("materials") {
         let Value::Table(entries) = &n.value else {
             return Err(top.error(
@@ -126,7 +128,7 @@ fn array_of_tables<'a>(top: &Fields<'a>, key: &str, n: &'a Node) -> Result<&'a [
 }
 
 pub(super) fn type_of(file: &Source, path: &str, node: &Node, kinds: &[&str]) -> Result<String> {
-    let any = Fields::new(file, path, node, &allow_all(node))?;
+    let any = Fields::any(file, path, node)?;
     let t = any.required("type", any.str("type")?)?;
     if kinds.contains(&t) {
         return Ok(t.to_owned());
@@ -136,7 +138,8 @@ pub(super) fn type_of(file: &Source, path: &str, node: &Node, kinds: &[&str]) ->
         "type",
         any.get("type").unwrap_or(node),
         format!(
-            "unknown type \"{t}\"{hint}; expected one of: {}",
+            "unknown type {}{hint}; expected one of: {}",
+            echo::quoted(t),
             kinds.join(", ")
         ),
     ))

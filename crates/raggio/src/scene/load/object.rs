@@ -2,6 +2,7 @@
 //! and instances of named `[shapes]`.
 
 use super::mesh::{self, MeshCache};
+use super::names::Names;
 use super::{material::material, transform::transform, type_of, Result};
 use crate::geometry::{
     AaBox, Annulus, Cone, Cylinder, Disk, Geometry, Instance, Plane, Rectangle, Sphere, Torus,
@@ -10,7 +11,7 @@ use crate::geometry::{
 use crate::material::{Material, Matte};
 use crate::math::Transform;
 use crate::scene::node::{Node, Value};
-use crate::scene::reader::{join, suggest, Fields};
+use crate::scene::reader::{join, Fields};
 use crate::scene::Source;
 use crate::world::Object;
 use std::cell::RefCell;
@@ -32,15 +33,15 @@ const SHAPES: &[&str] = &[
 
 /// The named shapes of `[shapes]`, each shared by every object that instances it.
 #[derive(Default)]
-pub(super) struct Shapes {
-    names: Vec<String>,
+pub(super) struct Shapes<'a> {
+    names: Names<'a>,
     shapes: Vec<Arc<Geometry>>,
     /// The meshes loaded so far, shared by named shapes and objects alike.
     meshes: RefCell<MeshCache>,
 }
 
 /// Reads `[shapes]`: a table of named shape tables (with an optional `transform`).
-pub(super) fn shapes(file: &Source, top: &Fields, node: &Node) -> Result<Shapes> {
+pub(super) fn shapes<'a>(file: &Source, top: &Fields, node: &'a Node) -> Result<Shapes<'a>> {
     let Value::Table(entries) = &node.value else {
         return Err(top.error(
             "shapes",
@@ -75,7 +76,7 @@ pub(super) fn shapes(file: &Source, top: &Fields, node: &Node) -> Result<Shapes>
             shape(&f, &kind, n)?
         };
         let g = place(g, transform(file, &f)?);
-        out.names.push(name.clone());
+        out.names.push(name);
         out.shapes.push(Arc::new(g));
     }
     Ok(out)
@@ -84,8 +85,8 @@ pub(super) fn shapes(file: &Source, top: &Fields, node: &Node) -> Result<Shapes>
 /// What an object is read with: the scene's names, and where the results go.
 pub(super) struct Ctx<'a> {
     pub(super) file: &'a Source,
-    pub(super) names: &'a [&'a str],
-    pub(super) shapes: &'a Shapes,
+    pub(super) names: &'a Names<'a>,
+    pub(super) shapes: &'a Shapes<'a>,
     pub(super) materials: &'a mut Vec<Material>,
     pub(super) out: &'a mut Vec<Object>,
 }
@@ -116,19 +117,11 @@ fn object_in(
         )?;
         f.str("name")?;
         let name = f.required("shape", f.str("shape")?)?;
-        let Some(i) = ctx.shapes.names.iter().position(|n| n == name) else {
-            let known: Vec<&str> = ctx.shapes.names.iter().map(String::as_str).collect();
-            let hint = suggest(name, &known)
-                .map_or(String::new(), |s| format!(" (did you mean \"{s}\"?)"));
-            let defined = if known.is_empty() {
-                "no named shapes are defined (`[shapes.NAME]`)".to_owned()
-            } else {
-                format!("defined: {}", known.join(", "))
-            };
+        let Some(i) = ctx.shapes.names.get(name) else {
             return Err(f.error(
                 "shape",
                 f.get("shape").unwrap_or(node),
-                format!("unknown shape \"{name}\"{hint}; {defined}"),
+                ctx.shapes.names.unknown("shape", "[shapes.NAME]", name),
             ));
         };
         let t = compose(transform(file, &f)?, parent);
@@ -402,23 +395,13 @@ fn material_of(
     };
     let names = ctx.names;
     match &m.value {
-        Value::Str(name) => match names.iter().position(|n| n == name) {
-            Some(i) => Ok(i),
-            None => {
-                let hint = suggest(name, names)
-                    .map_or(String::new(), |s| format!(" (did you mean \"{s}\"?)"));
-                let known = if names.is_empty() {
-                    "no named materials are defined (`[materials.NAME]`)".to_owned()
-                } else {
-                    format!("defined: {}", names.join(", "))
-                };
-                Err(f.error(
-                    "material",
-                    m,
-                    format!("unknown material \"{name}\"{hint}; {known}"),
-                ))
-            }
-        },
+        Value::Str(name) => names.get(name).ok_or_else(|| {
+            f.error(
+                "material",
+                m,
+                names.unknown("material", "[materials.NAME]", name),
+            )
+        }),
         Value::Table(_) => {
             ctx.materials
                 .push(material(ctx.file, &join(path, "material"), m)?);

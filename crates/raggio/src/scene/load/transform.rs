@@ -2,10 +2,14 @@
 //! ch. 20–21). The operations apply in the order written.
 
 use super::{allow_all, Result};
-use crate::math::{Transform, Vec3};
+use crate::math::{Conditioning, Transform, Vec3};
+use crate::scene::error::SceneError;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{join, Fields};
 use crate::scene::Source;
+
+const OVERFLOW: &str = "its matrix or determinant is beyond the largest 64-bit float \
+    (about 1.8e308); use smaller scale factors or translations";
 
 const OPS: &[&str] = &[
     "translate",
@@ -35,17 +39,36 @@ pub(super) fn transform(file: &Source, f: &Fields) -> Result<Option<Transform>> 
     };
     let mut total = Transform::IDENTITY;
     for (i, item) in items.iter().enumerate() {
-        let op = operation(file, &format!("{path}[{i}]"), item)?;
+        let op_path = format!("{path}[{i}]");
+        let op = operation(file, &op_path, item)?;
         total = total.then(&op);
+        // Past infinity nothing comes back: the operation where it happens is named.
+        if !total
+            .m
+            .iter()
+            .chain(&total.inv)
+            .flatten()
+            .all(|x| x.is_finite())
+        {
+            return Err(SceneError::new(
+                file,
+                Some(item.pos),
+                Some(&op_path),
+                format!("the transform overflows here: {OVERFLOW}"),
+            ));
+        }
     }
-    if !total.is_well_conditioned() {
-        return Err(f.error(
-            "transform",
-            node,
-            "singular transform: the operations together flatten space (determinant ≈ 0)",
-        ));
-    }
-    Ok(Some(total))
+    let msg = match total.conditioning() {
+        Conditioning::Good => return Ok(Some(total)),
+        Conditioning::Overflow => format!("the transform overflows: {OVERFLOW}"),
+        Conditioning::Underflow => "the transform underflows: its determinant is below the \
+            smallest 64-bit float (about 1e-308); use larger scale factors"
+            .to_owned(),
+        Conditioning::Singular => {
+            "singular transform: the operations together flatten space (determinant ≈ 0)".to_owned()
+        }
+    };
+    Err(f.error("transform", node, msg))
 }
 
 fn operation(file: &Source, path: &str, node: &Node) -> Result<Transform> {
@@ -60,12 +83,7 @@ fn operation(file: &Source, path: &str, node: &Node) -> Result<Transform> {
                 keys.join(", ")
             )
         };
-        return Err(crate::scene::error::SceneError::new(
-            file,
-            Some(node.pos),
-            Some(path),
-            msg,
-        ));
+        return Err(SceneError::new(file, Some(node.pos), Some(path), msg));
     };
     let value = f.get(key).unwrap_or(node);
     let singular = |what: &str| f.error(key, value, format!("singular transform: {what}"));
@@ -76,6 +94,17 @@ fn operation(file: &Source, path: &str, node: &Node) -> Result<Transform> {
                 Value::Array(_) => f.required(key, f.vec3(key)?)?,
                 _ => Vec3::splat(f.required(key, f.f64(key)?)?),
             };
+            if let Some(tiny) = s
+                .to_array()
+                .into_iter()
+                .find(|&x| x != 0.0 && !(1.0 / x).is_finite())
+            {
+                return Err(f.error(
+                    key,
+                    value,
+                    format!("the scale factor {tiny} is too small: its reciprocal, which the inverse transform needs, overflows"),
+                ));
+            }
             Transform::scale(s).ok_or_else(|| singular("scale factors must be non-zero"))
         }
         "rotate_x" | "rotate_y" | "rotate_z" => {
