@@ -3,7 +3,9 @@
 //! below the 16× of a quadratic cost (under 8×, the best of a few runs). The sizes are
 //! small enough for a debug build and large enough that the quadratic paths these
 //! tests guard against (a column counted from the line's start for every value, a
-//! duplicate check or a name lookup by linear search) show.
+//! duplicate check or a name lookup by linear search) show. Name lookups are timed
+//! without the parsers, in `scene::load`'s unit tests, as the debug build's parsing
+//! cost per value would hide them at these sizes.
 
 use raggio::scene::{Scene, Syntax};
 use std::sync::Mutex;
@@ -13,27 +15,26 @@ use std::time::{Duration, Instant};
 /// disturb each other's.
 static CLOCK: Mutex<()> = Mutex::new(());
 
-/// The best of three loads of `text`.
+/// How long `text` takes to load.
 fn load_time(text: &str, syntax: Syntax) -> Duration {
-    (0..3)
-        .map(|_| {
-            let t = Instant::now();
-            let _ = std::hint::black_box(Scene::parse(text, syntax, "t"));
-            t.elapsed()
-        })
-        .min()
-        .unwrap_or_default()
+    let t = Instant::now();
+    let _ = std::hint::black_box(Scene::parse(text, syntax, "t"));
+    t.elapsed()
 }
 
 /// Asserts that the scene `make(n)` loads in time linear in `n`: 4n takes under 8× as
-/// long as n (a quadratic cost takes 16×). Below a floor of 2 ms, times are mostly
+/// long as n (a quadratic cost takes 16×). The best of three runs of each, taken in
+/// turn so that a disturbance falls on both; below a floor of 2 ms, times are mostly
 /// noise and are taken as the floor.
 fn assert_linear(what: &str, syntax: Syntax, n: usize, make: impl Fn(usize) -> String) {
     let (small, large) = (make(n), make(4 * n));
     let _one_at_a_time = CLOCK.lock().unwrap_or_else(|e| e.into_inner());
     let floor = Duration::from_millis(2);
-    let t1 = load_time(&small, syntax).max(floor);
-    let t4 = load_time(&large, syntax).max(floor);
+    let (mut t1, mut t4) = (Duration::MAX, Duration::MAX);
+    for _ in 0..3 {
+        t1 = t1.min(load_time(&small, syntax).max(floor));
+        t4 = t4.min(load_time(&large, syntax).max(floor));
+    }
     let ratio = t4.as_secs_f64() / t1.as_secs_f64();
     eprintln!("{what}: {t1:?} → {t4:?}, {ratio:.1}×");
     assert!(
@@ -61,8 +62,10 @@ fn materials(n: usize) -> String {
 
 #[test]
 fn a_one_line_toml_array() {
+    // Spaces between the values lengthen the line, which a column counted from the
+    // line's start pays for at every value.
     assert_linear("a one-line array", Syntax::Toml, 10_000, |n| {
-        let items = vec!["1.5"; n].join(", ");
+        let items = vec!["1.5"; n].join(&format!(",{}", " ".repeat(30)));
         format!("{IMAGE}background = [{items}]\n[[objects]]\ntype = \"sphere\"\n")
     });
 }
@@ -70,15 +73,16 @@ fn a_one_line_toml_array() {
 #[test]
 fn a_one_line_transform() {
     assert_linear("a transform of n operations", Syntax::Toml, 10_000, |n| {
-        let ops = vec!["{ rotate_y = 1 }"; n].join(", ");
+        let ops = vec!["{ rotate_y = 1 }"; n].join(&format!(",{}", " ".repeat(30)));
         format!("{IMAGE}{SPHERE}{FLAT}transform = [{ops}]\n")
     });
 }
 
 #[test]
 fn a_json_object_of_many_keys() {
-    assert_linear("a JSON object of n keys", Syntax::Json, 10_000, |n| {
-        let keys: Vec<String> = (0..n).map(|i| format!("\"k{i}\": 1")).collect();
+    // Keys of one length, so that comparing two takes a comparison of their bytes.
+    assert_linear("a JSON object of n keys", Syntax::Json, 8_000, |n| {
+        let keys: Vec<String> = (0..n).map(|i| format!("\"k{i:07}\": 1")).collect();
         format!(
             "{{\"image\": {{\"width\": 4, \"height\": 4}}, \"objects\": [{{\"type\": \"sphere\", {}}}]}}",
             keys.join(", ")
@@ -88,46 +92,16 @@ fn a_json_object_of_many_keys() {
 
 #[test]
 fn a_toml_table_of_many_keys() {
-    assert_linear("a TOML object of n keys", Syntax::Toml, 10_000, |n| {
-        let keys: String = (0..n).map(|i| format!("k{i} = 1\n")).collect();
+    assert_linear("a TOML object of n keys", Syntax::Toml, 15_000, |n| {
+        let keys: String = (0..n).map(|i| format!("k{i:07} = 1\n")).collect();
         format!("{IMAGE}[[objects]]\n{keys}type = \"sphere\"\n")
-    });
-}
-
-#[test]
-fn many_named_materials_each_used() {
-    assert_linear(
-        "n named materials and n objects",
-        Syntax::Toml,
-        3_000,
-        |n| {
-            let mut s = materials(n);
-            for i in 0..n {
-                s += &format!("{SPHERE}material = \"m{i}\"\n");
-            }
-            s
-        },
-    );
-}
-
-#[test]
-fn many_named_shapes_each_used() {
-    assert_linear("n named shapes and n instances", Syntax::Toml, 3_000, |n| {
-        let mut s = IMAGE.to_owned();
-        for i in 0..n {
-            s += &format!("[shapes.s{i}]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\n");
-        }
-        for i in 0..n {
-            s += &format!("[[objects]]\nshape = \"s{i}\"\n{FLAT}");
-        }
-        s
     });
 }
 
 #[test]
 fn a_long_key_over_a_table_of_many_keys() {
     // The key path of every value under a long key: extended in place, not copied.
-    assert_linear("a long key over n keys", Syntax::Json, 20_000, |n| {
+    assert_linear("a long key over n keys", Syntax::Json, 5_000, |n| {
         let keys: Vec<String> = (0..n).map(|i| format!("\"k{i}\": 1")).collect();
         format!("{{\"{}\": {{{}}}}}", "a".repeat(10 * n), keys.join(", "))
     });
@@ -141,14 +115,21 @@ fn an_nff_scene_on_one_line() {
     });
 }
 
+/// Shapes that were linear already, kept so; and a long value is echoed short.
 #[test]
 fn many_objects_long_strings_and_deep_nesting() {
     assert_linear("n objects", Syntax::Toml, 2_000, |n| {
         format!("{IMAGE}{}", format!("{SPHERE}{FLAT}").repeat(n))
     });
-    assert_linear("a long unknown string value", Syntax::Toml, 200_000, |n| {
-        format!("{IMAGE}sampler = \"{}\"\n", "x".repeat(n))
-    });
+    let value = |n: usize| format!("{IMAGE}sampler = \"{}\"\n", "x".repeat(n));
+    assert_linear(
+        "a long unknown string value",
+        Syntax::Toml,
+        1_000_000,
+        value,
+    );
+    let e = Scene::parse(&value(1_000_000), Syntax::Toml, "t").unwrap_err();
+    assert!(e.to_string().len() < 600, "{} bytes", e.to_string().len());
     assert_linear("deep JSON nesting", Syntax::Json, 200_000, |n| {
         "[".repeat(n)
     });

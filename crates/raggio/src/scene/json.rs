@@ -5,8 +5,10 @@ use super::echo;
 use super::error::{Pos, SceneError};
 use super::node::{Node, Value};
 use super::reader::join;
-use std::collections::HashSet;
+use std::collections::hash_map::RandomState;
+use std::collections::HashMap;
 use std::fmt::Write;
+use std::hash::BuildHasher;
 
 /// Deeper nesting than this is refused, so hostile input cannot exhaust the stack.
 const MAX_DEPTH: usize = 128;
@@ -20,6 +22,7 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Node, SceneError> {
         col: 1,
         file,
         path: String::new(),
+        hasher: RandomState::new(),
     };
     p.ws();
     let node = p.value(0)?;
@@ -38,6 +41,8 @@ struct Parser<'a> {
     file: &'a str,
     /// The key path of the value being parsed (`objects[0].center`), for messages.
     path: String,
+    /// Hashes the keys of objects, for the duplicate check.
+    hasher: RandomState,
 }
 
 impl Parser<'_> {
@@ -127,8 +132,9 @@ impl Parser<'_> {
     fn object(&mut self, depth: usize, pos: Pos) -> Result<Node, SceneError> {
         self.bump();
         let mut entries: Vec<(String, Pos, Node)> = Vec::new();
-        // Hashed, so that an object of n keys is checked in time linear in n.
-        let mut seen: HashSet<String> = HashSet::new();
+        // Hashed, so that an object of n keys is checked in time linear in n: each
+        // key's hash and the first entry with it (the keys themselves are not copied).
+        let mut seen: HashMap<u64, usize> = HashMap::new();
         self.ws();
         if self.peek() == Some(b'}') {
             self.bump();
@@ -144,7 +150,16 @@ impl Parser<'_> {
                 return Err(self.err("expected a string key"));
             }
             let key = self.string()?;
-            if !seen.insert(key.clone()) {
+            let hash = self.hasher.hash_one(&key);
+            let duplicate = match seen.get(&hash) {
+                // Two keys of one hash are almost always equal; when not, a scan.
+                Some(&i) => entries[i].0 == key || entries.iter().any(|(k, _, _)| *k == key),
+                None => {
+                    seen.insert(hash, entries.len());
+                    false
+                }
+            };
+            if duplicate {
                 return Err(SceneError::new(
                     self.file,
                     Some(key_pos),

@@ -152,3 +152,123 @@ pub(super) fn allow_all(node: &Node) -> Vec<&str> {
         _ => Vec::new(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The loader alone, on documents built in memory: the parsers' cost per value
+    //! would hide a lookup that is linear per name, which these tests guard against.
+    use super::*;
+    use crate::scene::error::Pos;
+    use std::path::PathBuf;
+    use std::time::{Duration, Instant};
+
+    fn node(value: Value) -> Node {
+        Node {
+            value,
+            pos: Pos::default(),
+        }
+    }
+
+    fn table(entries: Vec<(String, Node)>) -> Node {
+        node(Value::Table(
+            entries
+                .into_iter()
+                .map(|(k, n)| (k, Pos::default(), n))
+                .collect(),
+        ))
+    }
+
+    fn s(x: &str) -> Node {
+        node(Value::Str(x.to_owned()))
+    }
+
+    fn vec3() -> Node {
+        node(Value::Array(vec![node(Value::Float(0.5)); 3]))
+    }
+
+    /// A scene of `n` named materials (or shapes) and `n` objects, each naming one.
+    fn scene_of(n: usize, shapes: bool) -> Node {
+        let image = table(vec![
+            ("width".into(), node(Value::Integer(4))),
+            ("height".into(), node(Value::Integer(4))),
+        ]);
+        let flat = || table(vec![("type".into(), s("flat")), ("color".into(), vec3())]);
+        let named = (0..n)
+            .map(|i| {
+                let m = if shapes {
+                    table(vec![
+                        ("type".into(), s("sphere")),
+                        ("center".into(), vec3()),
+                        ("radius".into(), node(Value::Float(1.0))),
+                    ])
+                } else {
+                    flat()
+                };
+                (format!("n{i}"), m)
+            })
+            .collect();
+        let objects = (0..n)
+            .map(|i| {
+                let name = format!("n{i}");
+                table(if shapes {
+                    vec![("shape".into(), s(&name)), ("material".into(), flat())]
+                } else {
+                    vec![
+                        ("type".into(), s("sphere")),
+                        ("center".into(), vec3()),
+                        ("radius".into(), node(Value::Float(1.0))),
+                        ("material".into(), s(&name)),
+                    ]
+                })
+            })
+            .collect();
+        let kind = if shapes { "shapes" } else { "materials" };
+        table(vec![
+            ("image".into(), image),
+            (kind.into(), table(named)),
+            ("objects".into(), node(Value::Array(objects))),
+        ])
+    }
+
+    /// Timings are taken one test at a time.
+    static CLOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+    /// How long `root` takes to load.
+    fn load_time(root: &Node) -> Duration {
+        let file = Source {
+            name: "t".into(),
+            base: PathBuf::from("."),
+        };
+        let t = Instant::now();
+        let loaded = scene(root, &file);
+        let d = t.elapsed();
+        assert!(loaded.is_ok(), "{:?}", loaded.err());
+        d
+    }
+
+    /// 4n names take under 8× as long as n (a lookup linear per name makes it 16×):
+    /// the best of three runs of each, taken in turn.
+    fn assert_linear(shapes: bool, n: usize) {
+        let (small, large) = (scene_of(n, shapes), scene_of(4 * n, shapes));
+        let _one_at_a_time = CLOCK.lock().unwrap_or_else(|e| e.into_inner());
+        let floor = Duration::from_millis(2);
+        let (mut t1, mut t4) = (Duration::MAX, Duration::MAX);
+        for _ in 0..3 {
+            t1 = t1.min(load_time(&small).max(floor));
+            t4 = t4.min(load_time(&large).max(floor));
+        }
+        let ratio = t4.as_secs_f64() / t1.as_secs_f64();
+        eprintln!("names (shapes: {shapes}): {t1:?} → {t4:?}, {ratio:.1}×");
+        assert!(ratio < 8.0, "{n}: {t1:?}, {}: {t4:?}: {ratio:.1}×", 4 * n);
+    }
+
+    #[test]
+    fn objects_naming_materials_load_in_linear_time() {
+        assert_linear(false, 4000);
+    }
+
+    #[test]
+    fn objects_naming_shapes_load_in_linear_time() {
+        assert_linear(true, 4000);
+    }
+}
