@@ -144,7 +144,7 @@ fn overflows_i64(t: &str) -> bool {
         return false;
     }
     matches!(
-        i64::from_str_radix(digits, radix).map_err(|e| e.kind().clone()),
+        i64::from_str_radix(digits, radix).map_err(|e| *e.kind()),
         Err(PosOverflow | NegOverflow)
     )
 }
