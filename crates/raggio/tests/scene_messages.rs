@@ -211,21 +211,39 @@ fn json_numbers_beyond_floats_name_their_key() {
 #[test]
 fn transforms_beyond_the_range_of_floats_say_so() {
     let transform = |ops: &str| toml_error(&format!("{IMAGE}{SPHERE}{FLAT}transform = [{ops}]\n"));
+    // Every number is within the scene range (at most 1e30 in magnitude), so a
+    // transform overflows only as a composite: eleven scales of 1e30 are 1e330.
     let e = transform("{ scale = 1e300 }");
-    assert_eq!(e.key.as_deref(), Some("objects[0].transform"), "{e}");
+    assert_eq!(
+        e.key.as_deref(),
+        Some("objects[0].transform[0].scale"),
+        "{e}"
+    );
+    assert!(e.message.contains("at most 1e30"), "{e}");
+    let e = transform(&["{ scale = 1e30 }"; 11].join(", "));
     assert!(e.message.contains("the transform overflows"), "{e}");
     assert!(!e.message.contains("determinant ≈ 0"), "{e}");
-    let e = transform("{ scale = 1e-300 }");
+    // Five scales of 1e-30: the matrix (1e-150) and its inverse are fine, the
+    // determinant (1e-450) is not; eleven make the inverse overflow.
+    let e = transform(&["{ scale = 1e-30 }"; 5].join(", "));
     assert!(e.message.contains("the transform underflows"), "{e}");
+    let e = transform(&["{ scale = 1e-30 }"; 11].join(", "));
+    assert!(e.message.contains("the transform overflows"), "{e}");
     // The operation where a value becomes infinite is named.
-    let e = transform("{ translate = [1e308, 0, 0] }, { scale = 1e10 }, { rotate_x = 10 }");
-    assert_eq!(e.key.as_deref(), Some("objects[0].transform[1]"), "{e}");
+    let e = transform(&format!(
+        "{{ translate = [1e30, 0, 0] }}, {}, {{ rotate_x = 10 }}",
+        ["{ scale = 1e30 }"; 10].join(", ")
+    ));
+    assert!(
+        e.key
+            .as_deref()
+            .is_some_and(|k| k.starts_with("objects[0].transform[")),
+        "{e}"
+    );
     assert!(e.message.contains("overflows"), "{e}");
-    let e = transform("{ scale = 1e-310 }");
-    assert!(e.message.contains("too small"), "{e}");
     // A huge but fine scale, and a really singular transform, as before.
     assert!(Scene::parse(
-        &format!("{IMAGE}{SPHERE}{FLAT}transform = [{{ scale = 1e100 }}]\n"),
+        &format!("{IMAGE}{SPHERE}{FLAT}transform = [{{ scale = 1e30 }}]\n"),
         Syntax::Toml,
         "t"
     )
@@ -250,11 +268,12 @@ fn nff_errors_name_their_line() {
     let view = "v from 0 -5 0 at 0 0 0 up 0 0 1 angle 40 hither 1 resolution 4 4 ";
     let e = nff(&format!("{view}{}q", "s 0 0 0 1 ".repeat(1000)));
     assert_eq!(at(&e), Some((1, view.len() + 10_001)), "{e}");
-    // A polygon beyond the f32 range of meshes: its line, and not "collinear".
+    // A polygon vertex beyond the range of scene numbers: its line, and not "collinear".
     let e = nff(&format!(
         "{}\np 3\n0 0 0\n1e39 0 0\n0 1 0\n",
         view.trim_end()
     ));
-    assert_eq!(at(&e), Some((2, 1)), "{e}");
-    assert!(e.message.contains("32-bit"), "{e}");
+    assert_eq!(at(&e).map(|p| p.0), Some(4), "{e}");
+    assert!(e.message.contains("1e30"), "{e}");
+    assert!(!e.message.contains("collinear"), "{e}");
 }

@@ -236,10 +236,7 @@ mod tests {
 
     /// How long `root` takes to load.
     fn load_time(root: &Node) -> Duration {
-        let file = Source {
-            name: "t".into(),
-            base: PathBuf::from("."),
-        };
+        let file = Source::new("t", PathBuf::from("."));
         let t = Instant::now();
         let loaded = scene(root, &file);
         let d = t.elapsed();
