@@ -144,10 +144,7 @@ pub fn run(target: Target, dir: &Path, data: &[u8]) -> bool {
             (image_scene("t.exr"), Syntax::Toml)
         }
     };
-    let source = Source {
-        name: format!("{}.scene", target.name()),
-        base: dir.to_path_buf(),
-    };
+    let source = Source::new(format!("{}.scene", target.name()), dir);
     match Scene::parse_source(&text, syntax, &source) {
         Ok(scene) => {
             render_tiny(scene);

@@ -78,8 +78,10 @@ fn rendering_allocates_nothing_per_ray() {
         // Each rayon job has its own sample buffer, and how rayon splits the tiles into
         // jobs varies from run to run: allow two allocations per tile. One allocation
         // per ray would add the 15 × 40 × 30 = 18 000 extra rays.
+        // The film's tiles: a stereo film is two views and a gap wide.
         let tile = DEFAULT_TILE_SIZE as usize;
-        let tiles = 40usize.div_ceil(tile) * 30usize.div_ceil(tile);
+        let (w, h) = scene.film_size();
+        let tiles = (w as usize).div_ceil(tile) * (h as usize).div_ceil(tile);
         assert!(
             many.abs_diff(one) <= 2 * tiles,
             "{}: {one} allocations at 1 spp, {many} at 16 spp",

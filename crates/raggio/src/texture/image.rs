@@ -63,6 +63,9 @@ impl ImageMap {
                 "{shown}: out of memory for the {width}×{height} texels ({} bytes)",
                 u64::from(width) * u64::from(height) * 12
             ),
+            LoadError::NotFinite { x, y, value } => format!(
+                "{shown}: texel ({x}, {y}) is {value}: texels must be finite numbers"
+            ),
             LoadError::Empty => format!("{shown}: empty image"),
             LoadError::Format => format!("{shown}: unknown image format (use .png or .exr)"),
         }})
@@ -151,10 +154,11 @@ impl ImageMap {
         let size = image.layer_data.size;
         let (w, h) = (size.width() as u32, size.height() as u32);
         let (_, texels) = image.layer_data.channel_data.pixels;
-        let texels = texels.ok_or(LoadError::Memory {
+        let mut texels = texels.ok_or(LoadError::Memory {
             width: w,
             height: h,
         })?;
+        radiance_texels(&mut texels, w)?;
         ImageMap::from_texels(w, h, texels).ok_or(LoadError::Empty)
     }
 
@@ -217,7 +221,29 @@ enum LoadError {
     Decode(String),
     TooMany { width: u32, height: u32 },
     Memory { width: u32, height: u32 },
+    NotFinite { x: usize, y: usize, value: f32 },
     Empty,
+}
+
+/// Makes float texels (EXR) usable as colours and radiance: a NaN or infinite texel is
+/// refused, since it would reach every pixel that filters it; a negative one, which
+/// resampling filters leave in real files, is read as 0, as pbrt-v4's image textures
+/// and lights clamp it (`ClampZero`).
+fn radiance_texels(texels: &mut [[f32; 3]], width: u32) -> Result<(), LoadError> {
+    let width = width.max(1) as usize;
+    for (i, texel) in texels.iter_mut().enumerate() {
+        for c in texel.iter_mut() {
+            if !c.is_finite() {
+                return Err(LoadError::NotFinite {
+                    x: i % width,
+                    y: i / width,
+                    value: *c,
+                });
+            }
+            *c = c.max(0.0);
+        }
+    }
+    Ok(())
 }
 
 impl LoadError {
