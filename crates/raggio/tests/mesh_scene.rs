@@ -178,6 +178,28 @@ property float y\nproperty float z\nelement face 1\nproperty list uchar int vert
     assert_eq!((h.object, h.t), (1, 5.0));
 }
 
+#[cfg(unix)]
+#[test]
+fn a_mesh_behind_a_link_is_read_by_the_name_the_scene_gives() {
+    // Content stores (git-annex, Nix, DVC) keep files under names without extensions
+    // and link to them: the format is the linked name's.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("blob-0123"),
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+0 0 0\n4 0 0\n0 4 0\n3 0 1 2\n",
+    )
+    .unwrap();
+    std::os::unix::fs::symlink("blob-0123", dir.path().join("t.ply")).unwrap();
+    let s = scene_in(
+        dir.path(),
+        &with_objects("[[objects]]\ntype = \"mesh\"\nfile = \"t.ply\"\nmaterial = \"m\"\n"),
+    );
+    let h = s.world.nearest_hit(&down(1.0, 2.0), f64::INFINITY).unwrap();
+    assert_eq!(h.t, 5.0);
+}
+
 #[test]
 fn obj_groups_become_objects_with_their_mtl_colours() {
     let dir = tempfile::tempdir().unwrap();

@@ -212,7 +212,9 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
                     format!("{shown}: {msg}")
                 }
             };
-            let ext = path
+            // The format is the name's the scene gives, not the canonical path's: a
+            // `bunny.ply` may be a link to a file named otherwise (a content store).
+            let ext = std::path::Path::new(written)
                 .extension()
                 .and_then(|e| e.to_str())
                 .map(str::to_ascii_lowercase);
