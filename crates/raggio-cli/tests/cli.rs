@@ -10,14 +10,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::thread;
 use std::time::{Duration, Instant};
-use tempfile::TempDir;
+use support::{listing, repo, seed_scene, tmp, PFM_MAGIC, PNG_MAGIC, TIMEOUT};
 
-/// Longer than any run here takes in a debug build, so that a hang fails the test
-/// instead of stalling it.
-const TIMEOUT: Duration = Duration::from_secs(120);
+mod support;
 
-const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
-const PFM_MAGIC: &[u8] = b"PF\n";
 const EXR_MAGIC: &[u8] = &[0x76, 0x2f, 0x31, 0x01];
 
 /// What a run of `raggio` printed and how it ended.
@@ -81,43 +77,9 @@ fn raggio<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Run {
     }
 }
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .expect("the repository root")
-}
-
-fn seed_scene(name: &str) -> PathBuf {
-    repo().join("scenes/seed").join(name)
-}
-
 /// The 16-spp jittered, lit scene: the one whose pixels depend on the seed.
 fn lit_scene() -> PathBuf {
     seed_scene("multiple-objects-lit.toml")
-}
-
-/// A fresh directory in the target directory.
-fn tmp() -> TempDir {
-    tempfile::Builder::new()
-        .prefix("cli-")
-        .tempdir_in(env!("CARGO_TARGET_TMPDIR"))
-        .expect("cannot create a temporary directory")
-}
-
-/// The names in `dir`, sorted.
-fn listing(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("cannot list the temporary directory")
-        .map(|e| {
-            e.expect("directory entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .collect();
-    names.sort();
-    names
 }
 
 /// Checks the shape every failure must have: exit code 2, one `error: ` message on

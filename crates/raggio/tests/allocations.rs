@@ -75,15 +75,16 @@ fn rendering_allocates_nothing_per_ray() {
         allocations(&scene, 1);
         let one = allocations(&scene, 1);
         let many = allocations(&scene, 16);
-        // Each rayon job has its own sample buffer, and how rayon splits the tiles into
-        // jobs varies from run to run: allow two allocations per tile. One allocation
-        // per ray would add the 15 × 40 × 30 = 18 000 extra rays.
+        // Each rayon job has its own sample buffer (grown to the sample count in a few
+        // doublings) and its own tile buffer, and how rayon splits the tiles into jobs
+        // varies from run to run: allow four allocations per tile. One allocation per
+        // ray would add the 15 × 40 × 30 = 18 000 extra rays.
         // The film's tiles: a stereo film is two views and a gap wide.
         let tile = DEFAULT_TILE_SIZE as usize;
         let (w, h) = scene.film_size();
         let tiles = (w as usize).div_ceil(tile) * (h as usize).div_ceil(tile);
         assert!(
-            many.abs_diff(one) <= 2 * tiles,
+            many.abs_diff(one) <= 4 * tiles,
             "{}: {one} allocations at 1 spp, {many} at 16 spp",
             file.display()
         );

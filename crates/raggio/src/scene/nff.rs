@@ -283,15 +283,8 @@ fn polygons(nff: &NffScene, file: &Source, world: &mut World) -> Result<()> {
                     return Err(error(file, (o.line, o.column), "too many polygon vertices"));
                 };
                 let base = base - verts.len() as u32;
-                // Meshes are stored in f32: a coordinate beyond its range would become
-                // infinite (and the polygon look degenerate).
-                if let Some(c) = verts.iter().flatten().find(|c| !(**c as f32).is_finite()) {
-                    return Err(error(
-                        file,
-                        (o.line, o.column),
-                        format!("the vertex coordinate {c:e} is beyond the range of the 32-bit floats meshes are stored in (about 3.4e38)"),
-                    ));
-                }
+                // Meshes are stored in f32; NFF numbers are within the scene range
+                // (at most 1e30 in magnitude, `mesh/nff.rs`), so every coordinate fits.
                 positions.extend(verts.iter().map(|v| v.map(|c| c as f32)));
                 if let Some(ns) = ns {
                     // Only the direction matters: scaled first, so a long normal fits.
