@@ -11,7 +11,7 @@
 //! rendered tiny, gives only finite pixels ≥ 0.
 
 use raggio::render::{render_tile, Tile};
-use raggio::scene::{Scene, Source, Syntax};
+use raggio::scene::{Limits, Scene, Source, Syntax};
 use std::path::Path;
 
 /// What an input is, one per fuzz target.
@@ -33,6 +33,12 @@ pub enum Target {
     /// An OpenEXR image, as an image texture and as an environment map.
     TextureExr,
 }
+
+/// The budgets of every fuzzed load.
+pub const FUZZ_LIMITS: Limits = Limits {
+    texels: 1 << 20,
+    triangles: 1 << 16,
+};
 
 /// Where a `mesh_obj` input ends its OBJ part and starts its MTL part.
 pub const MTL_SEPARATOR: &[u8] = b"\n#--- m.mtl ---\n";
@@ -144,7 +150,10 @@ pub fn run(target: Target, dir: &Path, data: &[u8]) -> bool {
             (image_scene("t.exr"), Syntax::Toml)
         }
     };
-    let source = Source::new(format!("{}.scene", target.name()), dir);
+    // Budgets far below the defaults, as a caller may set them: a valid scene of a
+    // million triangles is no finding, but its build under the fuzzer's
+    // instrumentation outlasts the time-out; the budget checks are exercised the same.
+    let source = Source::new(format!("{}.scene", target.name()), dir).with_limits(FUZZ_LIMITS);
     match Scene::parse_source(&text, syntax, &source) {
         Ok(scene) => {
             render_tiny(scene);
