@@ -11,7 +11,12 @@ const BIN: &str = env!("CARGO_BIN_EXE_raggio");
 /// The exit code and stderr of `raggio ARGS` run in `dir` under a 2 GB address-space
 /// limit, killed after 60 s; `None` when there is no `sh` to set the limit.
 fn limited(dir: &Path, args: &str) -> Option<(Option<i32>, String)> {
-    let script = format!("ulimit -v 2000000 && exec \"{BIN}\" {args}");
+    limited_to(dir, 2_000_000, args)
+}
+
+/// [`limited`] under an address-space limit of `kb` KiB.
+fn limited_to(dir: &Path, kb: u64, args: &str) -> Option<(Option<i32>, String)> {
+    let script = format!("ulimit -v {kb} && exec \"{BIN}\" {args}");
     let mut child = match Command::new("sh")
         .arg("-c")
         .arg(script)
@@ -53,7 +58,12 @@ const SPHERE: &str = "[[objects]]\ntype = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\n
 /// Asserts that `raggio ARGS` under the limit fails cleanly with a message containing
 /// `expected`.
 fn fails_cleanly(dir: &Path, args: &str, expected: &str) {
-    let Some((code, err)) = limited(dir, args) else {
+    fails_cleanly_within(dir, 2_000_000, args, expected);
+}
+
+/// [`fails_cleanly`] under an address-space limit of `kb` KiB.
+fn fails_cleanly_within(dir: &Path, kb: u64, args: &str, expected: &str) {
+    let Some((code, err)) = limited_to(dir, kb, args) else {
         return;
     };
     assert_eq!(code, Some(2), "raggio {args}: {err}");
@@ -141,6 +151,17 @@ property float y\nproperty float z\nend_header\n",
         d,
         "check ply.toml",
         "4000000000 vertices, over the triangle budget",
+    );
+    // Within the budget, but not within the memory: a grid of 4.2M triangles is made
+    // (its arrays are reserved fallibly), and its hierarchy, which the builder
+    // allocates as it goes, would abort halfway under 700 MB; its peak is reserved
+    // first, so the load fails cleanly instead.
+    write(d, "grid-big.toml", mesh("grid = [2048, 1024]"));
+    fails_cleanly_within(
+        d,
+        700_000,
+        "check grid-big.toml",
+        "out of memory: building the hierarchy of 4194304 triangles",
     );
     // The flags raise the budgets: the same icosphere is refused below its size and
     // accepted at it.

@@ -184,7 +184,7 @@ fn generated(what: &str, n: u64, left: u64) -> std::result::Result<(), String> {
 fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Part>, String> {
     let whole = |m: std::result::Result<TriangleMesh, MeshError>| -> std::result::Result<Vec<Part>, String> {
         let m = m.map_err(|e| e.to_string())?;
-        Ok(vec![part(m, None, None)])
+        Ok(vec![part(m, None, None)?])
     };
     let left = budget.triangles_left();
     match key {
@@ -221,7 +221,7 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
             let parts = match ext.as_deref() {
                 Some("ply") => {
                     let (m, _) = load_ply_within(path, left).map_err(with_file)?;
-                    vec![part(m, None, None)]
+                    vec![part(m, None, None).map_err(|e| format!("{shown}: {e}"))?]
                 }
                 Some("obj") => {
                     let s = load_obj_within(path, left).map_err(with_file)?;
@@ -237,8 +237,9 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
                                 g.diffuse.map(|d| Color::new(d[0], d[1], d[2])),
                                 g.material,
                             )
+                            .map_err(|e| format!("{shown}: {e}"))
                         })
-                        .collect()
+                        .collect::<std::result::Result<_, _>>()?
                 }
                 _ => {
                     return Err(format!(
@@ -257,10 +258,34 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
     }
 }
 
-fn part(m: TriangleMesh, diffuse: Option<Color>, material: Option<String>) -> Part {
-    Part {
+/// The most memory building a mesh's hierarchy takes at its peak, per triangle: the
+/// accelerator, its builder's working arrays and the mesh itself (measured on
+/// icospheres of levels 6–8 as the growth of the peak resident size per triangle; see
+/// `docs/scene-format.md`, *Limits*), with a margin.
+const BUILD_PEAK_BYTES_PER_TRIANGLE: u64 = 192;
+
+/// Builds the hierarchy of `m`. The builder allocates as it goes, infallibly, so the
+/// memory of its peak is reserved first, fallibly, and given back: when the process
+/// may not have that much (a `ulimit`, a container), the load fails with a message
+/// instead of aborting halfway through the build.
+fn part(
+    m: TriangleMesh,
+    diffuse: Option<Color>,
+    material: Option<String>,
+) -> std::result::Result<Part, String> {
+    let triangles = m.triangle_count() as u64;
+    let bytes = triangles.saturating_mul(BUILD_PEAK_BYTES_PER_TRIANGLE);
+    let mut probe: Vec<u8> = Vec::new();
+    if usize::try_from(bytes).map_or(true, |b| probe.try_reserve_exact(b).is_err()) {
+        return Err(format!(
+            "out of memory: building the hierarchy of {triangles} triangles needs about {} MiB, which could not be allocated",
+            bytes.div_ceil(1 << 20)
+        ));
+    }
+    drop(probe);
+    Ok(Part {
         mesh: Arc::new(Mesh::new(Arc::new(m), true)),
         diffuse,
         material,
-    }
+    })
 }
