@@ -167,7 +167,7 @@ fn the_texel_budget_counts_every_image_and_can_be_raised() {
     assert!(load(dir.path(), "b.toml", &both, &limits(32)).is_ok());
     let e = load_err(dir.path(), "b.toml", &both, &limits(31));
     assert!(
-        e.contains("16 of the 31 texels of the budget are used by earlier files"),
+        e.contains("16 of the 31 texels of the budget are used by earlier images"),
         "{e}"
     );
 }
@@ -196,6 +196,37 @@ fn generated_meshes_are_checked_against_the_triangle_budget() {
     assert!(e.contains("a grid of 4×4 cells has 32 triangles"), "{e}");
     assert!(load(dir.path(), "i.toml", &mesh("icosphere = 2"), &tris(320)).is_ok());
     assert!(load(dir.path(), "i.toml", &mesh("icosphere = 2"), &tris(319)).is_err());
+}
+
+#[test]
+fn nff_polygons_count_against_the_triangle_budget() {
+    // A quad (two fan triangles) and a triangle in one fill: three triangles; a second
+    // fill's triangle counts on top of them.
+    let dir = tempfile::tempdir().unwrap();
+    let nff = "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 1\nresolution 4 4\n\
+               f 1 1 1 1 0 0 0 0\np 4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\np 3\n0 0 1\n1 0 1\n0 1 1\n\
+               f 1 0 0 1 0 0 0 0\np 3\n0 0 2\n1 0 2\n0 1 2\n";
+    let tris = |triangles| Limits {
+        triangles,
+        ..Limits::default()
+    };
+    assert!(load(dir.path(), "p.nff", nff, &tris(4)).is_ok());
+    let e = load_err(dir.path(), "p.nff", nff, &tris(3));
+    assert!(e.contains("p.nff:19:1"), "{e}");
+    assert!(
+        e.contains("make 1 triangle(s), over the triangle budget (3)"),
+        "{e}"
+    );
+    assert!(
+        e.contains("3 of the 3 triangles of the budget are used by earlier meshes"),
+        "{e}"
+    );
+    let e = load_err(dir.path(), "p.nff", nff, &tris(2));
+    assert!(e.contains("p.nff:9:1"), "{e}");
+    assert!(
+        e.contains("the polygons of this fill make 3 triangle(s)"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -113,8 +113,9 @@ impl Budget {
 }
 
 fn advice(what: &str, limit: u64, used: u64, flag: &str) -> String {
+    let by = if what == "texel" { "images" } else { "meshes" };
     if used > 0 {
-        format!("{used} of the {limit} {what}s of the budget are used by earlier files; raise it with {flag} N")
+        format!("{used} of the {limit} {what}s of the budget are used by earlier {by}; raise it with {flag} N")
     } else {
         format!("raise the {what} budget with {flag} N")
     }

@@ -315,6 +315,22 @@ fn polygons(nff: &NffScene, file: &Source, world: &mut World) -> Result<()> {
                 }
             }
             let Some(first) = first else { continue };
+            // NFF polygons count against the triangle budget like any mesh.
+            let budget = file.budget();
+            let n = indices.len() as u64;
+            if n > budget.triangles_left() {
+                return Err(error(
+                    file,
+                    (first.line, first.column),
+                    format!(
+                        "the {} of this fill make {n} triangle(s), over the triangle budget ({}); {}",
+                        if patches { "patches" } else { "polygons" },
+                        budget.limits.triangles,
+                        budget.triangle_advice()
+                    ),
+                ));
+            }
+            budget.use_triangles(n);
             let (mesh, _) = TriangleMesh::new(positions, patches.then_some(normals), None, indices)
                 .map_err(|e| error(file, (first.line, first.column), e.to_string()))?;
             world.objects.push(Object {
