@@ -186,6 +186,40 @@ property float y\nproperty float z\nend_header\n",
     fails_cleanly(d, "check env.toml --max-texels 5000000000", "huge.exr");
 }
 
+#[test]
+fn a_ply_element_raggio_skips_takes_no_memory() {
+    // Five million one-byte entries of an element raggio does not read, after a valid
+    // triangle: a 5 MB file. Kept as a map per entry, they took over 500 MB.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let n = 5_000_000;
+    let mut ply = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n\
+property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n\
+element junk {n}\nproperty uchar a\nend_header\n"
+    )
+    .into_bytes();
+    for c in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        ply.extend_from_slice(&c.to_le_bytes());
+    }
+    ply.push(3);
+    for i in [0i32, 1, 2] {
+        ply.extend_from_slice(&i.to_le_bytes());
+    }
+    ply.resize(ply.len() + n, 0);
+    write(d, "junk.ply", ply);
+    write(
+        d,
+        "junk.toml",
+        "[image]\nwidth = 4\nheight = 4\n[[objects]]\ntype = \"mesh\"\nfile = \"junk.ply\"\n\
+material = { type = \"flat\", color = [1.0, 1.0, 1.0] }\n",
+    );
+    let Some((code, err)) = limited_to(d, 400_000, "check junk.toml") else {
+        return;
+    };
+    assert_eq!(code, Some(0), "{err}");
+}
+
 #[cfg(unix)]
 #[test]
 fn a_fifo_or_a_device_as_the_scene_ends_at_once() {

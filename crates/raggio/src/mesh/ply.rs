@@ -190,6 +190,19 @@ impl PropertyAccess for Face {
     }
 }
 
+/// An element raggio does not read (anything but `vertex` and `face`): parsed past and
+/// kept as nothing. A `DefaultElement` keeps a map of every property of every element,
+/// about a hundred bytes each, so a 50 MB file of one-byte `junk` elements took more
+/// than 2 GB and aborted under a 2 GB limit; a vector of this zero-sized type takes no
+/// memory however long.
+struct Skipped;
+
+impl PropertyAccess for Skipped {
+    fn new() -> Self {
+        Skipped
+    }
+}
+
 fn invalid(e: ply_rs_bw::parser::ParseError) -> MeshError {
     MeshError {
         line: e.line(),
@@ -258,7 +271,7 @@ pub fn read_ply_within<R: Read>(
                     .map_err(invalid)?
             }
             _ => {
-                Parser::<DefaultElement>::new()
+                Parser::<Skipped>::new()
                     .read_payload_for_element(&mut reader, def, &header)
                     .map_err(invalid)?;
             }
