@@ -89,6 +89,15 @@ def expect_error(family, name, args, cwd, *, within=TIMEOUT, must=(), must_not=(
     record(family, name, not problems, detail)
 
 
+def expect_clean(family, name, args, cwd, *, within=TIMEOUT):
+    """The case may be accepted (exit 0) or refused (exit 2, one `error:` line), but must
+    not crash, hang or abort."""
+    code, out, err, secs = run(args, cwd=cwd, timeout=max(within * 3, 5.0))
+    text = err.decode("utf-8", "replace")
+    ok = (code == 0 or (code == 2 and text.startswith("error:"))) and secs <= within
+    record(family, name, ok, f"exit {code} in {secs:.1f} s: {text.strip()[:140]}")
+
+
 def write(d, name, data):
     path = os.path.join(d, name)
     with open(path, "wb" if isinstance(data, bytes) else "w") as f:
@@ -184,6 +193,15 @@ def family1(raggio, d):
     write(d, "huge.ply", ply_claiming(4_000_000_000, 4_000_000_000))
     write(d, "ply.toml", scene_with('type = "mesh"\nfile = "huge.ply"\nmaterial = { type = "matte", color = [1, 1, 1] }\n'))
     expect_error(1, "PLY header claiming 4·10⁹ vertices", [raggio, "check", "ply.toml"], d, within=3)
+    junk = 50_000_000
+    write(d, "junk.ply", ply_claiming(3, 1).replace(
+        b"end_header", f"element junk {junk}\nproperty uchar a\nend_header".encode())
+        + struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + bytes([3]) + struct.pack("<3i", 0, 1, 2)
+        + bytes(junk))
+    write(d, "junk.toml", scene_with('type = "mesh"\nfile = "junk.ply"\nmaterial = { type = "matte", color = [1, 1, 1] }\n'))
+    expect_clean(1, "PLY with 5·10⁷ entries of an unread element", [raggio, "check", "junk.toml"], d, within=10)
+    write(d, "arr.toml", SCENE_HEAD + "x = [" + "0," * (8 * 1024 * 1024 - 200) + "0]\n")
+    expect_error(1, "16 MiB one-line array (the scene cap)", [raggio, "check", "arr.toml"], d, within=10)
     write(d, "ok.toml", scene_with(SPHERE))
     expect_error(1, "render 16384×16384", [raggio, "render", "ok.toml", "-o", "big.pfm", "--width", "16384",
                                            "--height", "16384", "--quiet"], d, within=10,
@@ -252,6 +270,9 @@ def family4(raggio, d):
                      must=(must,), must_not=("invalid TOML: invalid number\n",))
     write(d, "scale.toml", scene_with(SPHERE + "transform = [{ scale = 1e300 }]\n"))
     expect_error(4, "scale = 1e300", [raggio, "check", "scale.toml"], d, within=2, must_not=("determinant",))
+    write(d, "scales.toml", scene_with(SPHERE + "transform = [" + ", ".join(["{ scale = 1e30 }"] * 4) + "]\n"))
+    expect_error(4, "four scales of 1e30", [raggio, "check", "scales.toml"], d, within=2,
+                 must=("overflows",), must_not=("determinant ≈ 0",))
     write(d, "tri.toml", scene_with('type = "triangle"\nv0 = [0, 0, 0]\nv1 = [1e300, 0, 0]\nv2 = [0, 1e300, 0]\n'
                                     'material = { type = "matte", color = [1, 1, 1] }\n'))
     expect_error(4, "triangle at 1e300", [raggio, "check", "tri.toml"], d, within=2, must_not=("collinear",))
