@@ -223,7 +223,12 @@ pub fn read_obj_within<R: BufRead>(
     // (not a regular file, or too large): that is an error, where a missing library
     // only loses the colours.
     let mtl_files = RefCell::new(Vec::new());
-    let mtl_refused: RefCell<Option<(PathBuf, InputError)>> = RefCell::new(None);
+    let mtl_refused: RefCell<Option<String>> = RefCell::new(None);
+    // Each library is read once, however often `mtllib` names it, and all of one OBJ's
+    // libraries together within the MTL cap: 20 000 `mtllib` lines naming one library
+    // of 50 000 materials made a billion materials and aborted.
+    let mtl_bytes = std::cell::Cell::new(0u64);
+    let mtl_seen = RefCell::new(std::collections::HashSet::new());
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
@@ -234,21 +239,34 @@ pub fn read_obj_within<R: BufRead>(
     let loaded = tobj::load_obj_buf(&mut reader, &options, |p| match base {
         Some(dir) => {
             let path = dir.join(p);
+            if !mtl_seen.borrow_mut().insert(path.clone()) {
+                return Ok((Vec::new(), Default::default()));
+            }
             mtl_files.borrow_mut().push(path.clone());
-            let bytes = input::read(&path, Kind::MTL).map_err(|e| {
-                if !matches!(e, InputError::NotFound) {
-                    mtl_refused.borrow_mut().get_or_insert((path, e));
-                }
+            let refuse = |message: String| {
+                mtl_refused.borrow_mut().get_or_insert(message);
                 tobj::LoadError::OpenFileFailed
+            };
+            let bytes = input::read(&path, Kind::MTL).map_err(|e| match e {
+                InputError::NotFound => tobj::LoadError::OpenFileFailed,
+                e => refuse(format!("mtllib {}: {e}", path.display())),
             })?;
+            mtl_bytes.set(mtl_bytes.get() + bytes.len() as u64);
+            if mtl_bytes.get() > Kind::MTL.cap {
+                return Err(refuse(format!(
+                    "mtllib {}: the MTL libraries of one OBJ file are larger than {} MiB together",
+                    path.display(),
+                    Kind::MTL.cap >> 20
+                )));
+            }
             // tobj reads MTL lines as text too; a stray Latin-1 byte in a comment should
             // not cost the colours.
             parse_mtl(p, &String::from_utf8_lossy(&bytes), &bad_value)
         }
         None => Err(tobj::LoadError::OpenFileFailed),
     });
-    if let Some((path, e)) = mtl_refused.into_inner() {
-        return Err(MeshError::new(format!("mtllib {}: {e}", path.display())));
+    if let Some(message) = mtl_refused.into_inner() {
+        return Err(MeshError::new(message));
     }
     if let Some(e) = bad_value.into_inner() {
         return Err(e);
@@ -505,6 +523,51 @@ Kd 0.1 0.2 0.9
             assert!(e.to_string().contains(want), "{line:?}: {e}");
             assert_eq!(e.line, None, "the OBJ's line is not at fault");
         }
+    }
+
+    #[test]
+    fn a_library_named_many_times_is_read_once() {
+        // 20 000 `mtllib` lines naming one library: its materials once, with their
+        // colours (read 20 000 times they were a billion materials).
+        let dir = tempfile::tempdir().unwrap();
+        let mtl: String = (0..2000)
+            .map(|i| format!("newmtl m{i}\nKd 0.{i} 0.5 0.5\n"))
+            .collect();
+        std::fs::write(dir.path().join("m.mtl"), mtl).unwrap();
+        let obj = format!(
+            "{}v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m7\nf 1 2 3\n",
+            "mtllib m.mtl\n".repeat(20_000)
+        );
+        std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+        let s = load_obj(&dir.path().join("m.obj")).unwrap();
+        assert_eq!(s.mtl_files, [dir.path().join("m.mtl")]);
+        assert_eq!(s.groups.len(), 1);
+        assert_eq!(s.groups[0].material.as_deref(), Some("m7"));
+        assert_eq!(s.groups[0].diffuse, Some([f64::from(0.7f32), 0.5, 0.5]));
+    }
+
+    #[test]
+    fn the_libraries_of_one_obj_are_capped_together() {
+        // Three distinct libraries of 6 MiB each (sparse comment files): each under the
+        // cap, together over it.
+        let dir = tempfile::tempdir().unwrap();
+        let mut obj = String::new();
+        for i in 0..3 {
+            let name = format!("l{i}.mtl");
+            let mut text = format!("newmtl a{i}\nKd 1 1 1\n#");
+            text.push_str(&" ".repeat(6 << 20));
+            std::fs::write(dir.path().join(&name), text).unwrap();
+            obj.push_str(&format!("mtllib {name}\n"));
+        }
+        obj.push_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+        let e = load_obj(&dir.path().join("m.obj")).unwrap_err();
+        assert!(
+            e.to_string().contains(
+                "l2.mtl: the MTL libraries of one OBJ file are larger than 16 MiB together"
+            ),
+            "{e}"
+        );
     }
 
     #[test]
