@@ -159,17 +159,31 @@ fn the_texel_budget_counts_every_image_and_can_be_raised() {
         e.contains("4×4 = 16 texels, over the texel budget (15)"),
         "{e}"
     );
-    // An environment map and a texture: 32 texels in all.
-    let both = environment("a.png").replace(
-        "material = { type = \"matte\" }",
-        "material = { type = \"matte\", color = { type = \"image\", file = \"a.png\" } }",
-    );
-    assert!(load(dir.path(), "b.toml", &both, &limits(32)).is_ok());
-    let e = load_err(dir.path(), "b.toml", &both, &limits(31));
+    // An environment map and a texture of another file: 32 texels in all.
+    write(dir.path(), "c.png", film_bytes(4, 4, ImageFormat::Png));
+    let both = |texture: &str| {
+        environment("a.png").replace(
+            "material = { type = \"matte\" }",
+            &format!("material = {{ type = \"matte\", color = {{ type = \"image\", file = \"{texture}\" }} }}"),
+        )
+    };
+    assert!(load(dir.path(), "b.toml", &both("c.png"), &limits(32)).is_ok());
+    let e = load_err(dir.path(), "b.toml", &both("c.png"), &limits(31));
     assert!(
         e.contains("16 of the 31 texels of the budget are used by earlier images"),
         "{e}"
     );
+    // The same file twice, named two ways: decoded once, shared, counted once.
+    let s = load(dir.path(), "b.toml", &both("./a.png"), &limits(16)).unwrap();
+    let env = s.world.environment.as_ref().and_then(|e| e.image.clone());
+    let tex = match &s.world.materials[s.world.objects()[0].material] {
+        raggio::material::Material::Matte(m) => match &m.color {
+            raggio::texture::Texture::Image(t) => Some(t.image.clone()),
+            _ => None,
+        },
+        _ => None,
+    };
+    assert!(std::sync::Arc::ptr_eq(&env.unwrap(), &tex.unwrap()));
 }
 
 #[test]

@@ -6,9 +6,11 @@
 //! the scene's: their point is that a hostile file cannot make the loader allocate more
 //! than the user allowed, so a file cannot raise them.
 
+use crate::texture::ImageMap;
 use std::cell::RefCell;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// The default texel budget: 2²⁵ texels, one 8192 × 4096 environment map (12 bytes a
 /// texel in memory, 15 while an 8-bit PNG is decoded).
@@ -47,7 +49,23 @@ pub(crate) struct Usage {
     pub(crate) inputs: Vec<PathBuf>,
     /// `inputs` as a set, so that a file named many times is recorded once in O(1).
     seen: HashSet<PathBuf>,
+    /// The images loaded, by canonical path: a file that many materials name is decoded
+    /// once, shared, and counted once against the texel budget.
+    pub(crate) images: ImageCache,
 }
+
+/// Loaded images by canonical path. Not part of a load's identity: two usages that
+/// differ only in what they cached compare equal.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ImageCache(pub(crate) HashMap<PathBuf, Arc<ImageMap>>);
+
+impl PartialEq for ImageCache {
+    fn eq(&self, _: &ImageCache) -> bool {
+        true
+    }
+}
+
+impl Eq for ImageCache {}
 
 /// The budgets of one load and what has been used of them.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

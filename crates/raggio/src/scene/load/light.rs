@@ -14,7 +14,6 @@ use crate::scene::node::Node;
 use crate::scene::reader::{join, Fields};
 use crate::scene::Source;
 use crate::world::{Object, World};
-use std::sync::Arc;
 
 /// The most shadow (or occlusion) samples one light may take per shading point.
 const MAX_LIGHT_SAMPLES: i64 = 1024;
@@ -108,7 +107,7 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
                 Some(name) => {
                     let img = image_map(file, name)
                         .map_err(|m| f.error("image", f.get("image").unwrap_or(node), m))?;
-                    Some(Arc::new(img))
+                    Some(img)
                 }
             };
             let env = Environment {

@@ -100,7 +100,7 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
             let image = image_map(file, name)
                 .map_err(|m| f.error("file", f.get("file").unwrap_or(node), m))?;
             Texture::Image(ImageTexture {
-                image: Arc::new(image),
+                image,
                 mapping,
                 space,
             })
@@ -135,11 +135,16 @@ fn table(parent: &Fields<'_>, path: &str, node: &Node) -> Result<Texture> {
 }
 
 /// Loads the image file `name` of the scene `file`, within what is left of the texel
-/// budget, and counts its texels as used.
-pub(super) fn image_map(file: &Source, name: &str) -> std::result::Result<ImageMap, String> {
+/// budget, and counts its texels as used; a file loaded before (by its canonical path)
+/// is shared instead, and not counted again.
+pub(super) fn image_map(file: &Source, name: &str) -> std::result::Result<Arc<ImageMap>, String> {
     let path = file.resolve(name);
     let budget = file.budget();
     budget.read(path.clone());
+    let key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+    if let Some(image) = budget.usage.borrow().images.0.get(&key) {
+        return Ok(Arc::clone(image));
+    }
     let image = ImageMap::load_within(&path, budget.texels_left()).map_err(|e| {
         if e.over_budget {
             format!("{}; {}", e.message, budget.texel_advice())
@@ -148,6 +153,13 @@ pub(super) fn image_map(file: &Source, name: &str) -> std::result::Result<ImageM
         }
     })?;
     budget.use_texels(u64::from(image.width()) * u64::from(image.height()));
+    let image = Arc::new(image);
+    budget
+        .usage
+        .borrow_mut()
+        .images
+        .0
+        .insert(key, Arc::clone(&image));
     Ok(image)
 }
 
