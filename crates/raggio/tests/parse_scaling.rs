@@ -15,15 +15,28 @@ use std::time::{Duration, Instant};
 /// disturb each other's.
 static CLOCK: Mutex<()> = Mutex::new(());
 
-/// How long `text` takes to load.
+/// This thread's CPU time (`/proc/thread-self/schedstat`, first field, in ns), which,
+/// unlike wall time, does not count other processes' turns on a loaded machine; `None`
+/// where `/proc` does not have it.
+fn thread_cpu() -> Option<Duration> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(Duration::from_nanos(
+        s.split_whitespace().next()?.parse().ok()?,
+    ))
+}
+
+/// How long `text` takes to load: CPU time where the system tells it, else wall time.
 fn load_time(text: &str, syntax: Syntax) -> Duration {
-    let t = Instant::now();
+    let (cpu, wall) = (thread_cpu(), Instant::now());
     let _ = std::hint::black_box(Scene::parse(text, syntax, "t"));
-    t.elapsed()
+    match (cpu, thread_cpu()) {
+        (Some(a), Some(b)) => b.saturating_sub(a),
+        _ => wall.elapsed(),
+    }
 }
 
 /// Asserts that the scene `make(n)` loads in time linear in `n`: 4n takes under 8× as
-/// long as n (a quadratic cost takes 16×). The best of three runs of each, taken in
+/// long as n (a quadratic cost takes 16×). The best of five runs of each, taken in
 /// turn so that a disturbance falls on both; below a floor of 2 ms, times are mostly
 /// noise and are taken as the floor.
 fn assert_linear(what: &str, syntax: Syntax, n: usize, make: impl Fn(usize) -> String) {
@@ -31,7 +44,7 @@ fn assert_linear(what: &str, syntax: Syntax, n: usize, make: impl Fn(usize) -> S
     let _one_at_a_time = CLOCK.lock().unwrap_or_else(|e| e.into_inner());
     let floor = Duration::from_millis(2);
     let (mut t1, mut t4) = (Duration::MAX, Duration::MAX);
-    for _ in 0..3 {
+    for _ in 0..5 {
         t1 = t1.min(load_time(&small, syntax).max(floor));
         t4 = t4.min(load_time(&large, syntax).max(floor));
     }
@@ -81,7 +94,7 @@ fn a_one_line_transform() {
 #[test]
 fn a_json_object_of_many_keys() {
     // Keys of one length, so that comparing two takes a comparison of their bytes.
-    assert_linear("a JSON object of n keys", Syntax::Json, 8_000, |n| {
+    assert_linear("a JSON object of n keys", Syntax::Json, 30_000, |n| {
         let keys: Vec<String> = (0..n).map(|i| format!("\"k{i:07}\": 1")).collect();
         format!(
             "{{\"image\": {{\"width\": 4, \"height\": 4}}, \"objects\": [{{\"type\": \"sphere\", {}}}]}}",
@@ -101,7 +114,7 @@ fn a_toml_table_of_many_keys() {
 #[test]
 fn a_long_key_over_a_table_of_many_keys() {
     // The key path of every value under a long key: extended in place, not copied.
-    assert_linear("a long key over n keys", Syntax::Json, 5_000, |n| {
+    assert_linear("a long key over n keys", Syntax::Json, 25_000, |n| {
         let keys: Vec<String> = (0..n).map(|i| format!("\"k{i}\": 1")).collect();
         format!("{{\"{}\": {{{}}}}}", "a".repeat(10 * n), keys.join(", "))
     });
