@@ -245,13 +245,13 @@ mod tests {
     }
 
     /// 4n names take under 8× as long as n (a lookup linear per name makes it 16×):
-    /// the best of three runs of each, taken in turn.
+    /// the best of five runs of each, taken in turn.
     fn assert_linear(shapes: bool, n: usize) {
         let (small, large) = (scene_of(n, shapes), scene_of(4 * n, shapes));
         let _one_at_a_time = CLOCK.lock().unwrap_or_else(|e| e.into_inner());
         let floor = Duration::from_millis(2);
         let (mut t1, mut t4) = (Duration::MAX, Duration::MAX);
-        for _ in 0..3 {
+        for _ in 0..5 {
             t1 = t1.min(load_time(&small).max(floor));
             t4 = t4.min(load_time(&large).max(floor));
         }
