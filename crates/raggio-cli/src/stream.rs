@@ -16,7 +16,6 @@
 //! ([`error_line`] ignores the failure): the code is the message that gets through.
 
 use std::borrow::Cow;
-use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::process::ExitCode;
 
@@ -85,31 +84,11 @@ pub fn error_line(message: &str) {
 /// they reorder what a terminal shows, the "Trojan Source" attack (CVE-2021-42574).
 /// Every other character, `→` and `×` included, is kept as it is.
 ///
-/// The library escapes the values it quotes; this is the last line of defence for
-/// everything the CLI prints, file names included.
+/// The library escapes the values it quotes, and its `SceneError` as a whole; this is
+/// the last line of defence for everything else the CLI prints, file names included,
+/// with the same escape ([`raggio::scene::escape_controls`]).
 pub fn printable(text: &str) -> Cow<'_, str> {
-    if !text.chars().any(needs_escape) {
-        return Cow::Borrowed(text);
-    }
-    let mut out = String::with_capacity(text.len() + 8);
-    for c in text.chars() {
-        if c.is_control() {
-            // `escape_debug` is `{:?}`'s escape: `\n`, `\t`, `\r`, `\0`, else `\u{…}`.
-            let _ = write!(out, "{}", c.escape_debug());
-        } else if needs_escape(c) {
-            let _ = write!(out, "{}", c.escape_unicode());
-        } else {
-            out.push(c);
-        }
-    }
-    Cow::Owned(out)
-}
-
-/// Control characters (C0, DEL, C1) and the Unicode bidirectional formatting characters
-/// (Unicode Standard Annex #9, table 4: ALM, LRM, RLM, LRE…RLO, LRI…PDI).
-fn needs_escape(c: char) -> bool {
-    c.is_control()
-        || matches!(c, '\u{061c}' | '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+    raggio::scene::escape_controls(text)
 }
 
 #[cfg(test)]

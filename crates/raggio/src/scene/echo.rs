@@ -4,6 +4,7 @@
 //! message. Every message of the scene loader that repeats what the file says goes
 //! through here.
 
+use std::borrow::Cow;
 use std::fmt::Write;
 
 /// The most characters of a value repeated in a message; longer values are cut with an
@@ -36,7 +37,7 @@ pub(crate) fn quoted(s: &str) -> String {
 /// characters)`. For key paths and tokens, which are shown between backticks.
 pub(crate) fn plain(s: &str) -> String {
     match cut(s) {
-        None => escape_controls(s),
+        None => escape_controls(s).into_owned(),
         Some(head) => format!(
             "{}… ({} characters)",
             escape_controls(head),
@@ -77,9 +78,9 @@ fn is_unsafe(c: char) -> bool {
 /// `\u{1b}`), and nothing else changed: backslashes and quotes stay as they are, so
 /// text already escaped by [`quoted`] is not escaped twice. This is what makes a
 /// whole [`SceneError`](super::SceneError) safe to print, whatever its parts hold.
-pub(crate) fn escape_controls(s: &str) -> String {
+pub fn escape_controls(s: &str) -> Cow<'_, str> {
     if !s.chars().any(is_unsafe) {
-        return s.to_owned();
+        return Cow::Borrowed(s);
     }
     let mut out = String::with_capacity(s.len() + 8);
     for c in s.chars() {
@@ -90,7 +91,7 @@ pub(crate) fn escape_controls(s: &str) -> String {
             out.push(c);
         }
     }
-    out
+    Cow::Owned(out)
 }
 
 /// Names for a message, each quoted, at most [`MAX_LISTED`] of them: `"a", "b", … (5000

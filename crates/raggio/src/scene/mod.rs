@@ -13,6 +13,7 @@ mod node;
 mod reader;
 mod toml;
 
+pub use echo::escape_controls;
 pub use error::{Pos, SceneError};
 pub use limits::{Limits, DEFAULT_TEXELS, DEFAULT_TRIANGLES};
 pub use nff::NFF_MAX_DEPTH;
