@@ -74,9 +74,10 @@ fn is_unsafe(c: char) -> bool {
         )
 }
 
-/// `s` with the characters of [`is_unsafe`] escaped as `{:?}` escapes them (`\n`,
+/// `s` with the control characters (C0, DEL, C1), the line and paragraph separators and
+/// the bidirectional formatting characters escaped as `{:?}` escapes them (`\n`,
 /// `\u{1b}`), and nothing else changed: backslashes and quotes stay as they are, so
-/// text already escaped by [`quoted`] is not escaped twice. This is what makes a
+/// text already quoted by the loader is not escaped twice. This is what makes a
 /// whole [`SceneError`](super::SceneError) safe to print, whatever its parts hold.
 pub fn escape_controls(s: &str) -> Cow<'_, str> {
     if !s.chars().any(is_unsafe) {
