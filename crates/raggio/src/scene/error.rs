@@ -43,7 +43,7 @@ impl SceneError {
 
 /// One line, whatever the parts hold: the file name, the key path and the message have
 /// their control characters escaped (a key or a file name may hold a newline), and the
-/// key path, which may hold a 10 MB key, is cut short (see [`echo`]).
+/// key path, which may hold a 10 MB key, is cut short (see [`escape_controls`](super::escape_controls)).
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", echo::escape_controls(&self.file))?;
