@@ -21,7 +21,7 @@ for scene in multiple-objects multiple-objects-lit; do
       for bin in A B; do
         line=$( { /usr/bin/time -f "CPU %U %S" "${!bin}" render "$root/scenes/seed/$scene.toml" \
           -o "$out/$scene.png" --width 1920 --height 1080 --samples 16 --threads "$th"; } 2>&1 )
-        r=$(grep -oE 'spp, [0-9.]+ s' <<<"$line" | grep -oE '[0-9.]+' | tail -1)
+        r=$(grep -oE '(rendered in|spp,) [0-9.]+ s;' <<<"$line" | grep -oE '[0-9.]+' | tail -1)
         c=$(grep CPU <<<"$line" | awk '{print $2 + $3}')
         eval "r_$bin+=($r); c_$bin+=($c)"
       done

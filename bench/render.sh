@@ -24,7 +24,8 @@ for scene in multiple-objects multiple-objects-lit; do
       line=$("$raggio" render "$root/scenes/seed/$scene.toml" -o "$out/$scene.png" \
         --width 1920 --height 1080 --samples 16 --threads "$threads" 2>&1 >/dev/null)
       end=$(date +%s.%N)
-      renders+=("$(sed -E 's/.* spp, ([0-9.]+) s;.*/\1/' <<<"$line")")
+      # "… spp, loaded in L s, rendered in R s; …" (older raggio: "… spp, R s; …").
+      renders+=("$(grep -oE '(rendered in|spp,) [0-9.]+ s;' <<<"$line" | grep -oE '[0-9.]+' | tail -1)")
       procs+=("$(echo "$end - $start" | bc -l)")
     done
     r=$(printf '%s\n' "${renders[@]}" | median)

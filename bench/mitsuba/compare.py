@@ -252,8 +252,18 @@ def run_raggio(cmd: list[str]) -> tuple[float, float | None, float]:
     p, wall, cpu = timed_child(cmd)
     if p.returncode != 0:
         sys.exit(f"raggio failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr}")
-    m = re.search(r", ([0-9.]+) s; rays", p.stderr)
-    return wall, (float(m.group(1)) if m else None), cpu
+    return wall, summary_times(p.stderr)[1], cpu
+
+
+def summary_times(stderr: str) -> tuple[float | None, float | None]:
+    """The load and render times of raggio's summary line (`… spp, loaded in L s,
+    rendered in R s; rays: …`); a raggio from before the load time was reported
+    (`… spp, R s; rays: …`) gives (None, R)."""
+    m = re.search(r"loaded in ([0-9.]+) s, rendered in ([0-9.]+) s; rays", stderr)
+    if m:
+        return float(m.group(1)), float(m.group(2))
+    m = re.search(r", ([0-9.]+) s; rays", stderr)
+    return None, (float(m.group(1)) if m else None)
 
 
 def cpu_pressure() -> float | None:

@@ -45,7 +45,8 @@ enum Command {
     /// behind even by SIGKILL (except, when OUT already exists, in the microseconds
     /// between naming it `.raggio-XXXXXX.tmp` and renaming it to OUT). SIGINT or SIGTERM stops the render or the write, leaves OUT as it
     /// was and no temporary file. A progress bar is shown on a terminal; a last line
-    /// reports the time, the rays cast by kind and the speed in Mrays/s.
+    /// reports the load and the render time apart, the rays cast by kind and the speed
+    /// in Mrays/s.
     Render(render::RenderArgs),
     /// Validate a scene and print a one-screen summary of it.
     Check {

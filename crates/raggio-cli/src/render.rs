@@ -61,9 +61,13 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         .num_threads(args.threads as usize)
         .build()
         .map_err(|e| Failure(format!("--threads: {e}")))?;
+    // Loading (parsing, mesh files, acceleration structures) is part of the wait, so
+    // the summary reports it apart from the render.
+    let load_start = Instant::now();
     let mut scene = pool
         .install(|| Scene::load_with(&args.scene, &args.limits.limits()))
         .map_err(|e| Failure(e.to_string()))?;
+    let load_seconds = load_start.elapsed().as_secs_f64();
     target.refuse_inputs(&scene.inputs)?;
     if let Some(o) = &overrides {
         o.apply(&mut scene)?;
@@ -119,12 +123,14 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         let s = rendered.stats;
         let mrays = s.total() as f64 / seconds.max(1e-9) / 1e6;
         let line = format!(
-            "{} → {}: {}×{}, {} spp, {:.3} s; rays: {} primary, {} shadow; {:.1} Mrays/s\n",
+            "{} → {}: {}×{}, {} spp, loaded in {:.3} s, rendered in {:.3} s; \
+             rays: {} primary, {} shadow; {:.1} Mrays/s\n",
             printable(&args.scene.display().to_string()),
             printable(&out.display().to_string()),
             scene.image.width,
             scene.image.height,
             scene.image.samples,
+            load_seconds,
             seconds,
             s.primary,
             s.shadow,

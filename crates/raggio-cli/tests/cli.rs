@@ -386,6 +386,15 @@ fn seed_scenes() -> Vec<PathBuf> {
     scenes
 }
 
+/// The load and render times of a summary line, `… spp, loaded in L s, rendered in R s;
+/// rays: …` (the benchmark reads them the same way).
+fn load_and_render_seconds(line: &str) -> Option<(f64, f64)> {
+    let rest = line.split(" spp, loaded in ").nth(1)?;
+    let (load, rest) = rest.split_once(" s, rendered in ")?;
+    let (render, _) = rest.split_once(" s; rays: ")?;
+    Some((load.parse().ok()?, render.parse().ok()?))
+}
+
 #[test]
 fn every_seed_scene_renders_to_every_format() {
     let dir = tmp();
@@ -404,6 +413,12 @@ fn every_seed_scene_renders_to_every_format() {
                     "{name}: last line {last:?} lacks {word:?}"
                 );
             }
+            let (load, render) = load_and_render_seconds(last)
+                .unwrap_or_else(|| panic!("{name}: no load and render times in {last:?}"));
+            assert!(
+                load >= 0.0 && render >= 0.0,
+                "{name}: negative times in {last:?}"
+            );
             let bytes = std::fs::read(&out).unwrap();
             assert!(
                 bytes.starts_with(magic),
