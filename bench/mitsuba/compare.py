@@ -304,8 +304,14 @@ def cpu_load() -> str:
 
 
 def build_scene(a):
-    doc = scenes.load(a.scene)
     raggio_scene = Path(a.scene)
+    if raggio_scene.suffix.lower() == ".nff":
+        sc = scenes.read_nff(raggio_scene)
+        sc.set_resolution(a.width, a.height)
+        if a.spp:
+            sc.samples = a.spp
+        return sc, raggio_scene
+    doc = scenes.load(a.scene)
     if a.strip_ambient:
         doc, n = scenes.strip_ambient(doc)
         if n:

@@ -7,6 +7,8 @@ seed scenes use, with raggio's defaults, and builds the equivalent Mitsuba scene
   ------------------------------------ ---------------------------------------------------
   orthographic camera eye/look_at/up   `orthographic` sensor, to_world = look_at(eye,
   window W·s × H·s                       look_at, up) · scale(W·s/2, W·s/2, 1)  (*)
+  pinhole camera, `fov` (horizontal)   `perspective` sensor, fov_axis "x", the same fov;
+    or `distance` d, `zoom` z            fov = 2·atan(W·s / (2·z·d))
   box filter, mean of the samples      `hdrfilm`, rfilter `box`, rgb, float32
   1 sample: the pixel centre           `stratified`, sample_count 1, jitter false
   jittered n×n                         `stratified`, sample_count n², jitter true
@@ -17,11 +19,26 @@ seed scenes use, with raggio's defaults, and builds the equivalent Mitsuba scene
                                          turned to the normal (Mitsuba has no plane)
   mesh file (PLY, no transform)        `ply` filename, face_normals unless the file has
                                          vertex normals (raggio shades flat without them)
+  mesh file (OBJ without normals)      `obj` filename, face_normals
+  rectangle p0, a, b                   `rectangle`, to_world = [a/2 | b/2 | n | centre]
   flat colour (all materials flat)     integrator `aov` "albedo", `diffuse` reflectance =
                                          colour: the albedo image is the flat colour
   matte kd·cd (no ambient light)       `diffuse` reflectance = kd·cd, integrator `direct`
                                          (emitter_samples 1, bsdf_samples 0)
   point light, inverse-square          `point` position, intensity = colour·intensity
+  point light, no falloff, far away    `point`, intensity = colour·intensity·r², r the
+                                         distance to the scene's box centre, only when
+                                         r² varies by < FAR_LIGHT_TOLERANCE over the box
+  area light, rectangle p0, a, b       `rectangle` as above with an `area` emitter,
+                                         radiance = colour·intensity (one-sided, along
+                                         a × b, as raggio's), a black BSDF
+  every light sampled at each hit      `direct` emitter_samples 1: one light picked at
+    (`samples` times an area light)      random per camera sample (the same expectation;
+                                         fewer shadow rays with several lights)
+  NFF file (`read_nff`)                 as raggio's import (docs/scene-format.md, *NFF
+                                         import*): `v` a pinhole, `l` no-falloff point
+                                         lights of intensity π/√n, `f` matte fills only,
+                                         `s` spheres, `p` parallelograms only
   directional light                    `directional` direction, irradiance =
                                          colour·intensity
 
@@ -33,7 +50,9 @@ seed scenes use, with raggio's defaults, and builds the equivalent Mitsuba scene
     exactly raggio's window, with the same left/right and top/bottom.
 
 What has no Mitsuba equivalent is refused with `Unsupported` (ambient light with ka > 0,
-a non-black background, flat and matte materials in one scene, falloff = "none"), and
+a non-black background, flat and matte materials in one scene, falloff = "none" on a
+light near the scene, area lights with the `raycast` integrator, which lights from the
+light's centre only), and
 `strip_ambient` removes ambient lights from the raggio scene itself so that both
 renderers can be given the same scene.
 """
@@ -47,6 +66,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 EPSILON = 1e-6  # raggio's default `epsilon`
+# A no-falloff point light (NFF's) is given to Mitsuba as an inverse-square one scaled by
+# r² at the scene's centre; over the scene's box r² may vary by at most this fraction.
+FAR_LIGHT_TOLERANCE = 1e-3
 
 
 class Unsupported(Exception):
@@ -120,6 +142,18 @@ class Scene:
     objects: list = field(default_factory=list)  # dicts with a Material in "material"
     lights: list = field(default_factory=list)
     materials: list = field(default_factory=list)
+    camera: str = "orthographic"  # or "pinhole"
+    fov: float | None = None  # pinhole: horizontal field of view in degrees, or
+    distance: float | None = None  # the view-plane distance d
+    zoom: float = 1.0  # and zoom
+    integrator: str = "raycast"
+
+    def fov_x(self) -> float:
+        """The pinhole's horizontal field of view in degrees (raggio's `fov`, or the
+        one its view-plane distance gives the window)."""
+        if self.fov is not None:
+            return self.fov
+        return math.degrees(2.0 * math.atan(self.window[0] / (2.0 * self.zoom * self.distance)))
 
     @property
     def window(self) -> tuple[float, float]:
@@ -146,20 +180,53 @@ class Scene:
         """A length beyond which nothing of the scene or its view lies (for the size of
         the rectangles that stand in for planes, and the far clip)."""
         pts = [self.eye, self.look_at]
-        r = math.hypot(*self.window)
+        r = math.hypot(*self.window) if self.camera == "orthographic" else 0.0
         for o in self.objects:
             if o["type"] == "sphere":
                 pts.append(o["center"])
                 r = max(r, o["radius"])
             elif o["type"] == "mesh":
-                pts += o["bounds"]
+                pts += o["bounds"] or []
+            elif o["type"] == "rectangle":
+                pts += _corners(o)
             else:
                 pts.append(o["point"])
         for l in self.lights:
             if l["type"] == "point":
                 pts.append(l["position"])
+            elif l["type"] == "area":
+                pts += _corners(l)
         far = max(max(abs(c) for c in p) for p in pts)
         return 2.0 * (far + r) + 1.0
+
+    def box(self) -> tuple[list, list] | None:
+        """The bounding box of the scene's objects, or None when one is unbounded (a
+        plane) or of unknown extent (an ASCII PLY, whose box is not read)."""
+        pts = []
+        for o in self.objects:
+            if o["type"] == "sphere":
+                c, rad = o["center"], o["radius"]
+                pts += [[x - rad for x in c], [x + rad for x in c]]
+            elif o["type"] == "mesh" and o["bounds"]:
+                pts += o["bounds"]
+            elif o["type"] == "rectangle":
+                pts += _corners(o)
+            else:
+                return None
+        if not pts:
+            return None
+        return [min(p[i] for p in pts) for i in range(3)], [max(p[i] for p in pts) for i in range(3)]
+
+
+def _corners(o: dict) -> list:
+    """The four corners of a parallelogram p0, p0 + a, p0 + b, p0 + a + b."""
+    p, a, b = o["p0"], o["a"], o["b"]
+    return [p, [x + y for x, y in zip(p, a)], [x + y for x, y in zip(p, b)],
+            [x + y + z for x, y, z in zip(p, a, b)]]
+
+
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def _material(m: dict) -> Material:
@@ -173,20 +240,37 @@ def _material(m: dict) -> Material:
     raise Unsupported(f"material type {kind!r}")
 
 
-def ply_info(path: Path) -> tuple[list, bool]:
+def ply_info(path: Path) -> tuple[list | None, bool]:
     """A PLY mesh's bounding box corners and whether it has vertex normals (for the
     scene's extent and Mitsuba's `face_normals`). Reads binary little-endian files whose
     first element is `vertex` with scalar properties only (what the benchmark writes);
-    other layouts are refused with `Unsupported`."""
+    of ASCII files only the header (no box); other layouts are refused with
+    `Unsupported`."""
     import numpy as np
 
-    data = path.read_bytes()
-    end = data.find(b"end_header\n")
-    if not data.startswith(b"ply") or end < 0:
-        raise Unsupported(f"{path}: not a PLY file")
-    header = data[:end].decode("ascii", "replace").splitlines()
+    with open(path, "rb") as f:
+        head = f.read(65536)
+    end = head.find(b"end_header")
+    if not head.startswith(b"ply") or end < 0:
+        raise Unsupported(f"{path}: not a PLY file (or a header beyond 64 KiB)")
+    header = head[:end].decode("ascii", "replace").splitlines()
+    vertex_props = []
+    element = None
+    for line in header:
+        w = line.split()
+        if w[:1] == ["element"]:
+            element = w[1]
+        elif w[:1] == ["property"] and element == "vertex":
+            vertex_props.append(w[-1])
+    normals = {"nx", "ny", "nz"} <= set(vertex_props)
+    if "format ascii 1.0" in header:
+        # Mitsuba reads ASCII PLY itself. Its box is not read here: parsing the text
+        # would be timed as part of Mitsuba's process; the box only sizes the
+        # rectangles standing in for planes (`Scene.box` is None).
+        return None, normals
     if "format binary_little_endian 1.0" not in header:
-        raise Unsupported(f"{path}: only binary little-endian PLY is mapped to Mitsuba here")
+        raise Unsupported(f"{path}: only ASCII and binary little-endian PLY are mapped here")
+    data = path.read_bytes()
     types = {"char": "i1", "uchar": "u1", "short": "<i2", "ushort": "<u2", "int": "<i4",
              "uint": "<u4", "float": "<f4", "double": "<f8", "int8": "i1", "uint8": "u1",
              "int16": "<i2", "uint16": "<u2", "int32": "<i4", "uint32": "<u4",
@@ -212,14 +296,34 @@ def ply_info(path: Path) -> tuple[list, bool]:
     return [xyz.min(axis=0).tolist(), xyz.max(axis=0).tolist()], {"nx", "ny", "nz"} <= set(names)
 
 
+def obj_info(path: Path) -> tuple[list, bool]:
+    """An OBJ mesh's bounding box corners and whether it has vertex normals (`vn`)."""
+    vs, normals = [], False
+    for line in path.read_text().splitlines():
+        w = line.split()
+        if w[:1] == ["v"]:
+            vs.append([float(x) for x in w[1:4]])
+        elif w[:1] == ["vn"]:
+            normals = True
+    if not vs:
+        raise Unsupported(f"{path}: no vertices")
+    return [[min(v[i] for v in vs) for i in range(3)], [max(v[i] for v in vs) for i in range(3)]], normals
+
+
+def _point_light(position, radiance, falloff: str, shadows: bool) -> dict:
+    return dict(type="point", position=position, radiance=radiance, falloff=falloff,
+                shadows=shadows)
+
+
 def parse(doc: dict, base: Path | None = None) -> Scene:
     """A raggio scene document (as loaded by `load`) with raggio's defaults filled in.
     `base` is the directory that relative mesh file names are read from (the scene
     file's, as raggio does)."""
     img = doc["image"]
     cam = doc.get("camera", {})
-    if cam.get("type", "orthographic") != "orthographic":
-        raise Unsupported(f"camera type {cam.get('type')!r}")
+    camera = cam.get("type", "orthographic")
+    if camera not in ("orthographic", "pinhole"):
+        raise Unsupported(f"camera type {camera!r}")
     named = {k: _material(v) for k, v in doc.get("materials", {}).items()}
     sc = Scene(
         width=int(img["width"]),
@@ -233,7 +337,15 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
         background=_vec(doc.get("background"), [0.0, 0.0, 0.0]),
         epsilon=float(doc.get("epsilon", EPSILON)),
         ambient=[0.0, 0.0, 0.0],
+        camera=camera,
+        integrator=doc.get("integrator", {}).get("type", "raycast"),
     )
+    if camera == "pinhole":
+        if "fov" in cam:
+            sc.fov = float(cam["fov"])
+        else:
+            sc.distance = float(cam.get("distance", 500.0))
+            sc.zoom = float(cam.get("zoom", 1.0))
     for l in doc.get("lights", []):
         color = _vec(l.get("color"), [1.0, 1.0, 1.0])
         k = float(l.get("intensity", 1.0))
@@ -241,15 +353,16 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
         if t == "ambient":
             sc.ambient = [a + c * k for a, c in zip(sc.ambient, color)]
         elif t == "point":
-            sc.lights.append(
-                dict(
-                    type="point",
-                    position=_vec(l["position"]),
-                    radiance=[c * k for c in color],
-                    falloff=l.get("falloff", "inverse_square"),
-                    shadows=bool(l.get("shadows", True)),
-                )
-            )
+            sc.lights.append(_point_light(_vec(l["position"]), [c * k for c in color],
+                                          l.get("falloff", "inverse_square"),
+                                          bool(l.get("shadows", True))))
+        elif t == "area":
+            shape = l["shape"]
+            if shape.get("type") != "rectangle":
+                raise Unsupported(f"area light shape {shape.get('type')!r} (only rectangle)")
+            sc.lights.append(dict(type="area", p0=_vec(shape["p0"]), a=_vec(shape["a"]),
+                                  b=_vec(shape["b"]), radiance=[c * k for c in color],
+                                  samples=int(l.get("samples", 1)), shadows=True))
         elif t == "directional":
             sc.lights.append(
                 dict(
@@ -269,14 +382,20 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
             obj = dict(type="sphere", center=_vec(o["center"]), radius=float(o["radius"]))
         elif t == "plane":
             obj = dict(type="plane", point=_vec(o["point"]), normal=_norm(_vec(o["normal"])))
+        elif t == "rectangle":
+            obj = dict(type="rectangle", p0=_vec(o["p0"]), a=_vec(o["a"]), b=_vec(o["b"]))
         elif t == "mesh":
             extra = set(o) - {"type", "file", "material"}
             if extra:
                 raise Unsupported(f"mesh keys {sorted(extra)} (only file and material)")
             f = Path(o["file"])
             f = f if f.is_absolute() or base is None else Path(base) / f
-            bounds, normals = ply_info(f)
-            obj = dict(type="mesh", file=str(f.resolve()), bounds=bounds, normals=normals)
+            fmt = f.suffix.lower().lstrip(".")
+            if fmt not in ("ply", "obj"):
+                raise Unsupported(f"mesh file {f.name} (only .ply and .obj)")
+            bounds, normals = ply_info(f) if fmt == "ply" else obj_info(f)
+            obj = dict(type="mesh", file=str(f.resolve()), format=fmt, bounds=bounds,
+                       normals=normals)
         else:
             raise Unsupported(f"object type {t!r}")
         obj["material"] = mat
@@ -342,10 +461,10 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
         raise Unsupported("ambient light with ka > 0 has no Mitsuba equivalent "
                           "(use --strip-ambient, or a scene without ambient light)")
     for l in sc.lights:
-        if l["type"] == "point" and l["falloff"] != "inverse_square":
-            raise Unsupported('point light with falloff = "none"')
         if m == "lit" and not l["shadows"]:
             raise Unsupported("a light with shadows = false (Mitsuba always tests visibility)")
+        if l["type"] == "area" and m == "lit" and sc.integrator == "raycast":
+            raise Unsupported("an area light under `raycast` (raggio lights from its centre)")
 
     extent = sc.extent()
     ww, _ = sc.window
@@ -353,14 +472,23 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
     sampler, note = sampler_dict(sc)
     if note:
         notes.append(note)
+    look = T().look_at(origin=sc.eye, target=sc.look_at, up=sc.up)
+    if sc.camera == "orthographic":
+        sensor = {"type": "orthographic", "near_clip": sc.epsilon, "far_clip": 4.0 * extent,
+                  "to_world": look @ T().scale([half, half, 1.0])}
+    else:
+        # Perspective: Mitsuba's fov along the film's x axis is raggio's horizontal one.
+        # The near clip, a thousandth of the distance looked at, stays well above
+        # float32's resolution of the projection; no bench scene has geometry that near
+        # the eye. The far clip lies beyond everything, also the meshes whose box is not
+        # read (ASCII PLY).
+        sensor = {"type": "perspective", "fov": sc.fov_x(), "fov_axis": "x",
+                  "near_clip": 1e-3 * math.dist(sc.eye, sc.look_at),
+                  "far_clip": 1e3 * extent, "to_world": look}
     d: dict = {
         "type": "scene",
         "sensor": {
-            "type": "orthographic",
-            "near_clip": sc.epsilon,
-            "far_clip": 4.0 * extent,
-            "to_world": T().look_at(origin=sc.eye, target=sc.look_at, up=sc.up)
-            @ T().scale([half, half, 1.0]),
+            **sensor,
             "film": {
                 "type": "hdrfilm",
                 "width": sc.width,
@@ -375,6 +503,12 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
     if m == "flat":
         d["integrator"] = {"type": "aov", "aovs": "albedo:albedo"}
     else:
+        # One emitter sample per camera sample: Mitsuba picks one light at random and
+        # divides by the chance, raggio samples every light (`samples` times an area
+        # light): the same expectation, and with several lights fewer shadow rays and
+        # more noise on Mitsuba's side. Not emitter_samples = the number of lights:
+        # Mitsuba 3.9.1's `direct` does not divide delta lights' samples by it (the
+        # image of a point light comes out that many times too bright).
         d["integrator"] = {"type": "direct", "emitter_samples": 1, "bsdf_samples": 0}
 
     def bsdf(mat: Material) -> dict:
@@ -395,7 +529,10 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
             d[key] = {"type": "sphere", "center": o["center"], "radius": o["radius"],
                       "bsdf": bsdf(o["material"])}
         elif o["type"] == "mesh":
-            d[key] = {"type": "ply", "filename": o["file"], "face_normals": not o["normals"],
+            d[key] = {"type": o["format"], "filename": o["file"],
+                      "face_normals": not o["normals"], "bsdf": bsdf(o["material"])}
+        elif o["type"] == "rectangle":
+            d[key] = {"type": "rectangle", "to_world": _parallelogram(T, o),
                       "bsdf": bsdf(o["material"])}
         else:
             p, n = o["point"], o["normal"]
@@ -406,8 +543,17 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
         for i, l in enumerate(sc.lights):
             key = f"light{i:03d}_{l['type']}"
             if l["type"] == "point":
+                k = 1.0 if l["falloff"] == "inverse_square" else _far_light_scale(sc, l)
                 d[key] = {"type": "point", "position": l["position"],
-                          "intensity": {"type": "rgb", "value": l["radiance"]}}
+                          "intensity": {"type": "rgb", "value": [k * c for c in l["radiance"]]}}
+            elif l["type"] == "area":
+                # raggio adds the light's surface as an emissive object that reflects
+                # nothing: Mitsuba's emitter shape, with a black BSDF.
+                d[key] = {"type": "rectangle", "to_world": _parallelogram(T, l),
+                          "emitter": {"type": "area",
+                                      "radiance": {"type": "rgb", "value": l["radiance"]}},
+                          "bsdf": {"type": "diffuse",
+                                   "reflectance": {"type": "rgb", "value": [0.0, 0.0, 0.0]}}}
             else:
                 d[key] = {"type": "directional", "direction": l["direction"],
                           "irradiance": {"type": "rgb", "value": l["irradiance"]}}
@@ -416,9 +562,131 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
     return d, notes
 
 
+def _parallelogram(T, o: dict):
+    """Mitsuba's rectangle ([-1, 1]² in z = 0, normal +z) onto p0 + [0, 1]·a + [0, 1]·b,
+    its normal along a × b (the side raggio's area light emits from)."""
+    p, a, b = o["p0"], o["a"], o["b"]
+    if abs(sum(x * y for x, y in zip(a, b))) > 1e-9 * math.hypot(*a) * math.hypot(*b):
+        raise Unsupported("a parallelogram that is not a rectangle (Mitsuba's rectangle "
+                          "shape assumes right angles for its area)")
+    n = _norm(_cross(a, b))
+    c = [pi + 0.5 * (ai + bi) for pi, ai, bi in zip(p, a, b)]
+    m = [[0.5 * a[i], 0.5 * b[i], n[i], c[i]] for i in range(3)] + [[0.0, 0.0, 0.0, 1.0]]
+    return T(m)
+
+
+def _far_light_scale(sc: Scene, l: dict) -> float:
+    """The r² that turns a no-falloff point light into Mitsuba's inverse-square one at
+    the centre of the scene's box; Unsupported unless r² varies by less than
+    FAR_LIGHT_TOLERANCE over the box (the light is far away: then both agree)."""
+    box = sc.box()
+    if box is None:
+        raise Unsupported('falloff = "none" in a scene without a bounded box')
+    lo, hi = box
+    centre = [0.5 * (x + y) for x, y in zip(lo, hi)]
+    half_diag = 0.5 * math.dist(lo, hi)
+    r = math.dist(l["position"], centre)
+    if not r > half_diag or (r / (r - half_diag)) ** 2 - 1.0 > FAR_LIGHT_TOLERANCE:
+        raise Unsupported(f'falloff = "none" on a light {r:g} from a scene {half_diag:g} '
+                          "in radius (Mitsuba's point lights fall off; place it farther)")
+    return r * r
+
+
+# ---------------------------------------------------------------------------------------
+# NFF (Haines' SPD format), read as raggio imports it
+
+
+def read_nff(path: str | Path) -> Scene:
+    """An NFF file as raggio's import maps it (crates/raggio/src/scene/nff.rs and
+    docs/scene-format.md, *NFF import*): `v` a pinhole camera whose image height
+    subtends `angle` (pixel size 1, view-plane distance (vres/2)/tan(angle/2)), `b` the
+    background, `l` point lights of intensity π/√n and no falloff, `f` fills (matte only:
+    Ks = 0 and T = 0; other fills are Unsupported), `s` spheres, `p` polygons
+    (parallelograms only: Mitsuba gets a rectangle). Cones and patches are Unsupported.
+    1 sample per pixel, as raggio's import."""
+    toks = []
+    for line in Path(path).read_text().splitlines():
+        toks += line.split("#", 1)[0].split()
+    pos = 0
+
+    def take(n: int) -> list:
+        nonlocal pos
+        pos += n
+        return toks[pos - n:pos]
+
+    def nums(n: int) -> list:
+        return [float(x) for x in take(n)]
+
+    view, background, lights, objects = {}, [0.0, 0.0, 0.0], [], []
+    mat = Material("matte", [1.0, 1.0, 1.0], 0.0, 1.0)
+    while pos < len(toks):
+        t = take(1)[0]
+        if t == "v":
+            for _ in range(6):
+                k = take(1)[0]
+                view[k] = ([int(x) for x in take(2)] if k == "resolution"
+                           else nums(1)[0] if k in ("angle", "hither") else nums(3))
+        elif t == "b":
+            background = nums(3)
+        elif t == "l":
+            p = nums(3)
+            # An optional colour: three numbers before the next keyword.
+            has_color = all(_is_number(x) for x in toks[pos:pos + 3]) and len(toks) >= pos + 3
+            lights.append((p, nums(3) if has_color else [1.0, 1.0, 1.0]))
+        elif t == "f":
+            r, g, b, kd, ks, _shine, tr, _ior = nums(8)
+            if ks > 0 or tr > 0:
+                raise Unsupported("an NFF fill with Ks > 0 or T > 0 (raggio: reflective or "
+                                  "transparent; Mitsuba's `direct` has no secondary rays)")
+            mat = Material("matte", [r, g, b], 0.0, kd)
+        elif t == "s":
+            x, y, z, rad = nums(4)
+            objects.append(dict(type="sphere", center=[x, y, z], radius=abs(rad), material=mat))
+        elif t == "p":
+            n = int(take(1)[0])
+            vs = [nums(3) for _ in range(n)]
+            e1 = [q - p for p, q in zip(vs[0], vs[1])]
+            e3 = [q - p for p, q in zip(vs[0], vs[-1])]
+            opposite = [p + a + b for p, a, b in zip(vs[0], e1, e3)]
+            if n != 4 or math.dist(opposite, vs[2]) > 1e-9 * (1 + math.hypot(*e1)):
+                raise Unsupported("an NFF polygon that is not a parallelogram")
+            objects.append(dict(type="rectangle", p0=vs[0], a=e1, b=e3, material=mat))
+        else:
+            raise Unsupported(f"NFF entity {t!r}")
+    w, h = view["resolution"]
+    d = 0.5 * h / math.tan(math.radians(0.5 * view["angle"]))
+    sc = Scene(width=w, height=h, pixel_size=1.0, samples=1, sampler="jittered",
+               eye=view["from"], look_at=view["at"], up=view["up"], background=background,
+               epsilon=EPSILON, ambient=[0.0, 0.0, 0.0], camera="pinhole", distance=d,
+               integrator="whitted")
+    k = math.pi / math.sqrt(len(lights)) if lights else 0.0
+    sc.lights = [_point_light(p, [k * c for c in color], "none", True) for p, color in lights]
+    sc.objects = objects
+    for o in objects:
+        if o["material"] not in sc.materials:
+            sc.materials.append(o["material"])
+    return sc
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def read(path: str | Path, base: Path | None = None) -> Scene:
+    """Any scene file raggio renders: NFF by its extension, else TOML or JSON."""
+    path = Path(path)
+    if path.suffix.lower() == ".nff":
+        return read_nff(path)
+    return parse(load(path), path.parent if base is None else base)
+
+
 if __name__ == "__main__":  # a quick look: python scenes.py SCENE.toml
     import sys
 
-    s = parse(load(sys.argv[1]), Path(sys.argv[1]).parent)
+    s = read(sys.argv[1])
     print(s)
     print("mode:", mode(s), "window:", s.window, "extent:", s.extent())
