@@ -598,11 +598,13 @@ def report(rows: list[dict], rays: dict | None, meta: dict) -> None:
     log("")
     log("| case | size | raggio load s | raggio render s | Mitsuba llvm render s "
         "| speed-up render | raggio process s | Mitsuba process s | speed-up process "
-        "| Mitsuba load_dict s | relRMSE (noise) | Mitsuba scalar render s | load avg before → after |")
-    log("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+        "| Mitsuba load_dict s | CPU s raggio process / Mitsuba render | relRMSE (noise) "
+        "| Mitsuba scalar render s | load avg before → after |")
+    log("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for r in rows:
         head = f"| ({r['case']}) {r['title']} | {r['size']} |"
         tail = (f" {r['mitsuba_load_s']:.3f} |"
+                + f" {fmt(r.get('raggio_process_cpu_s'), '.2f')} / {r['mitsuba_render_cpu_s']:.2f} |"
                 + (f" {r['relrmse']:.2e} ({r['noise_relrmse']:.2e}) |" if "relrmse" in r
                    else f" – ({r['noise_relrmse']:.2e}) |")
                 + f" {fmt(r.get('scalar_render_s'), '.2f')} |"
@@ -647,7 +649,8 @@ def report(rows: list[dict], rays: dict | None, meta: dict) -> None:
         kv = {"case": r["case"]}
         for k in ("raggio_load_s", "raggio_render_s", "mitsuba_render_s", "speedup_render",
                   "raggio_process_s", "mitsuba_process_s", "speedup_process",
-                  "mitsuba_load_s", "relrmse", "noise_relrmse", "scalar_render_s"):
+                  "mitsuba_load_s", "raggio_process_cpu_s", "mitsuba_render_cpu_s",
+                  "relrmse", "noise_relrmse", "scalar_render_s"):
             if r.get(k) is not None:
                 kv[k] = f"{r[k]:.4g}"
         kv["load_before"] = r["load_before"].replace(" ", ",")
