@@ -1,7 +1,7 @@
 //! The world: objects with their materials, lights and the background (seed §1, §6),
 //! and the index that finds the nearest of them along a ray.
 
-use crate::accel::{Bvh, Primitive};
+use crate::accel::{Customs, MeshAccel, MeshPart, CUSTOM_HIT};
 use crate::color::Color;
 use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
@@ -80,22 +80,32 @@ impl PartialEq for World {
     }
 }
 
-/// Up to this many bounded objects are tested one after the other; more go into a
-/// BVH. Below it a tree's box tests cost more than they save: the seed's scenes have
-/// three objects, and a sphere test is about as dear as a box test.
+/// Up to this many bounded objects are tested one after the other when none is a
+/// mesh; more, or any mesh, go into the scene's accelerator. Below it a tree's box
+/// tests cost more than they save: the seed's scenes have three objects, and a sphere
+/// test is about as dear as a box test.
 pub const LINEAR_MAX: usize = 8;
 
 /// How the nearest-hit search reaches the objects (built by [`World::set_objects`]).
 ///
 /// Spheres and planes, the seed's shapes, are copied into arrays of their own and
 /// tested in loops without a call, so the ray stays in registers (a call anywhere in
-/// the loop, even on a path never taken, made the compiler spill the ray around it:
-/// +45% time on the flat seed scene); every other shape goes through
-/// [`Geometry::hit_part`] out of line. Unbounded objects (planes) are always tested
-/// one by one; bounded ones too while there are at most [`LINEAR_MAX`] of them, and
-/// otherwise through a BVH over their boxes (pbrt-v4 §7.3). A mesh or an instance is
-/// one object of that BVH with its own hierarchy inside, shared between instances:
-/// the two-level scheme of pbrt-v4 §7.1.4.
+/// the loop, even on a path never taken, made the compiler spill the ray around it);
+/// every other shape goes through [`Geometry::hit_part`] out of line. Unbounded
+/// objects (planes) are always tested one by one; bounded ones too while there are at
+/// most [`LINEAR_MAX`] of them and none is a mesh. Otherwise every bounded object is
+/// in one accelerator over the scene ([`MeshAccel::build_scene`], as Embree's scene
+/// and pbrt-v4's aggregate, §7.1.4): the triangles of the meshes placed directly in
+/// the world, numbered in one sequence, and every other bounded object as a custom
+/// primitive tested through [`Customs`] (an instance, with the shared hierarchy of
+/// its shape inside: the accelerator is then the TLAS). A ray is set up once for the
+/// whole scene.
+///
+/// Ties: each object has a range of *keys* in scene order (a mesh in the accelerator
+/// one per triangle, any other object one), and the accelerator gives an exact tie in
+/// `t` to the smaller key, so the first object in the scene still wins it, as
+/// [`Best::offer`] decides between the passes; within one mesh, the triangle with the
+/// smaller number.
 #[derive(Clone, Debug, Default, PartialEq)]
 struct Index {
     /// Spheres tested one by one, with their object indices, in object order.
@@ -105,49 +115,67 @@ struct Index {
     /// Other objects tested one by one (unbounded ones, and bounded ones in the linear
     /// case), in object order.
     others: Vec<u32>,
-    /// The hierarchy over the bounded objects when there are more than [`LINEAR_MAX`];
-    /// empty otherwise. Its primitive `k` is `bvh_prims[k]`.
-    bvh: Bvh,
-    /// The BVH's primitives in leaf order, spheres copied in (a leaf's spheres are then
-    /// adjacent in memory, and a million-sphere scene reads 40 bytes per sphere test
-    /// instead of a whole `Object`).
+    /// The accelerator over the bounded objects when they are not tested one by one;
+    /// empty otherwise. Its custom primitive `k` is `bvh_prims[k]`.
+    accel: MeshAccel,
+    /// The accelerator's custom primitives in leaf order, spheres copied in (a leaf's
+    /// spheres are then adjacent in memory, and a million-sphere scene reads 40 bytes
+    /// per sphere test instead of a whole `Object`); then one [`BvhPrim::Mesh`] per
+    /// mesh whose triangles it holds, in object order. Empty exactly when the
+    /// accelerator is.
     bvh_prims: Vec<BvhPrim>,
+    /// The first key of each object (in scene order, increasing), when there is an
+    /// accelerator.
+    keys: Vec<u32>,
 }
 
-/// A primitive of the world's BVH.
+/// A primitive of the world's accelerator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum BvhPrim {
     /// A sphere, with its object index.
     Sphere(Sphere, u32),
     /// Any other object, by index.
     Other(u32),
-}
-
-/// A bounded object as a BVH primitive.
-struct Boxed(Aabb);
-
-impl Primitive for Boxed {
-    fn bounds(&self) -> Aabb {
-        self.0
-    }
+    /// A mesh whose triangles the accelerator holds, by object index (not a custom
+    /// primitive: the list's tail, which maps a triangle's key back to its object).
+    Mesh(u32),
 }
 
 impl Index {
-    /// Sorts the objects into the arrays above. The BVH is built on the current rayon
-    /// pool (call inside `ThreadPool::install` to choose the threads).
+    /// Sorts the objects into the arrays above. The accelerator, and the hierarchies
+    /// of instanced meshes, are built on the current rayon pool (call inside
+    /// `ThreadPool::install` to choose the threads).
     fn build(objects: &[Object]) -> Index {
         let mut index = Index::default();
         let bounds: Vec<Option<Aabb>> = objects.iter().map(|o| o.geometry.bounds()).collect();
         let bounded = bounds.iter().filter(|b| b.is_some()).count();
-        let linear = bounded <= LINEAR_MAX;
+        let meshes = objects
+            .iter()
+            .any(|o| matches!(o.geometry, Geometry::Mesh(_)));
+        let linear = bounded <= LINEAR_MAX && !meshes;
         let mut boxes = Vec::new();
         let mut prims = Vec::new();
+        let mut parts = Vec::new();
+        let mut key = 0u64;
         for (i, (o, b)) in objects.iter().zip(&bounds).enumerate() {
             let i = i as u32;
+            let first = u32::try_from(key).expect("fewer than 2³² triangles in a scene");
+            let mut keys = 1;
             match (&o.geometry, b) {
                 (Geometry::Plane(p), _) => index.planes.push((*p, i)),
+                (Geometry::Mesh(m), Some(_)) if !linear => {
+                    parts.push((m.triangles().clone(), first, i));
+                    keys = m.triangles().triangle_count().max(1) as u64;
+                }
                 (g, Some(b)) if !linear => {
-                    boxes.push(Boxed(*b));
+                    if let Geometry::Instance(inst) = g {
+                        // The shared hierarchy of an instanced mesh is built now, on
+                        // the build's pool, rather than by the first ray.
+                        if let Geometry::Mesh(m) = &*inst.shape {
+                            m.blas();
+                        }
+                    }
+                    boxes.push(*b);
                     prims.push(match g {
                         Geometry::Sphere(s) => BvhPrim::Sphere(*s, i),
                         _ => BvhPrim::Other(i),
@@ -156,13 +184,95 @@ impl Index {
                 (Geometry::Sphere(s), _) => index.spheres.push((*s, i)),
                 _ => index.others.push(i),
             }
+            index.keys.push(first);
+            key += keys;
         }
-        if !boxes.is_empty() {
-            index.bvh = Bvh::build(&boxes);
-            let order = index.bvh.renumber_in_leaf_order();
+        if linear {
+            index.keys.clear();
+        } else {
+            index.keys.shrink_to_fit();
+            let meshes: Vec<MeshPart> = parts
+                .iter()
+                .map(|(m, key, _)| MeshPart { mesh: m, key: *key })
+                .collect();
+            let (accel, order) = MeshAccel::build_scene(&meshes, &boxes);
+            index.accel = accel;
             index.bvh_prims = order.iter().map(|&k| prims[k as usize]).collect();
+            index
+                .bvh_prims
+                .extend(parts.iter().map(|&(_, _, i)| BvhPrim::Mesh(i)));
+            index.bvh_prims.shrink_to_fit();
         }
         index
+    }
+
+    /// Heap bytes of the index (the arrays and the accelerator; not the objects).
+    fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.spheres.capacity() * size_of::<(Sphere, u32)>()
+            + self.planes.capacity() * size_of::<(Plane, u32)>()
+            + self.others.capacity() * size_of::<u32>()
+            + self.accel.memory_bytes()
+            + self.bvh_prims.capacity() * size_of::<BvhPrim>()
+            + self.keys.capacity() * size_of::<u32>()
+    }
+
+    /// The object of key `key`, and the part: a mesh's triangle from the key, another
+    /// object's from `part`.
+    #[inline]
+    fn object_of(&self, key: u32, part: u32, custom: bool) -> (u32, u32) {
+        let i = self.keys.partition_point(|&k| k <= key).saturating_sub(1);
+        if custom {
+            (i as u32, part)
+        } else {
+            (i as u32, key - self.keys[i])
+        }
+    }
+
+    /// The key of object `i` (for a hit found before the accelerator: a plane's).
+    #[inline]
+    fn key_of(&self, i: u32) -> u32 {
+        self.keys.get(i as usize).copied().unwrap_or(u32::MAX)
+    }
+}
+
+/// The world's custom primitives as the accelerator tests them: `k` is
+/// `bvh_prims[k]`, tested with the world's `epsilon` as `t_min`.
+struct WorldCustoms<'a> {
+    world: &'a World,
+}
+
+impl Customs for WorldCustoms<'_> {
+    #[inline]
+    fn len(&self) -> u32 {
+        self.world.index.accel.customs() as u32
+    }
+
+    #[inline]
+    fn nearest(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, u32)> {
+        let ix = &self.world.index;
+        match ix.bvh_prims.get(k as usize)? {
+            BvhPrim::Sphere(s, i) => Some((s.hit_t(ray, t_min, t_max)?, ix.key_of(*i), 0)),
+            BvhPrim::Other(i) => {
+                let g = &self.world.objects[*i as usize].geometry;
+                let (t, part) = g.hit_part(ray, t_min, t_max)?;
+                Some((t, ix.key_of(*i), part))
+            }
+            BvhPrim::Mesh(_) => None,
+        }
+    }
+
+    #[inline]
+    fn occludes(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let ix = &self.world.index;
+        match ix.bvh_prims.get(k as usize) {
+            Some(BvhPrim::Sphere(s, _)) => s.occludes(ray, t_min, t_max),
+            Some(BvhPrim::Other(i)) => {
+                let g = &self.world.objects[*i as usize].geometry;
+                g.occludes(ray, t_min, t_max)
+            }
+            _ => false,
+        }
     }
 }
 
@@ -505,7 +615,7 @@ impl World {
         out
     }
 
-    /// The rest of [`World::nearest_t`]: the other shapes, and the BVH.
+    /// The rest of [`World::nearest_t`]: the other shapes, and the accelerator.
     #[inline(never)]
     fn nearest_rest(&self, ray: &Ray, best: &mut Best) {
         let eps = self.epsilon;
@@ -518,19 +628,113 @@ impl World {
         if ix.bvh_prims.is_empty() {
             return;
         }
-        ix.bvh.nearest(ray, eps, best.t, |k, ray, t_max| {
-            let (t, i, part) = match ix.bvh_prims[k as usize] {
-                BvhPrim::Sphere(s, i) => (s.hit_t(ray, eps, t_max)?, i, 0),
-                BvhPrim::Other(i) => {
-                    let (t, part) = self.objects[i as usize]
-                        .geometry
-                        .hit_part(ray, eps, t_max)?;
-                    (t, i, part)
+        let cust = WorldCustoms { world: self };
+        let key = if best.object == u32::MAX {
+            u32::MAX
+        } else {
+            ix.key_of(best.object)
+        };
+        if let Some(hit) = ix.accel.nearest_with(&cust, ray, eps, best.t, key) {
+            self.take_accel_hit(hit, best);
+        }
+    }
+
+    /// An accelerator hit `(t, key, b)` (nearer than `best`, or as near with a smaller
+    /// key) as the nearest hit.
+    #[inline]
+    fn take_accel_hit(&self, (t, key, b): (f64, u32, [f64; 2]), best: &mut Best) {
+        let custom = b[1] == CUSTOM_HIT;
+        let (object, part) = self.index.object_of(key, b[0] as u32, custom);
+        *best = Best { t, object, part };
+    }
+
+    /// [`World::nearest_t`] of each ray, bit for bit, into `out` (one per ray): the
+    /// accelerator's part in packets of eight coherent rays where they are
+    /// ([`MeshAccel::nearest_many_with`]); planes and the shapes tested one by one
+    /// first, ray by ray. For a camera's rays, or any other batch in which
+    /// neighbours are alike.
+    ///
+    /// # Panics
+    /// If `out` is not as long as `rays`.
+    pub fn nearest_many(&self, rays: &[Ray], t_max: f64, out: &mut [Option<(f64, usize, u32)>]) {
+        assert_eq!(rays.len(), out.len(), "one result per ray");
+        let ix = &self.index;
+        if ix.bvh_prims.is_empty() {
+            for (o, r) in out.iter_mut().zip(rays) {
+                *o = self.nearest_t(r, t_max);
+            }
+            return;
+        }
+        // The passes before the accelerator's, in `nearest_t`'s order (its spheres are
+        // all in the accelerator).
+        debug_assert!(ix.spheres.is_empty());
+        let eps = self.epsilon;
+        const CHUNK: usize = 64;
+        let cust = WorldCustoms { world: self };
+        let mut best = [Best {
+            t: t_max,
+            object: u32::MAX,
+            part: 0,
+        }; CHUNK];
+        let mut init = [(0.0, 0u32); CHUNK];
+        let mut hits = [None; CHUNK];
+        for (rays, out) in rays.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let n = rays.len();
+            for (k, ray) in rays.iter().enumerate() {
+                let b = &mut best[k];
+                *b = Best {
+                    t: t_max,
+                    object: u32::MAX,
+                    part: 0,
+                };
+                for (p, i) in &ix.planes {
+                    if let Some(t) = p.hit_t(ray, eps, b.t) {
+                        b.offer(t, *i, 0);
+                    }
                 }
-            };
-            // The BVH keeps a hit at `t <= t_max`; `offer` decides ties by object.
-            best.offer(t, i, part).then_some(t)
-        });
+                for &i in &ix.others {
+                    let g = &self.objects[i as usize].geometry;
+                    if let Some((t, part)) = g.hit_part(ray, eps, b.t) {
+                        b.offer(t, i, part);
+                    }
+                }
+                let key = if b.object == u32::MAX {
+                    u32::MAX
+                } else {
+                    ix.key_of(b.object)
+                };
+                init[k] = (b.t, key);
+            }
+            ix.accel
+                .nearest_many_with(&cust, rays, eps, &init[..n], &mut hits[..n]);
+            for k in 0..n {
+                if let Some(h) = hits[k] {
+                    self.take_accel_hit(h, &mut best[k]);
+                }
+                let b = best[k];
+                out[k] = (b.object != u32::MAX).then_some((b.t, b.object as usize, b.part));
+            }
+        }
+    }
+
+    /// [`World::occluded`] of each ray `rays[k]` with its own `t_max[k]`, into
+    /// `out[k]`, with the same answers. Shadow rays go one by one: the packet
+    /// traversal finds nearest hits only.
+    ///
+    /// # Panics
+    /// If the three slices' lengths differ.
+    pub fn occluded_many(&self, rays: &[Ray], t_max: &[f64], out: &mut [bool]) {
+        assert!(rays.len() == t_max.len() && rays.len() == out.len());
+        for ((o, r), &t) in out.iter_mut().zip(rays).zip(t_max) {
+            *o = self.occluded(r, t);
+        }
+    }
+
+    /// Heap bytes of the index over the objects: the arrays of the shapes tested one
+    /// by one and the scene's accelerator (not the objects themselves, nor their
+    /// meshes: [`crate::geometry::Mesh::memory_bytes`]).
+    pub fn index_memory_bytes(&self) -> usize {
+        self.index.memory_bytes()
     }
 
     /// The full hit record of object `object` at parameter `t` of `ray`, on the part
@@ -682,14 +886,9 @@ impl World {
             .iter()
             .any(|&i| self.objects[i as usize].geometry.occludes(ray, eps, t_max))
             || (!ix.bvh_prims.is_empty()
-                && ix.bvh.any(ray, eps, t_max, |k, ray, t_max| {
-                    match ix.bvh_prims[k as usize] {
-                        BvhPrim::Sphere(s, _) => s.occludes(ray, eps, t_max),
-                        BvhPrim::Other(i) => {
-                            self.objects[i as usize].geometry.occludes(ray, eps, t_max)
-                        }
-                    }
-                }))
+                && ix
+                    .accel
+                    .any_with(&WorldCustoms { world: self }, ray, eps, t_max))
     }
 
     /// Whether the light at `target` (at distance `t_max` along the unit direction `wi`,

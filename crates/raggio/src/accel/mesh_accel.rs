@@ -56,6 +56,10 @@ struct Overflow;
 #[cfg(test)]
 static RESTARTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
+/// The number of per-ray setups, one per query of a non-empty tree (for the tests).
+#[cfg(test)]
+pub(crate) static SETUPS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// An eight-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
 /// the vertices, so queries need only the ray.
 ///
@@ -88,6 +92,8 @@ pub struct MeshAccel {
     leaves: Vec<u32>,
     /// The number of triangles.
     len: usize,
+    /// The number of custom primitives.
+    customs: usize,
     /// Whether queries take the AVX2 traversal ([`MeshAccel::set_avx2`]).
     avx2: bool,
 }
@@ -145,43 +151,191 @@ const fn table_words(n: usize, nv: usize) -> usize {
 /// A hit as the queries return it: `t`, the triangle, barycentrics 1 and 2.
 type Hit = (f64, u32, [f64; 2]);
 
-/// A triangle as the binary build sees it: its number and the mesh, which give its box
-/// and centroid on demand (16 bytes a triangle instead of a 72-byte copy of both, i.e.
-/// 94 MB less peak memory on 1.3 M triangles: the build reads each once).
-struct TriRef<'a> {
-    mesh: &'a TriangleMesh,
-    t: usize,
+/// The triangles of one mesh as [`MeshAccel::build_scene`] takes them: the mesh, in
+/// world space, and the key of its first triangle (triangle `t` gets key `key + t`).
+#[derive(Clone, Copy, Debug)]
+pub struct MeshPart<'a> {
+    /// The mesh.
+    pub mesh: &'a TriangleMesh,
+    /// The key of its triangle 0.
+    pub key: u32,
 }
 
-impl Primitive for TriRef<'_> {
+/// The custom primitives of an accelerator: bounded shapes that the tree holds by
+/// number (in leaf order, [`MeshAccel::build_scene`]) and whose tests its owner
+/// supplies. A hit reports a *key*: on an exact tie in `t` the smaller key wins, for
+/// triangles and custom primitives alike (pbrt-v4's aggregate has no such rule; it
+/// is what keeps a world's "first object wins" across one tree).
+pub trait Customs {
+    /// Whether there may be any: `false` compiles the custom tests away.
+    const SOME: bool = true;
+
+    /// How many there are.
+    fn len(&self) -> u32;
+
+    /// The nearest hit of primitive `k` in `[t_min, t_max]`: `(t, key, part)`.
+    fn nearest(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, u32)>;
+
+    /// Whether primitive `k` is hit in `[t_min, t_max]`.
+    fn occludes(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> bool;
+}
+
+/// No custom primitives: a mesh's own accelerator.
+#[derive(Clone, Copy, Debug)]
+pub struct NoCustoms;
+
+impl Customs for NoCustoms {
+    const SOME: bool = false;
+
+    fn len(&self) -> u32 {
+        0
+    }
+
+    fn nearest(&self, _: u32, _: &Ray, _: f64, _: f64) -> Option<(f64, u32, u32)> {
+        None
+    }
+
+    fn occludes(&self, _: u32, _: &Ray, _: f64, _: f64) -> bool {
+        false
+    }
+}
+
+/// The second barycentric a custom primitive's hit carries (the first is its part):
+/// never a triangle's, whose barycentrics are not negative.
+pub const CUSTOM_HIT: f64 = -1.0;
+
+/// What the build reads: the meshes' triangles (primitive numbers `0..tris`, mesh by
+/// mesh), then the custom boxes.
+struct Source<'a> {
+    meshes: &'a [MeshPart<'a>],
+    /// The first primitive number of each mesh, and the total.
+    tri_start: Vec<u32>,
+    /// The first global vertex number of each mesh (vertex identity in a leaf table).
+    vert_start: Vec<u64>,
+    customs: &'a [Aabb],
+}
+
+/// A primitive as a leaf table stores it.
+#[derive(Clone, Copy)]
+enum Item {
+    /// A triangle: its corners' global vertex numbers and positions, and its key.
+    Tri([u64; 3], [[f32; 3]; 3], u32),
+    /// A custom primitive, by its number in the build's list.
+    Custom(u32),
+}
+
+impl<'a> Source<'a> {
+    fn new(meshes: &'a [MeshPart<'a>], customs: &'a [Aabb]) -> Source<'a> {
+        let mut tri_start = vec![0u32];
+        let mut vert_start = vec![0u64];
+        for m in meshes {
+            let t = tri_start.last().copied().unwrap_or(0) as usize + m.mesh.triangle_count();
+            tri_start.push(u32::try_from(t).expect("fewer than 2³² triangles"));
+            let v = vert_start.last().copied().unwrap_or(0) + m.mesh.positions().len() as u64;
+            vert_start.push(v);
+        }
+        Source {
+            meshes,
+            tri_start,
+            vert_start,
+            customs,
+        }
+    }
+
+    fn triangles(&self) -> usize {
+        self.tri_start.last().copied().unwrap_or(0) as usize
+    }
+
+    fn len(&self) -> usize {
+        self.triangles() + self.customs.len()
+    }
+
+    /// Mesh and triangle of primitive `p < triangles()`.
+    #[inline]
+    fn tri(&self, p: usize) -> (usize, usize) {
+        let m = if self.meshes.len() == 1 {
+            0
+        } else {
+            self.tri_start.partition_point(|&s| s as usize <= p) - 1
+        };
+        (m, p - self.tri_start[m] as usize)
+    }
+
+    fn item(&self, p: usize) -> Item {
+        if p >= self.triangles() {
+            return Item::Custom((p - self.triangles()) as u32);
+        }
+        let (m, t) = self.tri(p);
+        let mesh = self.meshes[m].mesh;
+        let idx = mesh.indices()[t];
+        let pos = idx.map(|v| mesh.positions()[v as usize]);
+        let base = self.vert_start[m];
+        let key = self.meshes[m].key.checked_add(t as u32);
+        Item::Tri(
+            idx.map(|v| base + u64::from(v)),
+            pos,
+            key.expect("fewer than 2³² keys"),
+        )
+    }
+}
+
+/// A primitive as the binary build sees it: its number and the source, which give its
+/// box and centroid on demand (16 bytes a triangle instead of a 72-byte copy of both,
+/// i.e. 94 MB less peak memory on 1.3 M triangles: the build reads each once).
+struct PrimRef<'a> {
+    src: &'a Source<'a>,
+    p: usize,
+}
+
+impl Primitive for PrimRef<'_> {
     #[inline]
     fn bounds(&self) -> Aabb {
-        self.mesh.triangle_bounds(self.t)
+        if self.p >= self.src.triangles() {
+            return self.src.customs[self.p - self.src.triangles()];
+        }
+        let (m, t) = self.src.tri(self.p);
+        self.src.meshes[m].mesh.triangle_bounds(t)
     }
     #[inline]
     fn centroid(&self) -> Point3 {
-        self.mesh.centroid(self.t)
+        if self.p >= self.src.triangles() {
+            return self.bounds().center();
+        }
+        let (m, t) = self.src.tri(self.p);
+        self.src.meshes[m].mesh.centroid(t)
     }
 }
 
 impl MeshAccel {
-    /// Builds the accelerator over all triangles of `mesh` on the current rayon pool
-    /// (call inside `ThreadPool::install` to choose it). Identical for any number of
-    /// threads.
+    /// Builds the accelerator over all triangles of `mesh` (keys: the triangle
+    /// numbers) on the current rayon pool (call inside `ThreadPool::install` to choose
+    /// it). Identical for any number of threads.
     pub fn build(mesh: &TriangleMesh) -> MeshAccel {
+        MeshAccel::build_scene(&[MeshPart { mesh, key: 0 }], &[]).0
+    }
+
+    /// Builds one accelerator over the triangles of all `meshes` and the custom
+    /// primitives with boxes `customs` (the scene's TLAS, pbrt-v4 §7.1.4, with the
+    /// meshes flattened into it as Embree's scenes do), on the current rayon pool;
+    /// identical for any number of threads. Returns it and the custom primitives in
+    /// leaf order: number `k` in the tree (the `k` of [`Customs::nearest`]) is
+    /// `customs[order[k]]`, so that a leaf's primitives are adjacent in the owner's
+    /// array too. Boxes must not be NaN.
+    pub fn build_scene(meshes: &[MeshPart], customs: &[Aabb]) -> (MeshAccel, Vec<u32>) {
         use rayon::prelude::*;
-        let refs: Vec<TriRef> = (0..mesh.triangle_count())
+        let src = Source::new(meshes, customs);
+        let refs: Vec<PrimRef> = (0..src.len())
             .into_par_iter()
-            .map(|t| TriRef { mesh, t })
+            .map(|p| PrimRef { src: &src, p })
             .collect();
         let bvh = Bvh::build(&refs);
         drop(refs);
         if bvh.is_empty() {
-            return MeshAccel::default();
+            return (MeshAccel::default(), Vec::new());
         }
         let bin = bvh.nodes();
         let mut nodes = Vec::with_capacity(bin.len() / 3 + 1);
-        let mut c = Collapse::new(bin, bvh.indices(), mesh);
+        let mut c = Collapse::new(bin, bvh.indices(), &src);
         if c.is_leaf(0) {
             let mut n = MeshNode::EMPTY;
             c.set_child(&mut n, 0, 0, 0);
@@ -195,12 +349,19 @@ impl MeshAccel {
         const { assert!(table_words(TABLE_TRIANGLES, TABLE_VERTICES) + ROW_PAD <= TABLE_SPAN) };
         leaves.extend([0; TABLE_SPAN]);
         leaves.shrink_to_fit();
-        MeshAccel {
+        let accel = MeshAccel {
             nodes,
             leaves,
-            len: mesh.triangle_count(),
+            len: src.triangles(),
+            customs: customs.len(),
             avx2: avx2_available(),
-        }
+        };
+        (accel, c.custom_order)
+    }
+
+    /// The number of custom primitives.
+    pub fn customs(&self) -> usize {
+        self.customs
     }
 
     /// The number of triangles.
@@ -208,9 +369,9 @@ impl MeshAccel {
         self.len
     }
 
-    /// Whether there are no triangles.
+    /// Whether there are no triangles and no custom primitives.
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.len == 0 && self.customs == 0
     }
 
     /// The triangle numbers of the leaf child `(offset, count)` of a node (`count` is
@@ -309,8 +470,9 @@ impl MeshAccel {
 
     /// Tests the `n` triangles over `nv` vertices of the leaf table at `g` one by one
     /// (each vertex projected into the ray's frame once), in order, against
-    /// `[t_min, *t_max]`; a hit shrinks `t_max` and becomes `best`. Returns whether
-    /// there was a hit (with `ANY`, stops at the first).
+    /// `[t_min, *t_max]`; a hit nearer than `best`, or as near with a smaller key
+    /// (`key0` until there is a `best`), shrinks `t_max` and becomes `best`. Returns
+    /// whether there was such a hit (with `ANY`, stops at the first hit).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn table_scalar<const ANY: bool>(
@@ -320,6 +482,7 @@ impl MeshAccel {
         t_min: f64,
         t_max: &mut f64,
         best: &mut Option<Hit>,
+        key0: u32,
     ) -> bool {
         let mut p = [[0.0; 3]; TABLE_VERTICES];
         let at = g + table_words(n, 0);
@@ -328,6 +491,7 @@ impl MeshAccel {
             let w = |a: usize| f64::from(f32::from_bits(rows[a * nv + i]));
             *q = rt.project(Point3::new(w(0), w(1), w(2)));
         }
+        let mut key = best.map_or(key0, |h| h.1);
         let mut found = false;
         for k in 0..n {
             let quad = g + 7 * (k / QUAD_LANES);
@@ -335,12 +499,72 @@ impl MeshAccel {
             // `& 7` drops the header bits and keeps the index in bounds.
             let at = |j: usize| p[((self.leaves[quad + j] >> lane) & 7) as usize];
             if let Some(h) = rt.intersect_projected(at(0), at(1), at(2), t_min, *t_max) {
-                *t_max = h.t;
-                *best = Some((
-                    h.t,
-                    self.leaves[quad + 3 + k % QUAD_LANES],
-                    [h.b[1], h.b[2]],
-                ));
+                let id = self.leaves[quad + 3 + k % QUAD_LANES];
+                if ANY || h.t < *t_max || id < key {
+                    *t_max = h.t;
+                    key = id;
+                    *best = Some((h.t, id, [h.b[1], h.b[2]]));
+                    found = true;
+                    if ANY {
+                        return true;
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    /// Custom primitive `c` against `[t_min, *t_max]`, as a triangle of a table: a hit
+    /// nearer than `best`, or as near with a smaller key (`key0` until there is a
+    /// `best`), shrinks `t_max` and becomes `best` (its part as the first
+    /// barycentric, [`CUSTOM_HIT`] as the second). With `ANY`, any hit does.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn offer_custom<C: Customs, const ANY: bool>(
+        cust: &C,
+        c: u32,
+        ray: &Ray,
+        t_min: f64,
+        t_max: &mut f64,
+        best: &mut Option<Hit>,
+        key0: u32,
+    ) -> bool {
+        if ANY {
+            let hit = cust.occludes(c, ray, t_min, *t_max);
+            if hit {
+                *best = Some((*t_max, c, [0.0, CUSTOM_HIT]));
+            }
+            return hit;
+        }
+        let Some((t, key, part)) = cust.nearest(c, ray, t_min, *t_max) else {
+            return false;
+        };
+        let take = t < *t_max || (t == *t_max && key < best.map_or(key0, |h| h.1));
+        if take {
+            *t_max = t;
+            *best = Some((t, key, [f64::from(part), CUSTOM_HIT]));
+        }
+        take
+    }
+
+    /// The custom primitives of the table at `g` (`n` of them, `nv` = 1) one by one, in
+    /// order, with [`MeshAccel::offer_custom`]: whether one became `best`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn table_custom<C: Customs, const ANY: bool>(
+        &self,
+        cust: &C,
+        ray: &Ray,
+        (g, n, _): (usize, usize, usize),
+        t_min: f64,
+        t_max: &mut f64,
+        best: &mut Option<Hit>,
+        key0: u32,
+    ) -> bool {
+        let mut found = false;
+        for k in 0..n {
+            let c = self.leaves[g + 7 * (k / QUAD_LANES) + 3 + k % QUAD_LANES];
+            if Self::offer_custom::<C, ANY>(cust, c, ray, t_min, t_max, best, key0) {
                 found = true;
                 if ANY {
                     return true;
@@ -348,6 +572,28 @@ impl MeshAccel {
             }
         }
         found
+    }
+
+    /// Every custom primitive, one by one: the query of a ray the triangle test
+    /// rejects (a zero or non-finite direction, a non-finite origin), which no
+    /// triangle can hit but a custom shape's own test decides about.
+    #[cold]
+    #[inline(never)]
+    fn customs_alone<C: Customs, const ANY: bool>(
+        cust: &C,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        key0: u32,
+    ) -> Option<Hit> {
+        let (mut t_max, mut best) = (t_max, None);
+        for c in 0..cust.len() {
+            if Self::offer_custom::<C, ANY>(cust, c, ray, t_min, &mut t_max, &mut best, key0) && ANY
+            {
+                break;
+            }
+        }
+        best
     }
 
     /// The `TABLE_SPAN` words from `g`, for the table there: one bounds check for the
@@ -368,6 +614,7 @@ impl MeshAccel {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn table_avx2<const ANY: bool, const N: usize>(
         &self,
         rt: &RayTri,
@@ -376,6 +623,7 @@ impl MeshAccel {
         t_min: f64,
         t_max: &mut f64,
         best: &mut Option<Hit>,
+        key0: u32,
     ) -> bool {
         let tab = self.table_span(g);
         let word = |i: usize| tab[i % TABLE_SPAN];
@@ -389,6 +637,7 @@ impl MeshAccel {
         // Local copies, kept in registers (through the references they were stored
         // and reloaded for every quad).
         let mut tm = *t_max;
+        let mut key = best.map_or(key0, |h| h.1);
         let mut hit = None;
         let mut quad = 0;
         let mut left = n;
@@ -400,7 +649,7 @@ impl MeshAccel {
                 // Rare (an edge function of zero): the whole table again, one by one,
                 // which is what this loop would have found.
                 Quad::Scalar => {
-                    return self.table_scalar::<ANY>(rt, (g, n, nv), t_min, t_max, best)
+                    return self.table_scalar::<ANY>(rt, (g, n, nv), t_min, t_max, best, key0)
                 }
                 Quad::Pass { mut mask, e, z } => {
                     while mask != 0 {
@@ -408,10 +657,14 @@ impl MeshAccel {
                         mask &= mask - 1;
                         let lane = |v: &[[f64; 4]; 3]| [v[0][k], v[1][k], v[2][k]];
                         if let Some(h) = rt.solve(lane(&e), lane(&z), t_min, tm) {
-                            tm = h.t;
-                            hit = Some((h.t, word(quad + 3 + k), [h.b[1], h.b[2]]));
-                            if ANY {
-                                break;
+                            let id = word(quad + 3 + k);
+                            if ANY || h.t < tm || id < key {
+                                tm = h.t;
+                                key = id;
+                                hit = Some((h.t, id, [h.b[1], h.b[2]]));
+                                if ANY {
+                                    break;
+                                }
                             }
                         }
                     }
@@ -434,51 +687,106 @@ impl MeshAccel {
     /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the
     /// barycentrics of vertices 1 and 2 (`b0 = 1 − b1 − b2`). `t` and the barycentrics
     /// are those of the `f64` watertight test, bit for bit; on a tie (a ray through a
-    /// shared edge) any of the triangles at that `t` may be reported.
+    /// shared edge) the triangle with the smallest number is reported.
     ///
     /// Near-first traversal: a node's hit children are sorted by entry distance, the
     /// farther ones pushed with it and skipped on pop once a nearer hit is known.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, [f64; 2])> {
-        self.query::<false>(ray, t_min, t_max)
+        self.query::<NoCustoms, false>(&NoCustoms, ray, t_min, t_max, u32::MAX)
+    }
+
+    /// The nearest hit of `ray` in `[t_min, t_max]` among the triangles and the custom
+    /// primitives `cust` that is nearer than `t_max` or at `t_max` with a key below
+    /// `key`: `(t, key, b)`, where `b` is a triangle's barycentrics 1 and 2, or for a
+    /// custom primitive its part and [`CUSTOM_HIT`]. One ray setup for the whole tree.
+    /// An exact tie in `t` goes to the smallest key.
+    #[inline]
+    pub fn nearest_with<C: Customs>(
+        &self,
+        cust: &C,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        key: u32,
+    ) -> Option<Hit> {
+        self.query::<C, false>(cust, ray, t_min, t_max, key)
+    }
+
+    /// Whether a triangle or a custom primitive of `cust` is hit in `[t_min, t_max]`
+    /// (shadow rays): stops at the first hit found, unordered.
+    #[inline]
+    pub fn any_with<C: Customs>(&self, cust: &C, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.query::<C, true>(cust, ray, t_min, t_max, u32::MAX)
+            .is_some()
     }
 
     /// The nearest hits of `rays` in `[t_min, t_max]`, in order, in `out` (cleared
-    /// first): for each ray what [`MeshAccel::nearest`] returns, with the same `t` and
-    /// barycentrics bit for bit (on a tie, a ray through a shared edge, either
-    /// triangle may be reported, as there).
+    /// first): for each ray what [`MeshAccel::nearest`] returns, bit for bit.
+    /// [`MeshAccel::nearest_many_with`] without custom primitives.
+    pub fn nearest_many(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut Vec<Option<Hit>>) {
+        out.clear();
+        out.resize(rays.len(), None);
+        let init = vec![(t_max, u32::MAX); rays.len()];
+        self.nearest_many_with(&NoCustoms, rays, t_min, &init, out);
+    }
+
+    /// For each ray `rays[i]`, with `init[i] = (t_max, key)`, what
+    /// [`MeshAccel::nearest_with`] returns, bit for bit, in `out[i]` (the three slices
+    /// have one length).
     ///
     /// With the AVX2 traversal, each run of eight consecutive rays goes through the tree
     /// as one packet when at least four of them have the same direction signs and
     /// dominant axis (`accel/mesh_accel/packet.rs`): faster for coherent rays, such as a
-    /// camera's through neighbouring pixels in order (1.4× on the benchmark's); other
+    /// camera's through neighbouring pixels in order (see `bench/README.md`); other
     /// rays go one by one, at `nearest`'s speed.
-    pub fn nearest_many(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut Vec<Option<Hit>>) {
-        out.clear();
-        out.reserve(rays.len());
+    ///
+    /// # Panics
+    /// If the slices' lengths differ.
+    pub fn nearest_many_with<C: Customs>(
+        &self,
+        cust: &C,
+        rays: &[Ray],
+        t_min: f64,
+        init: &[(f64, u32)],
+        out: &mut [Option<Hit>],
+    ) {
+        assert!(rays.len() == init.len() && rays.len() == out.len());
         #[cfg(target_arch = "x86_64")]
-        let rays = if self.avx2 && !self.nodes.is_empty() {
-            let (whole, rest) = rays.split_at(rays.len() - rays.len() % packet::PACKET);
+        let done = if self.avx2 && !self.nodes.is_empty() {
+            let whole = rays.len() - rays.len() % packet::PACKET;
             // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time CPUID
             // detection of every feature `many_avx2` enables) said yes.
             // Why `unsafe` (calling a `#[target_feature]` function needs it): packets
             // of coherent rays, measured in `bench/README.md`.
             #[allow(unsafe_code)]
             unsafe {
-                self.many_avx2(whole, t_min, t_max, out)
+                self.many_avx2(
+                    cust,
+                    &rays[..whole],
+                    t_min,
+                    &init[..whole],
+                    &mut out[..whole],
+                )
             };
-            rest
+            whole
         } else {
-            rays
+            0
         };
-        out.extend(rays.iter().map(|r| self.nearest(r, t_min, t_max)));
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = 0;
+        for ((o, r), &(t_max, key)) in out[done..].iter_mut().zip(&rays[done..]).zip(&init[done..])
+        {
+            *o = self.query::<C, false>(cust, r, t_min, t_max, key);
+        }
     }
 
     /// Whether any triangle is hit in `[t_min, t_max]` (shadow rays): stops at the
     /// first hit found, unordered.
     #[inline]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.query::<true>(ray, t_min, t_max).is_some()
+        self.query::<NoCustoms, true>(&NoCustoms, ray, t_min, t_max, u32::MAX)
+            .is_some()
     }
 
     /// Whether queries take the AVX2 box test (`accel/wide_avx.rs`); on by default
@@ -495,45 +803,67 @@ impl MeshAccel {
         self.avx2
     }
 
-    /// [`MeshAccel::nearest`], or with `ANY` [`MeshAccel::any`] (then the hit is some
-    /// hit, not the nearest): picks the traversal.
+    /// [`MeshAccel::nearest_with`], or with `ANY` [`MeshAccel::any_with`] (then the hit
+    /// is some hit, not the nearest): picks the traversal.
     #[inline(always)]
-    fn query<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+    fn query<C: Customs, const ANY: bool>(
+        &self,
+        cust: &C,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        key0: u32,
+    ) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
+        #[cfg(test)]
+        SETUPS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time CPUID
             // detection of every feature `query_avx2` enables) said yes.
             // Why `unsafe` at all (calling a `#[target_feature]` function needs it): on
-            // the benchmark's coherent rays the AVX2 traversal runs 23 % fewer
-            // instructions (callgrind on 200 K of them: 2 540 against 3 330 per ray) and
-            // was 15 % faster per core (`examples/trace_rays` with and without
-            // `--no-avx2`, medians of 8 alternating runs: 3.70 against 3.21 Mrays/s);
-            // the accelerator's only `unsafe` (the renderer's is `math/lanes_avx.rs`).
+            // the benchmark's coherent rays the AVX2 traversal runs fewer instructions
+            // and is faster per core (`bench/README.md`); the accelerator's only
+            // `unsafe` (the renderer's is `math/lanes_avx.rs`).
             #[allow(unsafe_code)]
-            return unsafe { self.query_avx2::<ANY>(ray, t_min, t_max) };
+            return unsafe { self.query_avx2::<C, ANY>(cust, ray, t_min, t_max, key0) };
         }
-        self.query_sse2::<ANY>(ray, t_min, t_max)
+        self.query_sse2::<C, ANY>(cust, ray, t_min, t_max, key0)
     }
 
     /// The query with the SSE2 box test (any ray, any CPU): the small stack first, the
     /// full one if it overflows.
     #[inline(always)]
-    fn query_sse2<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        let rt = RayTri::new(ray)?;
+    fn query_sse2<C: Customs, const ANY: bool>(
+        &self,
+        cust: &C,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        key0: u32,
+    ) -> Option<Hit> {
+        let Some(rt) = RayTri::new(ray) else {
+            return Self::customs_alone::<C, ANY>(cust, ray, t_min, t_max, key0);
+        };
         let rb = RayBox4::new(ray, t_min);
         // One closure per call (a shared one was not inlined: 38 % more instructions).
-        let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
-            self.table_scalar::<ANY>(&rt, g, t_min, t_max, best)
+        let group = |g: (usize, usize, usize), t_max: &mut f64, best: &mut Option<Hit>| {
+            if C::SOME && g.2 == 1 {
+                self.table_custom::<C, ANY>(cust, ray, g, t_min, t_max, best, key0)
+            } else {
+                self.table_scalar::<ANY>(&rt, g, t_min, t_max, best, key0)
+            }
         };
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
         let rank = |_: &_, _| (0, 0);
         match self.traverse::<SMALL_STACK, ANY, false>(limit, t_max, test, rank, |_| {}, group) {
             Ok(hit) => hit,
-            Err(Overflow) => self.query_sse2_deep::<ANY>(&rt, &rb, t_min, t_max),
+            Err(Overflow) => {
+                self.query_sse2_deep::<C, ANY>(cust, ray, &rt, &rb, t_min, t_max, key0)
+            }
         }
     }
 
@@ -542,17 +872,25 @@ impl MeshAccel {
     /// so that the closures of `query_sse2` are used once each and inlined.
     #[cold]
     #[inline(never)]
-    fn query_sse2_deep<const ANY: bool>(
+    #[allow(clippy::too_many_arguments)]
+    fn query_sse2_deep<C: Customs, const ANY: bool>(
         &self,
+        cust: &C,
+        ray: &Ray,
         rt: &RayTri,
         rb: &RayBox4,
         t_min: f64,
         t_max: f64,
+        key0: u32,
     ) -> Option<Hit> {
         #[cfg(test)]
         RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
-            self.table_scalar::<ANY>(rt, g, t_min, t_max, best)
+        let group = |g: (usize, usize, usize), t_max: &mut f64, best: &mut Option<Hit>| {
+            if C::SOME && g.2 == 1 {
+                self.table_custom::<C, ANY>(cust, ray, g, t_min, t_max, best, key0)
+            } else {
+                self.table_scalar::<ANY>(rt, g, t_min, t_max, best, key0)
+            }
         };
         let test = |n: &MeshNode, t32, t| rb.test(n, t32, t);
         let limit = |t| rb.limit(t);
@@ -565,29 +903,44 @@ impl MeshAccel {
     /// `f32` fast path (tiny directions, huge origins, `t_min < 0`).
     #[cold]
     #[inline(never)]
-    fn query_slow<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        self.query_sse2::<ANY>(ray, t_min, t_max)
+    fn query_slow<C: Customs, const ANY: bool>(
+        &self,
+        cust: &C,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        key0: u32,
+    ) -> Option<Hit> {
+        self.query_sse2::<C, ANY>(cust, ray, t_min, t_max, key0)
     }
 
     /// The query compiled for AVX2, with the eight-lane box test in one register and
     /// the four-lane triangle test. The per-ray setup is done here too, so that its
     /// results stay in registers (as a call from the baseline caller, `RayTri` and
-    /// `RayBox4` went through memory and were reloaded and broadcast here: about 150
-    /// instructions a ray, callgrind).
+    /// `RayBox4` went through memory and were reloaded and broadcast here).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
-    fn query_avx2<const ANY: bool>(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+    fn query_avx2<C: Customs, const ANY: bool>(
+        &self,
+        cust: &C,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        key0: u32,
+    ) -> Option<Hit> {
         let s = setup(ray, t_min);
         #[cfg(test)]
         super::wide_avx::check_setup(&s, ray, t_min);
         let (rt, r8) = match s {
-            Setup::Miss => return None,
-            Setup::Slow => return self.query_slow::<ANY>(ray, t_min, t_max),
+            Setup::Miss => return Self::customs_alone::<C, ANY>(cust, ray, t_min, t_max, key0),
+            Setup::Slow => return self.query_slow::<C, ANY>(cust, ray, t_min, t_max, key0),
             Setup::Fast(rt, r8) => (rt, r8),
         };
-        match self.traverse_avx2::<SMALL_STACK, ANY>(&rt, &r8, t_min, t_max) {
+        match self.traverse_avx2::<C, SMALL_STACK, ANY>(cust, ray, &rt, &r8, t_min, t_max, key0) {
             Ok(hit) => hit,
-            Err(Overflow) => self.query_avx2_deep::<ANY>(&rt, &r8, t_min, t_max),
+            Err(Overflow) => {
+                self.query_avx2_deep::<C, ANY>(cust, ray, &rt, &r8, t_min, t_max, key0)
+            }
         }
     }
 
@@ -598,16 +951,20 @@ impl MeshAccel {
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[cold]
     #[inline(never)]
-    fn query_avx2_deep<const ANY: bool>(
+    #[allow(clippy::too_many_arguments)]
+    fn query_avx2_deep<C: Customs, const ANY: bool>(
         &self,
+        cust: &C,
+        ray: &Ray,
         rt: &RayTri,
         r8: &RayBox8,
         t_min: f64,
         t_max: f64,
+        key0: u32,
     ) -> Option<Hit> {
         #[cfg(test)]
         RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.traverse_avx2::<STACK, ANY>(rt, r8, t_min, t_max)
+        self.traverse_avx2::<C, STACK, ANY>(cust, ray, rt, r8, t_min, t_max, key0)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
@@ -615,23 +972,29 @@ impl MeshAccel {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
-    fn traverse_avx2<const N: usize, const ANY: bool>(
+    #[allow(clippy::too_many_arguments)]
+    fn traverse_avx2<C: Customs, const N: usize, const ANY: bool>(
         &self,
+        cust: &C,
+        ray: &Ray,
         rt: &RayTri,
         r8: &RayBox8,
         t_min: f64,
         t_max: f64,
+        key0: u32,
     ) -> Result<Option<Hit>, Overflow> {
         // `_mm_prefetch` is a safe function, callable without `unsafe` only from a
         // function that enables its target feature (`sse`, implied by `avx2`), like
         // this one; so the SSE2 traversal, for CPUs without AVX2, does not prefetch.
-        // On the benchmark's random rays prefetching gave +33 % per core (0.71 → 0.94
-        // Mrays/s, medians of 5 alternating runs of `examples/trace_rays`), coherent
-        // rays unchanged (3.55 both; 3.7 % more instructions, callgrind).
+        // Prefetching pays on random rays (`bench/README.md`).
         let fetch = |p: *const u8| _mm_prefetch::<_MM_HINT_T0>(p.cast());
         let r4 = RayTri4::new(rt);
-        let group = |g, t_max: &mut f64, best: &mut Option<Hit>| {
-            self.table_avx2::<ANY, N>(rt, &r4, g, t_min, t_max, best)
+        let group = |g: (usize, usize, usize), t_max: &mut f64, best: &mut Option<Hit>| {
+            if C::SOME && g.2 == 1 {
+                self.table_custom::<C, ANY>(cust, ray, g, t_min, t_max, best, key0)
+            } else {
+                self.table_avx2::<ANY, N>(rt, &r4, g, t_min, t_max, best, key0)
+            }
         };
         let test = |n: &MeshNode, t32, _| r8.test::<ANY, N>(n, t32);
         let rank = |tn: &[f32; WIDTH], e| below(tn, e);
@@ -841,17 +1204,19 @@ fn avx2_available() -> bool {
 /// At most 85, so that a leaf's vertices have byte indices.
 pub const LEAF_MAX: u32 = 8;
 
-/// What the collapse needs per binary node: its subtree's triangle count and first
+/// What the collapse needs per binary node: its subtree's primitive count and first
 /// leaf slot.
 struct Collapse<'a> {
     bin: &'a [Node],
     count: Vec<u32>,
     first: Vec<u32>,
-    /// The binary BVH's triangle numbers in leaf order.
+    /// The binary BVH's primitive numbers in leaf order.
     order: &'a [u32],
-    mesh: &'a TriangleMesh,
+    src: &'a Source<'a>,
     /// The leaf blocks written so far.
     leaves: Vec<u32>,
+    /// The custom primitives' numbers in the order their tables were written.
+    custom_order: Vec<u32>,
 }
 
 /// The bytes a leaf of `c` triangles typically spans (for prefetching): per quad
@@ -861,7 +1226,7 @@ const fn leaf_bytes(c: usize) -> usize {
 }
 
 impl<'a> Collapse<'a> {
-    fn new(bin: &'a [Node], order: &'a [u32], mesh: &'a TriangleMesh) -> Collapse<'a> {
+    fn new(bin: &'a [Node], order: &'a [u32], src: &'a Source<'a>) -> Collapse<'a> {
         let mut count = vec![0; bin.len()];
         let mut first = vec![0; bin.len()];
         // Children come after their parent (depth-first order), so one backward pass.
@@ -880,47 +1245,84 @@ impl<'a> Collapse<'a> {
             count,
             first,
             order,
-            mesh,
+            src,
             leaves: Vec::with_capacity(order.len() * 6),
+            custom_order: Vec::with_capacity(src.customs.len()),
         }
     }
 
     /// Writes the leaf tables of the binary subtree `c`; returns the first's offset and
     /// the node's `count` byte for it ([`leaf_shape`]).
-    /// Each table takes the next triangles in leaf order while they have at most
-    /// [`TABLE_VERTICES`] distinct vertices.
+    ///
+    /// The triangles come first: each table takes the next ones in leaf order while
+    /// they have at most [`TABLE_VERTICES`] distinct vertices (a vertex is the same
+    /// when it is the same vertex of the same mesh). Then the custom primitives, in
+    /// one table of the same layout with one "vertex" (`nv` = 1, which no triangle
+    /// table has: the mark the traversals test), their numbers where a triangle
+    /// table has its keys and zero rows.
     fn write_leaf(&mut self, c: usize) -> (u32, u8) {
         let offset = self.leaves.len();
         let (first, count) = (self.first[c] as usize, self.count[c] as usize);
-        let mut tris = &self.order[first..first + count];
-        let indices = self.mesh.indices();
+        let mut items = [Item::Custom(0); LEAF_MAX as usize];
+        let mut k = 0;
+        for pass in [false, true] {
+            for &p in &self.order[first..first + count] {
+                let item = self.src.item(p as usize);
+                if matches!(item, Item::Custom(_)) == pass {
+                    items[k] = item;
+                    k += 1;
+                }
+            }
+        }
+        let mut items = &items[..k];
         let mut first_shape = None;
-        while !tris.is_empty() {
-            // Distinct vertices in first-use order, and each triangle's corners.
-            let mut verts = [0u32; TABLE_VERTICES];
+        while !items.is_empty() {
+            let mut verts = [0u64; TABLE_VERTICES];
+            let mut pos = [[0f32; 3]; TABLE_VERTICES];
             let mut nv = 0;
             let mut local = [[0u32; 3]; TABLE_TRIANGLES];
+            let mut ids = [0u32; TABLE_TRIANGLES];
             let mut n = 0;
-            while n < TABLE_TRIANGLES && n < tris.len() {
-                let tri = indices[tris[n] as usize];
-                let mut new = [0u32; 3];
-                let mut k = 0;
-                for &v in &tri {
-                    if !verts[..nv].contains(&v) && !new[..k].contains(&v) {
-                        new[k] = v;
-                        k += 1;
+            if let Item::Custom(_) = items[0] {
+                nv = 1;
+                for item in items.iter().take(TABLE_TRIANGLES) {
+                    if let Item::Custom(c) = *item {
+                        ids[n] = self.custom_order.len() as u32;
+                        self.custom_order.push(c);
+                        n += 1;
                     }
                 }
-                if nv + k > TABLE_VERTICES {
-                    break;
+            } else {
+                // Distinct vertices in first-use order, and each triangle's corners.
+                while n < TABLE_TRIANGLES && n < items.len() {
+                    let Item::Tri(tri, p, id) = items[n] else {
+                        break;
+                    };
+                    let mut new = [0u64; 3];
+                    let mut new_pos = [[0f32; 3]; 3];
+                    let mut k = 0;
+                    for (&v, &q) in tri.iter().zip(&p) {
+                        if !verts[..nv].contains(&v) && !new[..k].contains(&v) {
+                            new[k] = v;
+                            new_pos[k] = q;
+                            k += 1;
+                        }
+                    }
+                    if nv + k > TABLE_VERTICES {
+                        break;
+                    }
+                    verts[nv..nv + k].copy_from_slice(&new[..k]);
+                    pos[nv..nv + k].copy_from_slice(&new_pos[..k]);
+                    nv += k;
+                    for (j, &v) in tri.iter().enumerate() {
+                        local[n][j] =
+                            verts[..nv].iter().position(|&w| w == v).expect("added") as u32;
+                    }
+                    ids[n] = id;
+                    n += 1;
                 }
-                verts[nv..nv + k].copy_from_slice(&new[..k]);
-                nv += k;
-                for (j, &v) in tri.iter().enumerate() {
-                    local[n][j] = verts[..nv].iter().position(|&w| w == v).expect("added") as u32;
-                }
-                n += 1;
             }
+            let last = n == items.len();
             for q in 0..n.div_ceil(QUAD_LANES) {
                 let lanes = q * QUAD_LANES..n.min((q + 1) * QUAD_LANES);
                 let mut corners = [0u32; 3];
@@ -930,7 +1332,7 @@ impl<'a> Collapse<'a> {
                     }
                 }
                 if q == 0 {
-                    let last = u32::from(n == tris.len());
+                    let last = u32::from(last);
                     corners[0] |= ((n as u32 - 1) << 3) | ((nv as u32 - 1) << 11) | (last << 19);
                     if first_shape.is_none() {
                         let (n, nv) = (n as u8 - 1, nv as u8 - 1);
@@ -938,17 +1340,16 @@ impl<'a> Collapse<'a> {
                     }
                 }
                 self.leaves.extend(corners);
-                self.leaves.extend(&tris[lanes]);
+                self.leaves.extend(&ids[lanes]);
             }
-            let positions = self.mesh.positions();
             for a in [0, 1, 2] {
-                let row = verts[..nv].iter().map(|&v| positions[v as usize][a]);
+                let row = pos[..nv].iter().map(|p| p[a]);
                 self.leaves.extend(row.map(f32::to_bits));
             }
-            tris = &tris[n..];
+            items = &items[n..];
         }
         let offset = u32::try_from(offset).expect("leaf blocks beyond 2³² words");
-        (offset, first_shape.expect("a leaf has a triangle"))
+        (offset, first_shape.expect("a leaf has a primitive"))
     }
 
     /// Whether binary node `i` becomes a leaf of the wide tree.

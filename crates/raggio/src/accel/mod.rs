@@ -22,7 +22,7 @@ pub mod wide;
 mod wide_avx;
 
 pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
-pub use mesh_accel::{MeshAccel, LEAF_MAX};
+pub use mesh_accel::{Customs, MeshAccel, MeshPart, NoCustoms, CUSTOM_HIT, LEAF_MAX};
 pub use tlas::{Instance, Tlas};
 
 use crate::math::{Aabb, Point3};

@@ -3,7 +3,9 @@
 //! Benthin and Wald (2013, [`crate::mesh::watertight`]).
 //!
 //! The accelerator, an eight-wide BVH with self-contained leaves ([`MeshAccel`]), is
-//! reached only through [`Mesh::nearest`] and [`Mesh::any`].
+//! reached only through [`Mesh::nearest`] and [`Mesh::any`], and built on first use:
+//! a mesh placed directly in a world is part of the world's one accelerator instead
+//! (`world.rs`), and only instanced meshes need their own (the BLAS).
 
 use super::Shape;
 use crate::accel::MeshAccel;
@@ -11,24 +13,35 @@ use crate::hit::SurfacePoint;
 use crate::math::Aabb;
 use crate::mesh::{RayTri, TriHit, TriangleMesh};
 use crate::ray::Ray;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// A triangle mesh with its BLAS. Shared between objects and instances through an
 /// `Arc<Mesh>` (`Geometry::Mesh`), so one file is loaded and one hierarchy built once.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Mesh {
     triangles: Arc<TriangleMesh>,
-    blas: Arc<MeshAccel>,
+    /// Built on first use ([`Mesh::blas`]), shared by the copies of [`Mesh::with_smooth`].
+    blas: Arc<OnceLock<MeshAccel>>,
     bounds: Option<Aabb>,
     smooth: bool,
 }
 
+/// Two meshes are equal when their triangles and settings are: the hierarchy is
+/// derived from the triangles (and may not be built yet).
+impl PartialEq for Mesh {
+    fn eq(&self, other: &Mesh) -> bool {
+        self.triangles == other.triangles
+            && self.bounds == other.bounds
+            && self.smooth == other.smooth
+    }
+}
+
 impl Mesh {
-    /// The mesh shape over `triangles`, building its hierarchy (on the current rayon
-    /// pool). `smooth` interpolates the vertex normals for shading when the mesh has
-    /// them; otherwise every triangle shades with its geometric normal.
+    /// The mesh shape over `triangles`. `smooth` interpolates the vertex normals for
+    /// shading when the mesh has them; otherwise every triangle shades with its
+    /// geometric normal. The hierarchy is built on first use ([`Mesh::blas`]).
     pub fn new(triangles: Arc<TriangleMesh>, smooth: bool) -> Mesh {
-        let blas = Arc::new(MeshAccel::build(&triangles));
+        let blas = Arc::new(OnceLock::new());
         let bounds = triangles.bounds();
         Mesh {
             triangles,
@@ -65,15 +78,26 @@ impl Mesh {
         Arc::ptr_eq(&self.blas, &other.blas)
     }
 
-    /// Heap bytes of the triangles and the hierarchy.
+    /// The hierarchy over the triangles, built now if it is not yet (on the current
+    /// rayon pool; the same tree for any number of threads).
+    pub fn blas(&self) -> &MeshAccel {
+        self.blas.get_or_init(|| MeshAccel::build(&self.triangles))
+    }
+
+    /// Whether the hierarchy has been built.
+    pub fn has_blas(&self) -> bool {
+        self.blas.get().is_some()
+    }
+
+    /// Heap bytes of the triangles and, once built, the hierarchy.
     pub fn memory_bytes(&self) -> usize {
-        self.triangles.memory_bytes() + self.blas.memory_bytes()
+        self.triangles.memory_bytes() + self.blas.get().map_or(0, MeshAccel::memory_bytes)
     }
 
     /// The nearest hit in `[t_min, t_max]`: its `t` and the triangle's index.
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32)> {
-        self.blas
+        self.blas()
             .nearest(ray, t_min, t_max)
             .map(|(t, tri, _)| (t, tri))
     }
@@ -81,7 +105,7 @@ impl Mesh {
     /// Whether any triangle is hit in `[t_min, t_max]` (the shadow-ray query).
     #[inline]
     pub fn any(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.blas.any(ray, t_min, t_max)
+        self.blas().any(ray, t_min, t_max)
     }
 
     /// The surface at parameter `t` of `ray` on triangle `tri`, which [`Mesh::nearest`]

@@ -41,7 +41,7 @@
 //! of a batch that is not a multiple of eight, go one by one.
 
 use super::{
-    leaf_shape, table_header, table_words, Hit, MeshAccel, MeshNode, Overflow, QUAD_LANES,
+    leaf_shape, table_header, table_words, Customs, Hit, MeshAccel, MeshNode, Overflow, QUAD_LANES,
     TABLE_SPAN, TABLE_VERTICES, WIDTH,
 };
 use crate::accel::bvh::round_up;
@@ -217,6 +217,8 @@ struct Lane {
     parts: RayParts,
     /// The nearest hit's `t` so far (`t_max` before any).
     t_max: f64,
+    /// The key a hit at `t_max` must be below (the nearest hit's, once there is one).
+    key0: u32,
     /// The nearest hit so far.
     best: Option<Hit>,
 }
@@ -227,15 +229,15 @@ struct Lane {
 const PACKET_MIN: u32 = 4;
 
 impl MeshAccel {
-    /// [`MeshAccel::nearest_many`] of `rays`, a whole number of packets, appended to
-    /// `out`.
+    /// [`MeshAccel::nearest_many_with`] of `rays`, a whole number of packets.
     #[target_feature(enable = "avx2,fma,popcnt")]
-    pub(super) fn many_avx2(
+    pub(super) fn many_avx2<C: Customs>(
         &self,
+        cust: &C,
         rays: &[Ray],
         t_min: f64,
-        t_max: f64,
-        out: &mut Vec<Option<Hit>>,
+        init: &[(f64, u32)],
+        out: &mut [Option<Hit>],
     ) {
         let empty = Entry {
             tn: _mm256_setzero_ps(),
@@ -244,20 +246,26 @@ impl MeshAccel {
             rays: 0,
         };
         let mut stack = [empty; PACKET_STACK];
-        for chunk in rays.chunks_exact(PACKET) {
+        let chunks = rays
+            .chunks_exact(PACKET)
+            .zip(init.chunks_exact(PACKET))
+            .zip(out.chunks_exact_mut(PACKET));
+        for ((chunk, init), out) in chunks {
             let packet = chunk.try_into().expect("a chunk of PACKET rays");
-            out.extend(self.packet_avx2(packet, t_min, t_max, &mut stack));
+            let init = init.try_into().expect("a chunk of PACKET rays");
+            out.copy_from_slice(&self.packet_avx2(cust, packet, t_min, init, &mut stack));
         }
     }
 
-    /// One packet: the eight rays' nearest hits in `[t_min, t_max]`, with `stack` as
-    /// scratch.
+    /// One packet: the eight rays' nearest hits in `[t_min, t_max]` with `(t_max,
+    /// key)` from `init`, with `stack` as scratch.
     #[target_feature(enable = "avx2,fma,popcnt")]
-    fn packet_avx2(
+    fn packet_avx2<C: Customs>(
         &self,
+        cust: &C,
         rays: &[Ray; PACKET],
         t_min: f64,
-        t_max: f64,
+        init: &[(f64, u32); PACKET],
         stack: &mut Stack,
     ) -> [Option<Hit>; PACKET] {
         let mut out = [None; PACKET];
@@ -269,21 +277,25 @@ impl MeshAccel {
         };
         let alike = |k: usize| rays.iter().filter(|r| signs(r) == signs(&rays[k])).count();
         if alike(0) < PACKET_MIN as usize && alike(PACKET - 1) < PACKET_MIN as usize {
-            for (o, ray) in out.iter_mut().zip(rays) {
-                *o = self.query_avx2::<false>(ray, t_min, t_max);
+            for ((o, ray), &(t_max, key)) in out.iter_mut().zip(rays).zip(init) {
+                *o = self.query_avx2::<C, false>(cust, ray, t_min, t_max, key);
             }
             return out;
         }
         let mut lanes = [None; PACKET];
         for (r, ray) in rays.iter().enumerate() {
+            let (t_max, key0) = init[r];
             match prepare(ray, t_min) {
-                Setup::Miss => {}
-                Setup::Slow => out[r] = self.query_slow::<false>(ray, t_min, t_max),
+                Setup::Miss => {
+                    out[r] = Self::customs_alone::<C, false>(cust, ray, t_min, t_max, key0)
+                }
+                Setup::Slow => out[r] = self.query_slow::<C, false>(cust, ray, t_min, t_max, key0),
                 Setup::Fast(rt, parts) => {
                     lanes[r] = Some(Lane {
                         rt,
                         parts,
                         t_max,
+                        key0,
                         best: None,
                     })
                 }
@@ -323,17 +335,18 @@ impl MeshAccel {
                 };
                 let tri = [0, 4].map(|h| RayTriLanes::new([0, 1, 2, 3].map(|i| rt(h + i))));
                 let pb = PacketBox::new(&parts, first.parts.negs);
-                self.traverse_packet(&pb, &tri, &mut lanes, group, t_min, t_max, stack)
+                self.traverse_packet(&pb, &tri, (cust, rays), &mut lanes, group, t_min, stack)
                     .is_ok()
             };
             let mut m = group;
             while m != 0 {
                 let r = m.trailing_zeros() as usize;
                 m &= m - 1;
+                let (t_max, key0) = init[r];
                 out[r] = match &lanes[r] {
                     Some(l) if packed => l.best,
                     // Alone (also after a stack overflow: again from the root).
-                    Some(_) => self.query_avx2::<false>(&rays[r], t_min, t_max),
+                    Some(_) => self.query_avx2::<C, false>(cust, &rays[r], t_min, t_max, key0),
                     None => None,
                 };
             }
@@ -341,15 +354,17 @@ impl MeshAccel {
         out
     }
 
-    /// The leaf `(at, count)` against the packet's rays `rays` (whose values `tri`
-    /// holds, four to a half): the rays whose nearest hit it shrank.
+    /// The leaf `(at, count)` against the packet's rays `active` (whose values `tri`
+    /// holds, four to a half): the rays whose nearest hit it shrank. A table of custom
+    /// primitives is tested ray by ray.
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
-    fn leaf_packet(
+    fn leaf_packet<C: Customs>(
         &self,
         tri: &[RayTriLanes; 2],
+        (cust, rays): (&C, &[Ray; PACKET]),
         lanes: &mut [Option<Lane>; PACKET],
-        rays: u32,
+        active: u32,
         (at, count): (u32, u32),
         t_min: f64,
     ) -> u32 {
@@ -357,7 +372,28 @@ impl MeshAccel {
         let mut g = at as usize;
         let (mut n, mut nv, mut last) = leaf_shape(count as u8);
         loop {
-            found |= self.table_packet(tri, lanes, rays, (g, n, nv), t_min);
+            if C::SOME && nv == 1 {
+                let mut m = active;
+                while m != 0 {
+                    let r = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if let Some(l) = &mut lanes[r] {
+                        let (t_max, best) = (&mut l.t_max, &mut l.best);
+                        let hit = self.table_custom::<C, false>(
+                            cust,
+                            &rays[r],
+                            (g, n, nv),
+                            t_min,
+                            t_max,
+                            best,
+                            l.key0,
+                        );
+                        found |= u32::from(hit) << r;
+                    }
+                }
+            } else {
+                found |= self.table_packet(tri, lanes, active, (g, n, nv), t_min);
+            }
             if last {
                 return found;
             }
@@ -424,10 +460,13 @@ impl MeshAccel {
                     let Some(lane) = &mut lanes[r] else { continue };
                     let pick = |v: &[[f64; 4]; 3]| [v[0][l], v[1][l], v[2][l]];
                     if let Some(hit) = lane.rt.solve(pick(&e), pick(&z), t_min, lane.t_max) {
-                        lane.t_max = hit.t;
-                        let t = word(quad + 3 + k % QUAD_LANES);
-                        lane.best = Some((hit.t, t, [hit.b[1], hit.b[2]]));
-                        found |= 1 << r;
+                        let id = word(quad + 3 + k % QUAD_LANES);
+                        // The single-ray rule: nearer, or as near with a smaller key.
+                        if hit.t < lane.t_max || id < lane.best.map_or(lane.key0, |h| h.1) {
+                            lane.t_max = hit.t;
+                            lane.best = Some((hit.t, id, [hit.b[1], hit.b[2]]));
+                            found |= 1 << r;
+                        }
                     }
                 }
             }
@@ -443,6 +482,7 @@ impl MeshAccel {
                     t_min,
                     &mut lane.t_max,
                     &mut lane.best,
+                    lane.key0,
                 );
                 found |= u32::from(hit) << r;
             }
@@ -456,19 +496,20 @@ impl MeshAccel {
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn traverse_packet(
+    fn traverse_packet<C: Customs>(
         &self,
         pb: &PacketBox,
         tri: &[RayTriLanes; 2],
+        custom: (&C, &[Ray; PACKET]),
         lanes: &mut [Option<Lane>; PACKET],
         active: u32,
         t_min: f64,
-        t_max: f64,
         stack: &mut Stack,
     ) -> Result<(), Overflow> {
         count(0);
-        let mut t_max32 = [round_up(t_max); PACKET];
-        let mut limit = [fast_limit(t_max); PACKET];
+        let t_max = lanes.map(|l| l.map_or(0.0, |l| l.t_max));
+        let mut t_max32 = t_max.map(round_up);
+        let mut limit = t_max.map(fast_limit);
         let mut sp = 0usize;
         let (mut at, mut count, mut active) = (0u32, 0u32, active);
         // The children of a node entered by some active ray: entries, rays, slot.
@@ -526,7 +567,7 @@ impl MeshAccel {
                     continue;
                 }
             } else {
-                let mut m = self.leaf_packet(tri, lanes, active, (at, count), t_min);
+                let mut m = self.leaf_packet(tri, custom, lanes, active, (at, count), t_min);
                 while m != 0 {
                     let r = m.trailing_zeros() as usize;
                     m &= m - 1;
