@@ -1057,4 +1057,40 @@ mod tests {
         assert!(world_of(vec![]).nearest_hit(&ray, f64::INFINITY).is_none());
         assert!(!world_of(vec![]).occluded(&ray, f64::INFINITY));
     }
+
+    /// A world of eight small meshes (at most [`LINEAR_MAX`] objects, but meshes)
+    /// traces each ray through one accelerator with one setup, whatever the number of
+    /// meshes: it holds all their triangles, and no mesh built a hierarchy of its own.
+    #[test]
+    fn many_meshes_cost_one_ray_setup() {
+        use crate::accel::SETUPS;
+        use crate::geometry::Mesh;
+        use crate::mesh::icosphere::icosphere;
+        use crate::mesh::TriangleMesh;
+        use std::sync::Arc;
+        let ball = icosphere(1).unwrap();
+        let meshes: Vec<Arc<Mesh>> = (0..8)
+            .map(|k| {
+                let p = ball.positions().iter();
+                let p = p.map(|p| [p[0] + 3.0 * k as f32, p[1], p[2]]).collect();
+                let m = TriangleMesh::new(p, None, None, ball.indices().to_vec());
+                Arc::new(Mesh::new(Arc::new(m.unwrap().0), false))
+            })
+            .collect();
+        let w = world_of(meshes.iter().map(|m| Geometry::Mesh(m.clone())).collect());
+        assert_eq!(w.index.accel.len(), 8 * ball.triangle_count());
+        assert!(w.index.spheres.is_empty() && w.index.others.is_empty());
+        assert!(meshes.iter().all(|m| !m.has_blas()));
+        // Along the row of balls: through all eight.
+        let ray = Ray::new(Vec3::new(-5.0, 0.01, 0.02), Vec3::X);
+        let before = SETUPS.get();
+        let hit = w.nearest_t(&ray, f64::INFINITY).unwrap();
+        assert_eq!(SETUPS.get() - before, 1);
+        assert_eq!(hit.1, 0);
+        assert!(w.occluded(&ray, f64::INFINITY));
+        assert_eq!(SETUPS.get() - before, 2);
+        // Backwards: the last ball first.
+        let back = Ray::new(Vec3::new(30.0, 0.01, 0.02), -Vec3::X);
+        assert_eq!(w.nearest_t(&back, f64::INFINITY).unwrap().1, 7);
+    }
 }

@@ -56,9 +56,12 @@ struct Overflow;
 #[cfg(test)]
 static RESTARTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
-/// The number of per-ray setups, one per query of a non-empty tree (for the tests).
 #[cfg(test)]
-pub(crate) static SETUPS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+thread_local! {
+    /// The number of per-ray setups on this thread, one per query of a non-empty tree
+    /// (for the tests; per thread, so that tests running alongside do not count).
+    pub(crate) static SETUPS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
 
 /// An eight-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
 /// the vertices, so queries need only the ray.
@@ -818,7 +821,7 @@ impl MeshAccel {
             return None;
         }
         #[cfg(test)]
-        SETUPS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        SETUPS.set(SETUPS.get() + 1);
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `self.avx2` is set only when `avx2_available()` (run-time CPUID

@@ -22,6 +22,8 @@ pub mod wide;
 mod wide_avx;
 
 pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
+#[cfg(test)]
+pub(crate) use mesh_accel::SETUPS;
 pub use mesh_accel::{Customs, MeshAccel, MeshPart, NoCustoms, CUSTOM_HIT, LEAF_MAX};
 pub use tlas::{Instance, Tlas};
 
