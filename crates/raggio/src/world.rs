@@ -718,15 +718,45 @@ impl World {
     }
 
     /// [`World::occluded`] of each ray `rays[k]` with its own `t_max[k]`, into
-    /// `out[k]`, with the same answers. Shadow rays go one by one: the packet
-    /// traversal finds nearest hits only.
+    /// `out[k]`, with the same answers: planes and the shapes tested one by one first,
+    /// ray by ray, then the rays they do not block through the accelerator in packets
+    /// of eight coherent ones ([`MeshAccel::any_many_with`]; shadow rays from a tile's
+    /// hit points towards one light are).
     ///
     /// # Panics
     /// If the three slices' lengths differ.
     pub fn occluded_many(&self, rays: &[Ray], t_max: &[f64], out: &mut [bool]) {
         assert!(rays.len() == t_max.len() && rays.len() == out.len());
-        for ((o, r), &t) in out.iter_mut().zip(rays).zip(t_max) {
-            *o = self.occluded(r, t);
+        let ix = &self.index;
+        if ix.bvh_prims.is_empty() {
+            for ((o, r), &t) in out.iter_mut().zip(rays).zip(t_max) {
+                *o = self.occluded(r, t);
+            }
+            return;
+        }
+        debug_assert!(ix.spheres.is_empty());
+        let eps = self.epsilon;
+        let mut open = Vec::with_capacity(rays.len());
+        let mut open_t = Vec::with_capacity(rays.len());
+        let mut at = Vec::with_capacity(rays.len());
+        for (k, (r, &t)) in rays.iter().zip(t_max).enumerate() {
+            let blocked = ix.planes.iter().any(|(p, _)| p.occludes(r, eps, t))
+                || ix
+                    .others
+                    .iter()
+                    .any(|&i| self.objects[i as usize].geometry.occludes(r, eps, t));
+            out[k] = blocked;
+            if !blocked {
+                open.push(Ray::new(r.origin, r.direction));
+                open_t.push(t);
+                at.push(k);
+            }
+        }
+        let mut hit = vec![false; open.len()];
+        let cust = WorldCustoms { world: self };
+        ix.accel.any_many_with(&cust, &open, eps, &open_t, &mut hit);
+        for (&k, h) in at.iter().zip(hit) {
+            out[k] = h;
         }
     }
 

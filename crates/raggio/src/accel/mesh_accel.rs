@@ -611,14 +611,14 @@ impl MeshAccel {
     }
 
     /// [`MeshAccel::table_scalar`] with the four-lane AVX2 test per quad: the same
-    /// hits, bit for bit, in the same order. `N` is the calling traversal's stack size,
-    /// a tag that gives each traversal its own copy to inline (see
-    /// [`RayBox8::test`]).
+    /// hits, bit for bit, in the same order. `C` (the custom primitives' type) and `N`
+    /// (the calling traversal's stack size) are tags that give each traversal its own
+    /// copy to inline (see [`RayBox8::test`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn table_avx2<const ANY: bool, const N: usize>(
+    fn table_avx2<C, const ANY: bool, const N: usize>(
         &self,
         rt: &RayTri,
         r4: &RayTri4,
@@ -764,7 +764,7 @@ impl MeshAccel {
             // of coherent rays, measured in `bench/README.md`.
             #[allow(unsafe_code)]
             unsafe {
-                self.many_avx2(
+                self.many_avx2::<C, false>(
                     cust,
                     &rays[..whole],
                     t_min,
@@ -781,6 +781,64 @@ impl MeshAccel {
         for ((o, r), &(t_max, key)) in out[done..].iter_mut().zip(&rays[done..]).zip(&init[done..])
         {
             *o = self.query::<C, false>(cust, r, t_min, t_max, key);
+        }
+    }
+
+    /// For each ray `rays[i]`, whether a triangle or a custom primitive of `cust` is
+    /// hit in `[t_min, t_max[i]]`, in `out[i]`: [`MeshAccel::any_with`]'s answer, in
+    /// packets of eight coherent rays as [`MeshAccel::nearest_many_with`] (a ray
+    /// leaves its packet once blocked).
+    ///
+    /// # Panics
+    /// If the slices' lengths differ.
+    pub fn any_many_with<C: Customs>(
+        &self,
+        cust: &C,
+        rays: &[Ray],
+        t_min: f64,
+        t_max: &[f64],
+        out: &mut [bool],
+    ) {
+        assert!(rays.len() == t_max.len() && rays.len() == out.len());
+        const CHUNK: usize = 64;
+        let mut init = [(0.0, u32::MAX); CHUNK];
+        let mut hits = [None; CHUNK];
+        for ((rays, t_max), out) in rays
+            .chunks(CHUNK)
+            .zip(t_max.chunks(CHUNK))
+            .zip(out.chunks_mut(CHUNK))
+        {
+            let n = rays.len();
+            for (i, &t) in init.iter_mut().zip(t_max) {
+                *i = (t, u32::MAX);
+            }
+            #[cfg(target_arch = "x86_64")]
+            let done = if self.avx2 && !self.nodes.is_empty() {
+                let whole = n - n % packet::PACKET;
+                // SAFETY: as in `nearest_many_with`: `self.avx2` is set only when the
+                // CPU has every feature `many_avx2` enables.
+                #[allow(unsafe_code)]
+                unsafe {
+                    self.many_avx2::<C, true>(
+                        cust,
+                        &rays[..whole],
+                        t_min,
+                        &init[..whole],
+                        &mut hits[..whole],
+                    )
+                };
+                whole
+            } else {
+                0
+            };
+            #[cfg(not(target_arch = "x86_64"))]
+            let done = 0;
+            for k in done..n {
+                hits[k] = self.query::<C, true>(cust, &rays[k], t_min, t_max[k], u32::MAX);
+            }
+            for (o, h) in out.iter_mut().zip(&hits[..n]) {
+                *o = h.is_some();
+            }
         }
     }
 
@@ -996,10 +1054,10 @@ impl MeshAccel {
             if C::SOME && g.2 == 1 {
                 self.table_custom::<C, ANY>(cust, ray, g, t_min, t_max, best, key0)
             } else {
-                self.table_avx2::<ANY, N>(rt, &r4, g, t_min, t_max, best, key0)
+                self.table_avx2::<C, ANY, N>(rt, &r4, g, t_min, t_max, best, key0)
             }
         };
-        let test = |n: &MeshNode, t32, _| r8.test::<ANY, N>(n, t32);
+        let test = |n: &MeshNode, t32, _| r8.test::<C, ANY, N>(n, t32);
         let rank = |tn: &[f32; WIDTH], e| below(tn, e);
         self.traverse::<N, ANY, true>(fast_limit, t_max, test, rank, fetch, group)
     }

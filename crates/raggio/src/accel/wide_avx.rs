@@ -297,15 +297,16 @@ impl RayBox8 {
     /// [`RayBox4::test`](super::wide::RayBox4::test) of the eight children of `node` against `[t_min, t_max32]`:
     /// the entry distances and the mask of the children hit.
     ///
-    /// `ANY` and `N` (the traversal's kind and stack size) change nothing here: they
-    /// only make one copy per traversal, so that each copy has a single caller and
+    /// `T`, `ANY` and `N` (the traversal's custom-primitive type, kind and stack size)
+    /// change nothing here: they only make one copy per traversal, so that each copy
+    /// has a single caller and
     /// LLVM inlines it (`#[inline(always)]` is not allowed with `#[target_feature]`).
     /// With the four traversals calling one copy, the renderer's crate kept it, and
     /// `table_avx2`, out of line: about 15 % slower rays (random rays through
     /// `nearest_many`'s one-by-one path, 1.06 against 1.24 Mrays/s).
     #[target_feature(enable = "avx2")]
     #[inline]
-    pub fn test<const ANY: bool, const N: usize>(
+    pub fn test<T, const ANY: bool, const N: usize>(
         &self,
         node: &Node8,
         t_max32: f32,

@@ -229,9 +229,10 @@ struct Lane {
 const PACKET_MIN: u32 = 4;
 
 impl MeshAccel {
-    /// [`MeshAccel::nearest_many_with`] of `rays`, a whole number of packets.
+    /// [`MeshAccel::nearest_many_with`] of `rays`, a whole number of packets, or with
+    /// `ANY` [`MeshAccel::any_many_with`] (a hit for each ray that is blocked).
     #[target_feature(enable = "avx2,fma,popcnt")]
-    pub(super) fn many_avx2<C: Customs>(
+    pub(super) fn many_avx2<C: Customs, const ANY: bool>(
         &self,
         cust: &C,
         rays: &[Ray],
@@ -253,14 +254,15 @@ impl MeshAccel {
         for ((chunk, init), out) in chunks {
             let packet = chunk.try_into().expect("a chunk of PACKET rays");
             let init = init.try_into().expect("a chunk of PACKET rays");
-            out.copy_from_slice(&self.packet_avx2(cust, packet, t_min, init, &mut stack));
+            let hits = self.packet_avx2::<C, ANY>(cust, packet, t_min, init, &mut stack);
+            out.copy_from_slice(&hits);
         }
     }
 
     /// One packet: the eight rays' nearest hits in `[t_min, t_max]` with `(t_max,
     /// key)` from `init`, with `stack` as scratch.
     #[target_feature(enable = "avx2,fma,popcnt")]
-    fn packet_avx2<C: Customs>(
+    fn packet_avx2<C: Customs, const ANY: bool>(
         &self,
         cust: &C,
         rays: &[Ray; PACKET],
@@ -278,7 +280,7 @@ impl MeshAccel {
         let alike = |k: usize| rays.iter().filter(|r| signs(r) == signs(&rays[k])).count();
         if alike(0) < PACKET_MIN as usize && alike(PACKET - 1) < PACKET_MIN as usize {
             for ((o, ray), &(t_max, key)) in out.iter_mut().zip(rays).zip(init) {
-                *o = self.query_avx2::<C, false>(cust, ray, t_min, t_max, key);
+                *o = self.query_avx2::<C, ANY>(cust, ray, t_min, t_max, key);
             }
             return out;
         }
@@ -287,9 +289,9 @@ impl MeshAccel {
             let (t_max, key0) = init[r];
             match prepare(ray, t_min) {
                 Setup::Miss => {
-                    out[r] = Self::customs_alone::<C, false>(cust, ray, t_min, t_max, key0)
+                    out[r] = Self::customs_alone::<C, ANY>(cust, ray, t_min, t_max, key0)
                 }
-                Setup::Slow => out[r] = self.query_slow::<C, false>(cust, ray, t_min, t_max, key0),
+                Setup::Slow => out[r] = self.query_slow::<C, ANY>(cust, ray, t_min, t_max, key0),
                 Setup::Fast(rt, parts) => {
                     lanes[r] = Some(Lane {
                         rt,
@@ -335,8 +337,16 @@ impl MeshAccel {
                 };
                 let tri = [0, 4].map(|h| RayTriLanes::new([0, 1, 2, 3].map(|i| rt(h + i))));
                 let pb = PacketBox::new(&parts, first.parts.negs);
-                self.traverse_packet(&pb, &tri, (cust, rays), &mut lanes, group, t_min, stack)
-                    .is_ok()
+                self.traverse_packet::<C, ANY>(
+                    &pb,
+                    &tri,
+                    (cust, rays),
+                    &mut lanes,
+                    group,
+                    t_min,
+                    stack,
+                )
+                .is_ok()
             };
             let mut m = group;
             while m != 0 {
@@ -346,7 +356,7 @@ impl MeshAccel {
                 out[r] = match &lanes[r] {
                     Some(l) if packed => l.best,
                     // Alone (also after a stack overflow: again from the root).
-                    Some(_) => self.query_avx2::<C, false>(cust, &rays[r], t_min, t_max, key0),
+                    Some(_) => self.query_avx2::<C, ANY>(cust, &rays[r], t_min, t_max, key0),
                     None => None,
                 };
             }
@@ -359,7 +369,7 @@ impl MeshAccel {
     /// primitives is tested ray by ray.
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
-    fn leaf_packet<C: Customs>(
+    fn leaf_packet<C: Customs, const ANY: bool>(
         &self,
         tri: &[RayTriLanes; 2],
         (cust, rays): (&C, &[Ray; PACKET]),
@@ -379,7 +389,7 @@ impl MeshAccel {
                     m &= m - 1;
                     if let Some(l) = &mut lanes[r] {
                         let (t_max, best) = (&mut l.t_max, &mut l.best);
-                        let hit = self.table_custom::<C, false>(
+                        let hit = self.table_custom::<C, ANY>(
                             cust,
                             &rays[r],
                             (g, n, nv),
@@ -392,7 +402,9 @@ impl MeshAccel {
                     }
                 }
             } else {
-                found |= self.table_packet(tri, lanes, active, (g, n, nv), t_min);
+                // Blocked rays need no further table (with `ANY`).
+                let todo = if ANY { active & !found } else { active };
+                found |= self.table_packet::<ANY>(tri, lanes, todo, (g, n, nv), t_min);
             }
             if last {
                 return found;
@@ -407,7 +419,7 @@ impl MeshAccel {
     /// [`MeshAccel::table_avx2`] per ray. The rays whose nearest hit shrank.
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
-    fn table_packet(
+    fn table_packet<const ANY: bool>(
         &self,
         tri: &[RayTriLanes; 2],
         lanes: &mut [Option<Lane>; PACKET],
@@ -462,7 +474,7 @@ impl MeshAccel {
                     if let Some(hit) = lane.rt.solve(pick(&e), pick(&z), t_min, lane.t_max) {
                         let id = word(quad + 3 + k % QUAD_LANES);
                         // The single-ray rule: nearer, or as near with a smaller key.
-                        if hit.t < lane.t_max || id < lane.best.map_or(lane.key0, |h| h.1) {
+                        if ANY || hit.t < lane.t_max || id < lane.best.map_or(lane.key0, |h| h.1) {
                             lane.t_max = hit.t;
                             lane.best = Some((hit.t, id, [hit.b[1], hit.b[2]]));
                             found |= 1 << r;
@@ -476,7 +488,7 @@ impl MeshAccel {
             scalar &= scalar - 1;
             count(2);
             if let Some(lane) = &mut lanes[r] {
-                let hit = self.table_scalar::<false>(
+                let hit = self.table_scalar::<ANY>(
                     &lane.rt,
                     (g, n, nv),
                     t_min,
@@ -496,7 +508,7 @@ impl MeshAccel {
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn traverse_packet<C: Customs>(
+    fn traverse_packet<C: Customs, const ANY: bool>(
         &self,
         pb: &PacketBox,
         tri: &[RayTriLanes; 2],
@@ -511,6 +523,8 @@ impl MeshAccel {
         let mut t_max32 = t_max.map(round_up);
         let mut limit = t_max.map(fast_limit);
         let mut sp = 0usize;
+        // With `ANY`, the rays not yet blocked.
+        let mut live = active;
         let (mut at, mut count, mut active) = (0u32, 0u32, active);
         // The children of a node entered by some active ray: entries, rays, slot.
         let mut hit = [(_mm256_setzero_ps(), 0u32, 0usize); WIDTH];
@@ -567,7 +581,14 @@ impl MeshAccel {
                     continue;
                 }
             } else {
-                let mut m = self.leaf_packet(tri, custom, lanes, active, (at, count), t_min);
+                let mut m =
+                    self.leaf_packet::<C, ANY>(tri, custom, lanes, active, (at, count), t_min);
+                if ANY {
+                    live &= !m;
+                    if live == 0 {
+                        return Ok(());
+                    }
+                }
                 while m != 0 {
                     let r = m.trailing_zeros() as usize;
                     m &= m - 1;
@@ -587,7 +608,7 @@ impl MeshAccel {
                 let e = &stack[sp];
                 let within =
                     _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(e.tn, row(&limit))) as u32;
-                let rays = e.rays & within;
+                let rays = e.rays & within & live;
                 if rays != 0 {
                     (at, count, active) = (e.at, e.count, rays);
                     break;
@@ -670,6 +691,19 @@ mod tests {
         let rays = pinhole(Vec3::new(0.9, 1.5, 3.0), 61, 0.45);
         for t_max in [f64::INFINITY, 2.6] {
             agree(&acc, &m, &rays, 0.0, t_max);
+            // Shadow rays in packets: the single-ray answers, each with its own t_max.
+            let t: Vec<f64> = (0..rays.len())
+                .map(|k| t_max - (k % 5) as f64 * 0.3)
+                .collect();
+            let mut blocked = vec![false; rays.len()];
+            acc.any_many_with(&crate::accel::NoCustoms, &rays, 0.0, &t, &mut blocked);
+            let want: Vec<bool> = rays
+                .iter()
+                .zip(&t)
+                .map(|(r, &t)| acc.any(r, 0.0, t))
+                .collect();
+            assert_eq!(blocked, want);
+            assert!(want.iter().any(|&b| b) && want.iter().any(|&b| !b));
         }
         // From inside: every ray hits, in every direction.
         let inside = pinhole(Vec3::new(0.1, 0.2, 0.3), 40, 2.0);
