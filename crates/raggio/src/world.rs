@@ -244,7 +244,7 @@ struct WorldCustoms<'a> {
 
 impl Customs for WorldCustoms<'_> {
     #[inline]
-    fn len(&self) -> u32 {
+    fn count(&self) -> u32 {
         self.world.index.accel.customs() as u32
     }
 

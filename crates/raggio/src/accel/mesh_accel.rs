@@ -174,7 +174,7 @@ pub trait Customs {
     const SOME: bool = true;
 
     /// How many there are.
-    fn len(&self) -> u32;
+    fn count(&self) -> u32;
 
     /// The nearest hit of primitive `k` in `[t_min, t_max]`: `(t, key, part)`.
     fn nearest(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, u32)>;
@@ -190,7 +190,7 @@ pub struct NoCustoms;
 impl Customs for NoCustoms {
     const SOME: bool = false;
 
-    fn len(&self) -> u32 {
+    fn count(&self) -> u32 {
         0
     }
 
@@ -590,7 +590,7 @@ impl MeshAccel {
         key0: u32,
     ) -> Option<Hit> {
         let (mut t_max, mut best) = (t_max, None);
-        for c in 0..cust.len() {
+        for c in 0..cust.count() {
             if Self::offer_custom::<C, ANY>(cust, c, ray, t_min, &mut t_max, &mut best, key0) && ANY
             {
                 break;
@@ -618,6 +618,7 @@ impl MeshAccel {
     #[target_feature(enable = "avx2")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::extra_unused_type_parameters)] // `C` is a tag, see above.
     fn table_avx2<C, const ANY: bool, const N: usize>(
         &self,
         rt: &RayTri,

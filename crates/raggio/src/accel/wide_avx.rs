@@ -306,6 +306,7 @@ impl RayBox8 {
     /// `nearest_many`'s one-by-one path, 1.06 against 1.24 Mrays/s).
     #[target_feature(enable = "avx2")]
     #[inline]
+    #[allow(clippy::extra_unused_type_parameters)] // `T` is a tag, see above.
     pub fn test<T, const ANY: bool, const N: usize>(
         &self,
         node: &Node8,
