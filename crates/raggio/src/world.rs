@@ -161,6 +161,21 @@ impl Index {
             let i = i as u32;
             let first = u32::try_from(key).expect("fewer than 2³² triangles in a scene");
             let mut keys = 1;
+            // A mesh tested through its own hierarchy (instanced, or without triangles)
+            // builds it now, on the build's pool: built by the first ray instead, inside
+            // a render's parallel loop, a thread waiting in the build's `join` could
+            // take a task that asks for the same hierarchy again.
+            match &o.geometry {
+                Geometry::Instance(inst) => {
+                    if let Geometry::Mesh(m) = &*inst.shape {
+                        m.blas();
+                    }
+                }
+                Geometry::Mesh(m) if linear || b.is_none() => {
+                    m.blas();
+                }
+                _ => {}
+            }
             match (&o.geometry, b) {
                 (Geometry::Plane(p), _) => index.planes.push((*p, i)),
                 (Geometry::Mesh(m), Some(_)) if !linear => {
@@ -168,13 +183,6 @@ impl Index {
                     keys = m.triangles().triangle_count().max(1) as u64;
                 }
                 (g, Some(b)) if !linear => {
-                    if let Geometry::Instance(inst) = g {
-                        // The shared hierarchy of an instanced mesh is built now, on
-                        // the build's pool, rather than by the first ray.
-                        if let Geometry::Mesh(m) = &*inst.shape {
-                            m.blas();
-                        }
-                    }
                     boxes.push(*b);
                     prims.push(match g {
                         Geometry::Sphere(s) => BvhPrim::Sphere(*s, i),
