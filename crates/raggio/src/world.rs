@@ -256,7 +256,7 @@ impl Customs for WorldCustoms<'_> {
         self.world.index.accel.customs() as u32
     }
 
-    #[inline]
+    #[inline(always)]
     fn nearest(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, u32)> {
         let ix = &self.world.index;
         match ix.bvh_prims.get(k as usize)? {
@@ -270,7 +270,7 @@ impl Customs for WorldCustoms<'_> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn occludes(&self, k: u32, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         let ix = &self.world.index;
         match ix.bvh_prims.get(k as usize) {
