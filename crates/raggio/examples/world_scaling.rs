@@ -1,5 +1,6 @@
 //! How the renderer's nearest-hit search scales: a `World` of N random spheres for
-//! N = 1, 10, …, 10⁶ (linear lists up to `LINEAR_MAX` bounded objects, a BVH beyond),
+//! N = 1, 10, …, 10⁶ (linear lists up to `LINEAR_MAX` bounded objects, the scene
+//! accelerator beyond),
 //! 256×256 orthographic primary rays through `World::nearest_t`, on one thread.
 //!
 //! ```text
