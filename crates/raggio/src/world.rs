@@ -744,27 +744,36 @@ impl World {
         }
         debug_assert!(ix.spheres.is_empty());
         let eps = self.epsilon;
-        let mut open = Vec::with_capacity(rays.len());
-        let mut open_t = Vec::with_capacity(rays.len());
-        let mut at = Vec::with_capacity(rays.len());
-        for (k, (r, &t)) in rays.iter().zip(t_max).enumerate() {
-            let blocked = ix.planes.iter().any(|(p, _)| p.occludes(r, eps, t))
-                || ix
-                    .others
-                    .iter()
-                    .any(|&i| self.objects[i as usize].geometry.occludes(r, eps, t));
-            out[k] = blocked;
-            if !blocked {
-                open.push(Ray::new(r.origin, r.direction));
-                open_t.push(t);
-                at.push(k);
-            }
-        }
-        let mut hit = vec![false; open.len()];
         let cust = WorldCustoms { world: self };
-        ix.accel.any_many_with(&cust, &open, eps, &open_t, &mut hit);
-        for (&k, h) in at.iter().zip(hit) {
-            out[k] = h;
+        // On the stack, a chunk at a time: no allocation per call.
+        const CHUNK: usize = 64;
+        let mut open = [Ray::new(Vec3::ZERO, Vec3::Z); CHUNK];
+        let mut open_t = [0.0; CHUNK];
+        let mut at = [0usize; CHUNK];
+        let mut hit = [false; CHUNK];
+        for ((rays, t_max), out) in rays
+            .chunks(CHUNK)
+            .zip(t_max.chunks(CHUNK))
+            .zip(out.chunks_mut(CHUNK))
+        {
+            let mut n = 0;
+            for (k, (r, &t)) in rays.iter().zip(t_max).enumerate() {
+                let blocked = ix.planes.iter().any(|(p, _)| p.occludes(r, eps, t))
+                    || ix
+                        .others
+                        .iter()
+                        .any(|&i| self.objects[i as usize].geometry.occludes(r, eps, t));
+                out[k] = blocked;
+                if !blocked {
+                    (open[n], open_t[n], at[n]) = (*r, t, k);
+                    n += 1;
+                }
+            }
+            ix.accel
+                .any_many_with(&cust, &open[..n], eps, &open_t[..n], &mut hit[..n]);
+            for (&k, &h) in at[..n].iter().zip(&hit[..n]) {
+                out[k] = h;
+            }
         }
     }
 

@@ -109,8 +109,8 @@ fn bits(h: Option<(f64, usize, u32)>) -> Option<(u64, usize, u32)> {
 /// Twelve small meshes, thirty spheres, rectangles, two instances of a shared mesh,
 /// and two planes: far more than `LINEAR_MAX`, so all bounded objects go into one
 /// accelerator (and the mesh objects build no hierarchy of their own).
-fn mixed_scene() -> World {
-    let mut rng = Lcg(0x5eed);
+fn mixed_scene(seed: u64) -> World {
+    let mut rng = Lcg(seed);
     let mut g = Vec::new();
     g.push(Geometry::Plane(
         Plane::new(Vec3::new(0.0, -3.0, 0.0), Vec3::Y).unwrap(),
@@ -183,7 +183,13 @@ fn pinhole(eye: Vec3, at: Vec3, n: usize, half: f64) -> Vec<Ray> {
 
 #[test]
 fn mixed_scene_agrees_with_brute_force_ray_by_ray_and_in_packets() {
-    let w = mixed_scene();
+    for seed in [0x5eed, 1, 2] {
+        agrees_with_brute_force(&mixed_scene(seed));
+    }
+}
+
+/// Every ray's hit and shadow answer, alone and in batches, against brute force.
+fn agrees_with_brute_force(w: &World) {
     // Meshes placed directly in the world are in the scene's accelerator: none built
     // a hierarchy of its own.
     for o in w.objects() {
