@@ -226,11 +226,11 @@ fn agrees_with_brute_force(w: &World) {
         let t_maxes = vec![t_max; rays.len()];
         w.occluded_many(&rays, &t_maxes, &mut shadow);
         for (k, ray) in rays.iter().enumerate() {
-            let want = brute(&w, ray, t_max);
+            let want = brute(w, ray, t_max);
             let got = w.nearest_t(ray, t_max);
             assert_eq!(bits(got), bits(want), "ray {k} {ray:?}");
             assert_eq!(bits(many[k]), bits(want), "batch, ray {k} {ray:?}");
-            let blocked = brute_occluded(&w, ray, t_max);
+            let blocked = brute_occluded(w, ray, t_max);
             assert_eq!(w.occluded(ray, t_max), blocked, "ray {k} {ray:?}");
             assert_eq!(shadow[k], blocked, "batch, ray {k} {ray:?}");
             if let Some((_, i, _)) = want {
