@@ -11,8 +11,15 @@
 //! The binary build is parallel and deterministic for any thread count, and the
 //! collapse is a sequential pass over it, so the result is too.
 //!
-//! Batches of rays ([`MeshAccel::nearest_many`]) go through the tree eight coherent
-//! rays at a time (`mesh_accel/packet.rs`), with the same hits.
+//! The same tree is the scene's accelerator ([`MeshAccel::build_scene`]): the triangles
+//! of several meshes, numbered by key, and custom primitives (any bounded shape, an
+//! instance with its own hierarchy inside) whose tests the owner supplies through
+//! [`Customs`]; so one traversal, and one ray setup, serves the whole scene, as in
+//! Embree's scenes and pbrt-v4's aggregate (§7.1.4).
+//!
+//! Batches of rays ([`MeshAccel::nearest_many_with`], [`MeshAccel::any_many_with`]) go
+//! through the tree eight coherent rays at a time (`mesh_accel/packet.rs`), with the
+//! same hits.
 
 use super::bvh::{round_up, Node, MAX_DEPTH};
 #[cfg(target_arch = "x86_64")]

@@ -6,9 +6,10 @@
 //! to intersect the primitives of the leaves the ray reaches. Unbounded shapes (planes)
 //! stay outside it and are tested separately. [`Tlas`] puts instances — a transform
 //! and a shared [`Bvh`] — into a top-level hierarchy of its own (two-level BVH,
-//! pbrt-v4 §7.1.2 and §7.1.4). [`MeshAccel`] is the fast path for triangle meshes: a
-//! eight-wide BVH with `f32` SIMD-friendly box tests over one mesh's triangles
-//! (see `docs/bvh.md`).
+//! pbrt-v4 §7.1.2 and §7.1.4). [`MeshAccel`] is the fast path: an eight-wide BVH with
+//! `f32` SIMD-friendly box tests over one mesh's triangles, or over a whole scene's
+//! triangles and other bounded shapes ([`MeshAccel::build_scene`], the world's
+//! accelerator; see `docs/bvh.md`).
 
 mod bvh;
 mod mesh_accel;
