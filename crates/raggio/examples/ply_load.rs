@@ -51,6 +51,8 @@ fn main() {
     let read = start.elapsed();
     let start = Instant::now();
     let mesh = Mesh::new(Arc::new(loaded), true);
+    // The hierarchy is built on first use; here, now.
+    mesh.blas();
     let build = start.elapsed();
     println!(
         "{} triangles, {:.1} MB file: read {:.3} s, BVH {:.3} s, memory {:.1} B/triangle",
