@@ -2,9 +2,8 @@
 //! primitives, any-hit agrees with it, the build is deterministic and its depth bounded.
 
 use proptest::prelude::*;
-use raggio::accel::{Bvh, Instance, Primitive, Tlas, MAX_DEPTH, MAX_LEAF_SIZE};
+use raggio::accel::{Bvh, Primitive, MAX_DEPTH, MAX_LEAF_SIZE};
 use raggio::geometry::{Shape, Sphere};
-use raggio::math::Transform;
 use raggio::math::{Aabb, Vec3};
 use raggio::ray::{Ray, EPSILON};
 
@@ -326,82 +325,4 @@ fn memory_is_small() {
     // bytes per primitive; leaves of at least two (MIN_LEAF_SIZE) keep it near 1.2N.
     assert!(per_prim < 48.0, "{per_prim} bytes per primitive");
     assert!(bvh.nodes().len() < spheres.len() * 3 / 2);
-}
-
-/// Instances of one sphere set under translation and uniform scaling, against brute
-/// force over the spheres placed in world space.
-#[test]
-fn tlas_equals_brute_force_over_placed_spheres() {
-    let local = random_spheres(200, 19);
-    let blas = Bvh::build(&balls(&local));
-    let blases = [blas, Bvh::default()];
-    let mut s = 23u64;
-    let mut instances = Vec::new();
-    let mut world = Vec::new();
-    for k in 0..30 {
-        let scale = 0.2 + lcg(&mut s);
-        let shift = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 200.0 - Vec3::splat(100.0);
-        let xf = Transform::scale(Vec3::splat(scale))
-            .unwrap()
-            .then(&Transform::translate(shift));
-        // Every fifth instance names the empty BLAS: never hit.
-        let blas = u32::from(k % 5 == 4);
-        instances.push(Instance::new(blas, xf).unwrap());
-        if blas == 0 {
-            world.extend(
-                local
-                    .iter()
-                    .map(|sp| Sphere::new(xf.point(sp.center), sp.radius * scale)),
-            );
-        }
-    }
-    let tlas = Tlas::build(&blases, instances);
-    let mut hits = 0;
-    let mut s = 29u64;
-    for _ in 0..3000 {
-        let o = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 1200.0 - Vec3::splat(600.0);
-        let to = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 300.0 - Vec3::splat(150.0);
-        let ray = Ray::new(o, to - o);
-        let want = brute_nearest(&world, &ray, f64::INFINITY);
-        let got = tlas.nearest(&blases, &ray, EPSILON, f64::INFINITY, |_, p, r, tm| {
-            local[p as usize].hit_t(r, EPSILON, tm)
-        });
-        let any = tlas.any(&blases, &ray, EPSILON, f64::INFINITY, |_, p, r, tm| {
-            local[p as usize].hit_t(r, EPSILON, tm).is_some()
-        });
-        match (want, got) {
-            (None, None) => assert!(!any),
-            (Some((wi, tw)), Some((inst, p, tg))) => {
-                hits += 1;
-                assert!(any);
-                // Object-space and world-space roots differ by rounding only.
-                assert!((tw - tg).abs() <= 1e-9 * tw.abs().max(1.0), "{tw} vs {tg}");
-                // The same sphere: world list is instance-major, instances 4, 9, … empty.
-                let live_before = inst - inst / 5;
-                assert_eq!(wi, live_before * local.len() as u32 + p);
-            }
-            _ => panic!("brute {want:?} tlas {got:?}"),
-        }
-    }
-    assert!(hits > 100, "only {hits} hits: the test would not test much");
-}
-
-#[test]
-fn singular_instances_are_refused() {
-    // Two almost equal rows: |det| ≈ 1e-15 against row lengths ≈ 1.4.
-    let nearly_flat = Transform {
-        m: [
-            [1.0, 1.0, 0.0, 0.0],
-            [1.0, 1.0 + 1e-15, 0.0, 0.0],
-            [0.0, 0.0, 1.0, 0.0],
-            [0.0, 0.0, 0.0, 1.0],
-        ],
-        inv: Transform::IDENTITY.inv,
-    };
-    assert!(Instance::new(0, nearly_flat).is_none());
-    let ok = Transform::rotate(Vec3::new(1.0, 2.0, 3.0), 40.0).unwrap();
-    let inst = Instance::new(0, ok.then(&Transform::translate(Vec3::splat(5.0)))).unwrap();
-    let p = Vec3::new(0.3, -7.0, 2.5);
-    let q = inst.transform.inverse_point(inst.transform.point(p));
-    assert!((q - p).length() < 1e-12);
 }

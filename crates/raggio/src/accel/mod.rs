@@ -4,16 +4,14 @@
 //! [`Bvh`] is a bounding volume hierarchy over anything with a bounding box (pbrt-v4
 //! §7.3): it knows only boxes and centroids, and asks the caller, through a callback,
 //! to intersect the primitives of the leaves the ray reaches. Unbounded shapes (planes)
-//! stay outside it and are tested separately. [`Tlas`] puts instances — a transform
-//! and a shared [`Bvh`] — into a top-level hierarchy of its own (two-level BVH,
-//! pbrt-v4 §7.1.2 and §7.1.4). [`MeshAccel`] is the fast path: an eight-wide BVH with
+//! stay outside it and are tested separately. [`MeshAccel`] is the fast path: an eight-wide BVH with
 //! `f32` SIMD-friendly box tests over one mesh's triangles, or over a whole scene's
 //! triangles and other bounded shapes ([`MeshAccel::build_scene`], the world's
-//! accelerator; see `docs/bvh.md`).
+//! accelerator, whose instances carry their shared BLAS: the two-level scheme of
+//! pbrt-v4 §7.1.4; see `docs/bvh.md`).
 
 mod bvh;
 mod mesh_accel;
-mod tlas;
 #[cfg(target_arch = "x86_64")]
 mod tri_avx;
 #[cfg(target_arch = "x86_64")]
@@ -26,7 +24,6 @@ pub use bvh::{Bvh, Node, RayBox, MAX_DEPTH, MAX_LEAF_SIZE, MIN_LEAF_SIZE};
 #[cfg(test)]
 pub(crate) use mesh_accel::SETUPS;
 pub use mesh_accel::{Customs, MeshAccel, MeshPart, NoCustoms, CUSTOM_HIT, LEAF_MAX};
-pub use tlas::{Instance, Tlas};
 
 use crate::math::{Aabb, Point3};
 
