@@ -30,9 +30,11 @@
 //! assert_eq!(out.film.get(0, 0).r, 0.0); // the corner is background
 //! ```
 
-// `deny`, not `forbid`: exactly one call is allowed, the run-time-dispatched AVX2
-// traversal of `accel::MeshAccel` (calling a `#[target_feature]` function needs
-// `unsafe`; measured gain and safety argument at its call site in accel/mesh_accel.rs).
+// `deny`, not `forbid`: `unsafe` is allowed in two places only, each with its measured
+// gain and safety argument there: the calls of the run-time-dispatched AVX2 traversal
+// of `accel::MeshAccel` (calling a `#[target_feature]` function needs `unsafe`; in
+// accel/mesh_accel.rs), and the AVX2 and AVX-512 lane types of `math::lanes`
+// (math/lanes_avx.rs: their intrinsics and the dispatch to them).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 // `!(x > 0.0)` is how raggio rejects NaN together with the out-of-range values: the

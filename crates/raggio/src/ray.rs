@@ -1,8 +1,7 @@
 //! The ray: an infinite half-line `p(t) = o + t d` (seed §2).
 
-use crate::math::lanes::Lanes4;
+use crate::math::lanes::Lanes;
 use crate::math::{Point3, Vec3};
-use wide::f64x4;
 
 /// The smallest valid ray parameter by default: the seed's `kEpsilon` (RTFGU ch. 3).
 ///
@@ -34,28 +33,31 @@ impl Ray {
     }
 }
 
-/// Four rays, coordinate by coordinate (lane `k` of each is ray `k`): the layout the
-/// four-wide nearest-hit search ([`crate::world::World::nearest_t4`]) computes in, so
-/// that a camera can write its rays straight into SIMD lanes (of type `V`: see
-/// [`crate::math::lanes`]).
+/// [`Lanes::N`] rays, coordinate by coordinate (lane `k` of each is ray `k`): the
+/// layout the shapes' lane kernels compute in (`geometry/sphere.rs`), so that a camera
+/// can write its rays straight into SIMD lanes (of type `V`: see [`crate::math::lanes`]).
 #[derive(Clone, Copy, Debug)]
-pub struct Rays4<V = f64x4> {
+pub struct RayLanes<V> {
     /// The origins' x, y and z.
     pub origin: [V; 3],
     /// The directions' x, y and z.
     pub direction: [V; 3],
 }
 
-impl<V: Lanes4> Rays4<V> {
-    /// Packs four rays.
+impl<V: Lanes> RayLanes<V> {
+    /// Packs the first [`Lanes::N`] rays of `rays`.
+    ///
+    /// # Panics
+    /// If there are fewer.
     #[inline(always)]
-    pub fn new(rays: &[Ray; 4]) -> Rays4<V> {
+    pub fn new(rays: &[Ray]) -> RayLanes<V> {
+        let rays = &rays[..V::N];
         // Lane operations only in `#[inline(always)]` functions: see `math/lanes.rs`.
         #[inline(always)]
-        fn lane<V: Lanes4>(rays: &[Ray; 4], f: fn(&Ray) -> f64) -> V {
-            V::from(rays.each_ref().map(f))
+        fn lane<V: Lanes>(rays: &[Ray], f: fn(&Ray) -> f64) -> V {
+            V::from_fn(|k| f(&rays[k]))
         }
-        Rays4 {
+        RayLanes {
             origin: [
                 lane(rays, |r| r.origin.x),
                 lane(rays, |r| r.origin.y),
@@ -69,13 +71,25 @@ impl<V: Lanes4> Rays4<V> {
         }
     }
 
-    /// Ray `k` (0 to 3) on its own.
+    /// Ray `k` (below [`Lanes::N`]) on its own.
     #[inline(always)]
     pub fn get(&self, k: usize) -> Ray {
         let [o, d] = [self.origin, self.direction];
-        let [ox, oy, oz] = [o[0].to_array()[k], o[1].to_array()[k], o[2].to_array()[k]];
-        let [dx, dy, dz] = [d[0].to_array()[k], d[1].to_array()[k], d[2].to_array()[k]];
-        Ray::new(Point3::new(ox, oy, oz), Vec3::new(dx, dy, dz))
+        Ray::new(
+            Point3::new(o[0].lane(k), o[1].lane(k), o[2].lane(k)),
+            Vec3::new(d[0].lane(k), d[1].lane(k), d[2].lane(k)),
+        )
+    }
+}
+
+impl From<&Ray> for RayLanes<f64> {
+    /// One ray as one lane: what the scalar shape code runs its kernel on.
+    #[inline(always)]
+    fn from(r: &Ray) -> RayLanes<f64> {
+        RayLanes {
+            origin: [r.origin.x, r.origin.y, r.origin.z],
+            direction: [r.direction.x, r.direction.y, r.direction.z],
+        }
     }
 }
 

@@ -10,19 +10,14 @@ use crate::camera::{AnyCamera, Camera, CameraSample};
 use crate::color::Color;
 use crate::film::{Film, FilmError};
 use crate::filter::{Filter, Reconstruct};
-use crate::integrator::Tracer;
-use crate::math::lanes::{dispatch, Lanes4, WithLanes};
-use crate::ray::{RayStats, Rays4};
+use crate::integrator::{Primaries, Tracer};
+use crate::math::lanes::{dispatch, run_on, Isa, Lanes, WithLanes};
+use crate::ray::RayStats;
 use crate::sampling::{Pcg32, Sampler, SamplerKind};
 use crate::scene::Scene;
-use crate::world::World;
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-mod lit_quads;
-
-use lit_quads::LitQuads;
 
 /// The default side of a square tile, in pixels.
 pub const DEFAULT_TILE_SIZE: u32 = 32;
@@ -148,26 +143,30 @@ pub fn render_tile(
     // Dispatch on the camera once per tile, not once per sample: each camera gets its own
     // copy of the sample loop, with its ray generation inlined.
     match &scene.camera {
-        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
-        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
-        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
-        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
-        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
-        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples, Paths::Any),
+        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
+        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
+        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
+        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
+        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
+        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
     }
 }
 
 /// The paths a tile may take: the tests compare them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Paths {
-    /// A quad path where one applies, in the widest lanes the CPU has ([`dispatch`]).
-    Any,
-    /// A quad path where one applies, in the portable `wide::f64x4` lanes (which the
-    /// tests compare with the others on a CPU that has AVX2).
+    /// As the integrator decides ([`Primaries`]), in the lanes of `Isa`
+    /// ([`Isa::Best`]: the fastest this CPU has, [`dispatch`]); a CPU without them runs
+    /// the portable ones.
+    Lanes(Isa),
+    /// The general path only, never the packets.
     #[cfg_attr(not(test), allow(dead_code))]
-    Portable,
-    /// The general path only.
     General,
+}
+
+impl Paths {
+    /// As the renderer runs.
+    const ANY: Paths = Paths::Lanes(Isa::Best);
 }
 
 /// [`render_tile`] with the scene's camera `camera`, of a concrete type, on `paths`.
@@ -180,114 +179,124 @@ fn tile_with<C: Camera>(
     samples: &mut Vec<[f64; 2]>,
     paths: Paths,
 ) -> RayStats {
-    let vp = scene.view_plane();
     let spp = scene.image.samples as usize;
     samples.resize(spp, [0.0; 2]);
-    let pixels = PixelSamples::new(scene, seed);
-    let filter = pixels.filter;
-    let weighted = pixels.spread && !filter.equal_weights();
-    let uses_lens = camera.uses_lens();
-    // The box filter and no lens: a quad path, if the world is one of theirs.
-    let quads = (paths != Paths::General && !uses_lens && !weighted && spp >= 4)
-        .then(|| Quads::new(&scene.world))
-        .flatten();
-    if let Some(quads) = &quads {
-        let quad_tile = QuadTile {
+    let primaries = match paths {
+        Paths::General => Primaries::general(&scene.world, spp),
+        Paths::Lanes(_) => Primaries::new(&scene.world, scene.integrator, spp),
+    };
+    let op = TileOp {
+        scene,
+        camera,
+        seed,
+        tile,
+        out,
+        samples,
+        primaries,
+    };
+    match paths {
+        Paths::Lanes(Isa::Best) => dispatch(op),
+        Paths::Lanes(isa) => run_on(isa, op).unwrap_or_else(|op| op.run::<wide::f64x4>()),
+        Paths::General => op.run::<f64>(),
+    }
+}
+
+/// A tile's pixels, run by [`dispatch`] so that the integrator's packets
+/// ([`Primaries`]) are in the widest lanes the CPU has.
+struct TileOp<'a, C> {
+    scene: &'a Scene,
+    camera: &'a C,
+    seed: u64,
+    tile: Tile,
+    out: &'a mut [[f32; 3]],
+    samples: &'a mut [[f64; 2]],
+    primaries: Primaries<'a>,
+}
+
+impl<C: Camera> WithLanes for TileOp<'_, C> {
+    type Output = RayStats;
+
+    #[inline(always)]
+    fn run<V: Lanes>(self) -> RayStats {
+        let TileOp {
             scene,
             camera,
-            quads,
-            pixels,
+            seed,
             tile,
             out,
             samples,
-        };
-        return match paths {
-            Paths::Portable => quad_tile.run::<wide::f64x4>(),
-            _ => dispatch(quad_tile),
-        };
-    }
-    let mut stats = RayStats::default();
-    let mut i = 0;
-    for row in tile.y0..tile.y1 {
-        for col in tile.x0..tile.x1 {
-            let mut rng = pixels.fill(col, row, samples);
-            let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
-            let mut sum = Color::BLACK;
-            let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
-            let mut add = |l: Color, offset: [f64; 2]| {
-                debug_check_sample([l.r, l.g, l.b], col, row);
-                sum += l;
-                if weighted {
-                    let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
-                    weighted_sum += l * w;
-                    weight_sum += w;
-                }
-            };
-            let ray_at = |offset, lens| {
-                camera.generate_ray(
-                    &vp,
-                    &CameraSample {
+            mut primaries,
+        } = self;
+        let vp = scene.view_plane();
+        let spp = samples.len();
+        let pixels = PixelSamples::new(scene, seed);
+        let filter = pixels.filter;
+        let weighted = pixels.spread && !filter.equal_weights();
+        let uses_lens = camera.uses_lens();
+        let mut radiance = vec![Color::BLACK; spp];
+        let mut stats = RayStats::default();
+        let mut i = 0;
+        for row in tile.y0..tile.y1 {
+            for col in tile.x0..tile.x1 {
+                let mut rng = pixels.fill(col, row, samples);
+                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
+                if uses_lens {
+                    // A lens sample is drawn from the pixel's stream before each ray,
+                    // after the previous ray's shading drew its own: the rays are made
+                    // and traced one by one, in that order.
+                    for (l, &offset) in radiance.iter_mut().zip(samples.iter()) {
+                        let sample = CameraSample {
+                            col,
+                            row,
+                            offset,
+                            lens: tracer.next_2d(),
+                        };
+                        *l = match camera.generate_ray(&vp, &sample) {
+                            Some(ray) => tracer.trace_primary(&ray),
+                            None => scene.world.background,
+                        };
+                    }
+                } else {
+                    // Without a lens no random number is drawn between two samples'
+                    // rays: the pixel's camera rays go to the integrator in one batch.
+                    primaries.trace::<V, C>(
+                        &mut tracer,
+                        camera,
+                        &vp,
                         col,
                         row,
-                        offset,
-                        lens,
-                    },
-                )
-            };
-            // Without a lens no random number is drawn between two samples' rays, so
-            // they can be traced as a pair (`World::nearest_t2`) and shaded in order:
-            // the same image, bit for bit.
-            let mut paired = 0;
-            if !uses_lens {
-                for pair in samples.chunks_exact(2) {
-                    let (a, b) = (pair[0], pair[1]);
-                    match (ray_at(a, [0.5; 2]), ray_at(b, [0.5; 2])) {
-                        (Some(ra), Some(rb)) => {
-                            let [la, lb] = tracer.trace_primary2(&[ra, rb]);
-                            add(la, a);
-                            add(lb, b);
-                        }
-                        (ra, rb) => {
-                            for (ray, offset) in [(ra, a), (rb, b)] {
-                                add(
-                                    ray.map_or(scene.world.background, |r| {
-                                        tracer.trace_primary(&r)
-                                    }),
-                                    offset,
-                                );
-                            }
-                        }
+                        samples,
+                        &mut radiance,
+                    );
+                }
+                let mut sum = Color::BLACK;
+                let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
+                for (&l, offset) in radiance.iter().zip(samples.iter()) {
+                    debug_check_sample([l.r, l.g, l.b], col, row);
+                    sum += l;
+                    if weighted {
+                        let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
+                        weighted_sum += l * w;
+                        weight_sum += w;
                     }
                 }
-                paired = samples.len() / 2 * 2;
-            }
-            for &offset in &samples[paired..] {
-                let lens = if uses_lens {
-                    tracer.next_2d()
+                // The box filter: the mean of the pixel's samples (RTFGU §4.1). A
+                // weighted filter: Σ wᵢ Lᵢ / Σ wᵢ (pbrt-v4 §8.8.1), falling back to the
+                // mean in the rare case that negative lobes (Mitchell) leave no positive
+                // total weight.
+                let c = if spp == 1 {
+                    sum
+                } else if weighted && weight_sum > 0.0 {
+                    weighted_sum / weight_sum
                 } else {
-                    [0.5; 2]
+                    sum / spp as f64
                 };
-                let l = match ray_at(offset, lens) {
-                    Some(ray) => tracer.trace_primary(&ray),
-                    None => scene.world.background,
-                };
-                add(l, offset);
+                out[i] = to_film([c.r, c.g, c.b]);
+                i += 1;
             }
-            // The box filter: the mean of the pixel's samples (RTFGU §4.1). A weighted
-            // filter: Σ wᵢ Lᵢ / Σ wᵢ (pbrt-v4 §8.8.1), falling back to the mean in the
-            // rare case that negative lobes (Mitchell) leave no positive total weight.
-            let c = if spp == 1 {
-                sum
-            } else if weighted && weight_sum > 0.0 {
-                weighted_sum / weight_sum
-            } else {
-                sum / spp as f64
-            };
-            out[i] = to_film([c.r, c.g, c.b]);
-            i += 1;
         }
+        stats
     }
-    stats
 }
 
 /// Every radiance sample is finite and non-negative: no input the loader accepts may
@@ -354,189 +363,6 @@ impl PixelSamples {
             }
         }
         rng
-    }
-}
-
-/// A tile on a quad path ([`Quads`]): four rays at a time, their colours summed in
-/// sample order in the lanes r, g, b of one register; the same sums, bit for bit, as the
-/// general path's. Run by [`dispatch`], so in the widest lanes the CPU has.
-struct QuadTile<'a, C> {
-    scene: &'a Scene,
-    camera: &'a C,
-    quads: &'a Quads,
-    pixels: PixelSamples,
-    tile: Tile,
-    out: &'a mut [[f32; 3]],
-    samples: &'a mut [[f64; 2]],
-}
-
-impl<C: Camera> WithLanes for QuadTile<'_, C> {
-    type Output = RayStats;
-
-    #[inline(always)]
-    fn run<V: Lanes4>(self) -> RayStats {
-        let QuadTile {
-            scene,
-            camera,
-            quads,
-            pixels,
-            tile,
-            out,
-            samples,
-        } = self;
-        let vp = scene.view_plane();
-        let spp = V::splat(samples.len() as f64);
-        let mut stats = RayStats::default();
-        let mut i = 0;
-        for row in tile.y0..tile.y1 {
-            for col in tile.x0..tile.x1 {
-                let mut rng = pixels.fill(col, row, samples);
-                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
-                let mut sum4 = V::zero();
-                // The general path, for the quads this one hands back and the samples
-                // left over.
-                let general = |tracer: &mut Tracer, offset| {
-                    let sample = CameraSample {
-                        col,
-                        row,
-                        offset,
-                        lens: [0.5; 2],
-                    };
-                    let l = camera
-                        .generate_ray(&vp, &sample)
-                        .map_or(scene.world.background, |r| tracer.trace_primary(&r));
-                    debug_check_sample([l.r, l.g, l.b], col, row);
-                    [l.r, l.g, l.b, 0.0]
-                };
-                // No lane operation in a closure (see `math/lanes.rs`): loops here.
-                let chunks = samples.chunks_exact(4);
-                let rest = chunks.remainder();
-                for quad in chunks {
-                    let offsets: &[[f64; 2]; 4] = quad.try_into().expect("four samples");
-                    let lanes = match camera.generate_rays4::<V>(&vp, col, row, offsets) {
-                        Some(rays) => quads.shade4(&scene.world, &rays, tracer.stats),
-                        None => None,
-                    };
-                    match lanes {
-                        Some(lanes) => {
-                            for l in lanes {
-                                let [r, g, b, _] = l.to_array();
-                                debug_check_sample([r, g, b], col, row);
-                                sum4 += l;
-                            }
-                        }
-                        None => {
-                            for &o in offsets {
-                                sum4 += V::from(general(&mut tracer, o));
-                            }
-                        }
-                    }
-                }
-                for &o in rest {
-                    sum4 += V::from(general(&mut tracer, o));
-                }
-                // The box filter: the mean of the pixel's samples (RTFGU §4.1).
-                let c = (sum4 / spp).to_array();
-                out[i] = to_film([c[0], c[1], c[2]]);
-                i += 1;
-            }
-        }
-        stats
-    }
-}
-
-/// The paths that trace and shade four camera rays at a time, for the worlds they know,
-/// with the general path's colours and ray counts, bit for bit.
-// One per tile, on the stack: the variants' sizes cost nothing there (a box would be an
-// allocation per tile).
-#[allow(clippy::large_enum_variant)]
-enum Quads {
-    /// Every object unlit: a colour by object.
-    Flat(FlatColors),
-    /// Matte spheres and planes under point and directional lights (`lit_quads.rs`).
-    Lit(LitQuads),
-}
-
-impl Quads {
-    /// The quad path for `world`, if it has one: the flat one first (it does less).
-    fn new(world: &World) -> Option<Quads> {
-        FlatColors::new(world)
-            .map(Quads::Flat)
-            .or_else(|| LitQuads::new(world).map(Quads::Lit))
-    }
-
-    /// The radiance along four camera rays, one `[r, g, b, 0]` register per ray, with
-    /// their rays counted in `stats`; `None`, with nothing counted, when the general
-    /// path must trace them.
-    #[inline(always)]
-    fn shade4<V: Lanes4>(
-        &self,
-        world: &World,
-        rays: &Rays4<V>,
-        stats: &mut RayStats,
-    ) -> Option<[V; 4]> {
-        match self {
-            Quads::Flat(colors) => {
-                let hits = world.nearest_t4(rays, f64::INFINITY);
-                stats.primary += 4;
-                let [a, b, c, d] = hits.object;
-                Some([
-                    V::from(colors.get(a)),
-                    V::from(colors.get(b)),
-                    V::from(colors.get(c)),
-                    V::from(colors.get(d)),
-                ])
-            }
-            Quads::Lit(lit) => lit.shade4(world, rays, stats),
-        }
-    }
-}
-
-/// The colour of every object of a world whose materials are all unlit
-/// ([`crate::material::Material::unlit`]),
-/// and of a miss, as `[r, g, b, 0]` lanes: what [`Tracer::trace_primary`] returns for a
-/// camera ray, found without its per-ray dispatch on the material. Kept on the stack (no
-/// allocation per tile) for worlds of up to [`FlatColors::MAX`] objects; larger ones
-/// spend their time in the nearest-hit search anyway.
-struct FlatColors {
-    /// Entry `i` is object `i`'s colour; entry `len` the background.
-    colors: [[f64; 4]; FlatColors::MAX + 1],
-    /// The number of objects.
-    len: usize,
-}
-
-impl FlatColors {
-    /// The most objects the flat path takes.
-    const MAX: usize = 16;
-
-    /// The colours of `world`'s objects, or `None` when any of them is shaded (or the
-    /// world has an environment, whose colour depends on the ray, or too many objects).
-    fn new(world: &World) -> Option<FlatColors> {
-        let objects = world.objects();
-        if objects.len() > FlatColors::MAX || world.environment.is_some() {
-            return None;
-        }
-        let mut colors = [FlatColors::lanes(world.background); FlatColors::MAX + 1];
-        for (slot, o) in colors.iter_mut().zip(objects) {
-            *slot = FlatColors::lanes(world.materials.get(o.material)?.unlit()?);
-        }
-        colors[objects.len()] = FlatColors::lanes(world.background);
-        Some(FlatColors {
-            colors,
-            len: objects.len(),
-        })
-    }
-
-    /// A colour as lanes.
-    #[inline(always)]
-    fn lanes(c: Color) -> [f64; 4] {
-        [c.r, c.g, c.b, 0.0]
-    }
-
-    /// The colour of a camera ray that hit `object` (`u32::MAX`: nothing).
-    #[inline(always)]
-    fn get(&self, object: u32) -> [f64; 4] {
-        self.colors[(object as usize).min(self.len)]
     }
 }
 
@@ -626,6 +452,8 @@ pub fn render(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrator::Integrator;
+    use crate::ray::RayLanes;
     use crate::scene::Syntax;
     use proptest::prelude::*;
 
@@ -651,29 +479,29 @@ mod tests {
         with_camera(text, "[3.0, 7.0, 100.0]", "[0.5, -0.25, 0.0]")
     }
 
-    /// Renders a tile of `text` at 4, 9 and 16 samples per pixel (quads with and
-    /// without a remainder) with the quad paths, in both lane types, and without, and
+    /// Renders a tile of `text` at 4, 9 and 16 samples per pixel (packets with and
+    /// without a remainder) through the packets, in every lane type, and without, and
     /// asserts the same pixels and ray counts, bit for bit, and the same radiance ray
     /// by ray in `f64`.
-    /// `lit` says which quad path the scene takes.
+    /// `lit` says which packet path the scene takes.
     fn assert_quad_path_matches(text: &str, lit: bool) {
         let mut scene = Scene::parse(text, Syntax::Toml, "quads.toml").unwrap();
-        let path = Quads::new(&scene.world).expect("a quad path");
-        assert_eq!(matches!(path, Quads::Lit(_)), lit);
+        let packets = Primaries::new(&scene.world, scene.integrator, 4).packets();
+        assert_eq!(packets, Some(lit), "a packet path");
         for spp in [4, 9, 16] {
             scene.set_samples(spp).unwrap();
-            let [mut quads, portable, general] = all_paths(&scene, TILE);
-            assert_eq!(bits(&quads.0), bits(&general.0), "{spp} spp");
-            assert_eq!(bits(&portable.0), bits(&general.0), "{spp} spp");
-            assert_eq!(quads.1, general.1);
-            assert_eq!(portable.1, general.1);
-            assert_eq!(quads.1.shadow > 0, lit);
-            // Not a trivial image: many colours show.
-            quads.0.sort_by(|a, b| a.partial_cmp(b).unwrap());
-            quads.0.dedup();
-            assert!(quads.0.len() > 4, "{spp} spp");
+            let [general, paths @ ..] = all_paths(&scene, TILE);
+            for (mut packets, isa) in paths.into_iter().zip(ISAS) {
+                assert_eq!(bits(&packets.0), bits(&general.0), "{spp} spp, {isa:?}");
+                assert_eq!(packets.1, general.1, "{isa:?}");
+                assert_eq!(packets.1.shadow > 0, lit);
+                // Not a trivial image: many colours show.
+                packets.0.sort_by(|a, b| a.partial_cmp(b).unwrap());
+                packets.0.dedup();
+                assert!(packets.0.len() > 4, "{spp} spp");
+            }
         }
-        scene.set_samples(4).unwrap();
+        scene.set_samples(8).unwrap();
         assert!(assert_quads_match_rays(&scene, TILE) > 0);
     }
 
@@ -685,70 +513,219 @@ mod tests {
         y1: 190,
     };
 
-    /// `tile` of `scene` (with an orthographic or pinhole camera) rendered on each of
-    /// [`Paths::Any`], [`Paths::Portable`] and [`Paths::General`]: pixels and ray
-    /// counts.
-    fn all_paths(scene: &Scene, tile: Tile) -> [(Vec<[f32; 3]>, RayStats); 3] {
+    /// The lane types the packets are compared in (a CPU without one runs the portable
+    /// ones instead).
+    const ISAS: [Isa; 4] = [Isa::Best, Isa::Avx512, Isa::Avx2, Isa::Portable];
+
+    /// `tile` of `scene` (with an orthographic or pinhole camera) rendered on
+    /// [`Paths::General`] and then through the packets in each of [`ISAS`]: pixels and
+    /// ray counts.
+    fn all_paths(scene: &Scene, tile: Tile) -> [(Vec<[f32; 3]>, RayStats); 5] {
         let mut samples = Vec::new();
-        [Paths::Any, Paths::Portable, Paths::General].map(|quads| {
+        let [a, b, c, d] = ISAS.map(Paths::Lanes);
+        [Paths::General, a, b, c, d].map(|paths| {
             let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
             let (o, s) = (&mut out, &mut samples);
             let stats = match &scene.camera {
-                AnyCamera::Orthographic(c) => tile_with(scene, c, 7, tile, o, s, quads),
-                AnyCamera::Pinhole(c) => tile_with(scene, c, 7, tile, o, s, quads),
+                AnyCamera::Orthographic(c) => tile_with(scene, c, 7, tile, o, s, paths),
+                AnyCamera::Pinhole(c) => tile_with(scene, c, 7, tile, o, s, paths),
                 _ => panic!("orthographic or pinhole expected"),
             };
             (out, stats)
         })
     }
 
-    /// The four camera rays of pixel (`col`, `row`) at `offsets`, from an orthographic
-    /// or pinhole camera.
-    fn rays4(scene: &Scene, col: u32, row: u32, offsets: &[[f64; 2]; 4]) -> Rays4 {
+    /// The camera rays of pixel (`col`, `row`) at `offsets` in one packet of
+    /// `wide::f64x4` lanes, from an orthographic or pinhole camera.
+    fn packet(scene: &Scene, col: u32, row: u32, offsets: &[[f64; 2]]) -> RayLanes<wide::f64x4> {
         let vp = scene.view_plane();
         match &scene.camera {
-            AnyCamera::Orthographic(c) => c.generate_rays4(&vp, col, row, offsets),
-            AnyCamera::Pinhole(c) => c.generate_rays4(&vp, col, row, offsets),
+            AnyCamera::Orthographic(c) => c.generate_lanes(&vp, col, row, offsets),
+            AnyCamera::Pinhole(c) => c.generate_lanes(&vp, col, row, offsets),
             _ => panic!("orthographic or pinhole expected"),
         }
-        .expect("four rays")
+        .expect("a packet of rays")
     }
 
-    /// Asserts that the quad path gives each camera ray of `tile` (four samples per
-    /// pixel) the general path's radiance in `f64`, bit for bit (the image, in `f32`,
-    /// would hide a difference of an ulp or two), with the same ray counts, for every
-    /// quad it takes; returns how many it took.
+    /// Asserts that the packets give each camera ray of `tile` (four samples per pixel)
+    /// the general path's radiance in `f64`, bit for bit (the image, in `f32`, would
+    /// hide a difference of an ulp or two), with the same ray counts, for every packet
+    /// they take; returns how many they took.
     fn assert_quads_match_rays(scene: &Scene, tile: Tile) -> usize {
-        let quads = Quads::new(&scene.world).expect("a quad path");
+        let primaries = Primaries::new(&scene.world, scene.integrator, 4);
         let mut taken = 0;
         for row in tile.y0..tile.y1 {
             for col in tile.x0..tile.x1 {
                 let mut rng = Pcg32::new(3, u64::from(row * 1000 + col));
                 let mut offsets = [[0.0; 2]; 4];
                 scene.image.sampler.pixel_samples(&mut rng, &mut offsets);
-                let rays4 = rays4(scene, col, row, &offsets);
-                let mut quad_stats = RayStats::default();
-                let Some(lanes) = quads.shade4(&scene.world, &rays4, &mut quad_stats) else {
-                    assert_eq!(quad_stats, RayStats::default());
+                let rays = packet(scene, col, row, &offsets);
+                let mut packet_stats = RayStats::default();
+                let mut colors = [Color::BLACK; 4];
+                if !primaries.shade_packet(&rays, &mut packet_stats, &mut colors) {
+                    assert_eq!(packet_stats, RayStats::default());
                     continue;
-                };
+                }
                 taken += 1;
                 let mut stats = RayStats::default();
-                for (k, lane) in lanes.iter().enumerate() {
+                for (k, lane) in colors.iter().enumerate() {
                     let mut tracer =
                         Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
-                    let l = tracer.trace_primary(&rays4.get(k));
-                    let lane = lane.to_array();
+                    let l = tracer.trace_primary(&rays.get(k));
                     assert_eq!(
-                        [l.r, l.g, l.b, 0.0].map(f64::to_bits),
-                        lane.map(f64::to_bits),
+                        [l.r, l.g, l.b].map(f64::to_bits),
+                        [lane.r, lane.g, lane.b].map(f64::to_bits),
                         "pixel ({col}, {row}), sample {k}"
                     );
                 }
-                assert_eq!(quad_stats, stats);
+                assert_eq!(packet_stats, stats);
             }
         }
         taken
+    }
+
+    /// `tile` of `scene` as the integrator computes it ray by ray, with nothing of the
+    /// renderer's batches: each sample's lens drawn, its ray traced by
+    /// [`Tracer::trace_primary`], the radiances summed in order and averaged (the box
+    /// filter). The reference the renderer's image must equal, bit for bit.
+    fn reference_tile(scene: &Scene, seed: u64, tile: Tile) -> (Vec<[f32; 3]>, RayStats) {
+        let vp = scene.view_plane();
+        let pixels = PixelSamples::new(scene, seed);
+        assert!(!pixels.spread, "the box filter");
+        let mut samples = vec![[0.0; 2]; scene.image.samples as usize];
+        let mut stats = RayStats::default();
+        let mut out = vec![];
+        for row in tile.y0..tile.y1 {
+            for col in tile.x0..tile.x1 {
+                let mut rng = pixels.fill(col, row, &mut samples);
+                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
+                let mut sum = Color::BLACK;
+                for &offset in &samples {
+                    let lens = if scene.camera.uses_lens() {
+                        tracer.next_2d()
+                    } else {
+                        [0.5; 2]
+                    };
+                    let sample = CameraSample {
+                        col,
+                        row,
+                        offset,
+                        lens,
+                    };
+                    sum += match scene.camera.generate_ray(&vp, &sample) {
+                        Some(ray) => tracer.trace_primary(&ray),
+                        None => scene.world.background,
+                    };
+                }
+                let c = sum / samples.len() as f64;
+                out.push(to_film([c.r, c.g, c.b]));
+            }
+        }
+        (out, stats)
+    }
+
+    /// Every integrator gets, through the renderer's batches and packets, the image it
+    /// computes ray by ray ([`reference_tile`]): on the flat and the lit seed scene
+    /// (which the packets take for every integrator that says it shades as they do),
+    /// and on one with an area light and a mirror, where the integrators differ. An
+    /// integrator that does something else at a matte surface than direct lighting, yet
+    /// were given the packets, would fail here.
+    #[test]
+    fn every_integrator_gets_its_own_image_through_the_batch() {
+        let integrators = [
+            Integrator::RayCast,
+            Integrator::Whitted { max_depth: 3 },
+            Integrator::AreaLighting { max_depth: 3 },
+        ];
+        // A new integrator is a compile error here until it is added to the list above.
+        for i in integrators {
+            match i {
+                Integrator::RayCast
+                | Integrator::Whitted { .. }
+                | Integrator::AreaLighting { .. } => {}
+            }
+        }
+        let area = seed_scene("multiple-objects-direct.toml")
+            + r#"
+[materials.mirror]
+type = "reflective"
+color = [0.9, 0.9, 0.9]
+kd = 0.2
+ks = 0.0
+kr = 0.7
+
+[[objects]]
+type = "sphere"
+center = [-40.0, 40.0, 70.0]
+radius = 12.0
+material = "mirror"
+
+[[lights]]
+type = "area"
+color = [1.0, 1.0, 1.0]
+intensity = 2.0
+samples = 4
+shape = { type = "sphere", center = [-40.0, 120.0, 120.0], radius = 30.0 }
+"#;
+        let tile = Tile {
+            x0: 40,
+            y0: 40,
+            x1: 120,
+            y1: 100,
+        };
+        let mut images = vec![];
+        for text in [
+            seed_scene("multiple-objects.toml"),
+            seed_scene("multiple-objects-direct.toml"),
+            area,
+        ] {
+            let mut scene = Scene::parse(&text, Syntax::Toml, "integrators.toml").unwrap();
+            scene.set_samples(9).unwrap();
+            for integrator in integrators {
+                scene.integrator = integrator;
+                let (want, want_stats) = reference_tile(&scene, 5, tile);
+                let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
+                let stats = render_tile(&scene, 5, tile, &mut out, &mut Vec::new());
+                assert_eq!(bits(&out), bits(&want), "{integrator:?}");
+                assert_eq!(stats, want_stats, "{integrator:?}");
+                images.push(bits(&out));
+            }
+        }
+        // The last scene tells the integrators apart (the mirror, the area light's
+        // samples), so the comparison can fail.
+        let n = images.len();
+        assert_ne!(images[n - 3], images[n - 2], "ray casting against Whitted");
+        assert_ne!(
+            images[n - 2],
+            images[n - 1],
+            "Whitted against area lighting"
+        );
+    }
+
+    /// A camera with a lens draws its lens samples from the pixel's stream between the
+    /// rays; its rays are traced one by one, and its image is the reference's.
+    #[test]
+    fn a_lens_camera_gets_the_reference_image() {
+        let path = format!(
+            "{}/../../scenes/book/cameras-thin-lens.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut scene = Scene::parse(&text, Syntax::Toml, "thin-lens.toml").unwrap();
+        scene.set_samples(4).unwrap();
+        assert!(scene.camera.uses_lens());
+        let (w, h) = scene.film_size();
+        let tile = Tile {
+            x0: w / 3,
+            y0: h / 3,
+            x1: w / 3 + 24,
+            y1: h / 3 + 16,
+        };
+        let (want, want_stats) = reference_tile(&scene, 9, tile);
+        let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
+        let stats = render_tile(&scene, 9, tile, &mut out, &mut Vec::new());
+        assert_eq!(bits(&out), bits(&want));
+        assert_eq!(stats, want_stats);
     }
 
     /// The bits of a tile's pixels.
@@ -900,14 +877,14 @@ shadows = false
         #[test]
         fn the_lit_path_agrees_with_the_general_path_on_random_worlds(text in lit_scene()) {
             let scene = Scene::parse(&text, Syntax::Toml, "random.toml").unwrap();
-            // A quad path (the flat one when every object drawn is flat).
-            prop_assert!(Quads::new(&scene.world).is_some());
+            // A packet path (the flat one when every object drawn is flat).
+            prop_assert!(Primaries::new(&scene.world, scene.integrator, 4).packets().is_some());
             let tile = Tile { x0: 0, y0: 0, x1: 24, y1: 16 };
-            let [quads, portable, general] = all_paths(&scene, tile);
-            prop_assert_eq!(bits(&quads.0), bits(&general.0), "{}", text);
-            prop_assert_eq!(bits(&portable.0), bits(&general.0), "{}", text);
-            prop_assert_eq!(quads.1, general.1);
-            prop_assert_eq!(portable.1, general.1);
+            let [general, paths @ ..] = all_paths(&scene, tile);
+            for (packets, isa) in paths.into_iter().zip(ISAS) {
+                prop_assert_eq!(bits(&packets.0), bits(&general.0), "{} {:?}", text, isa);
+                prop_assert_eq!(packets.1, general.1);
+            }
             prop_assert!(assert_quads_match_rays(&scene, tile) > 0);
         }
     }

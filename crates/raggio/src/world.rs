@@ -7,10 +7,9 @@ use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
 use crate::light::{AmbientOcclusion, Environment, Light};
 use crate::material::Material;
-use crate::math::lanes::Lanes4;
+use crate::math::lanes::{dispatch, Lanes, Mask, WithLanes, MAX_LANES};
 use crate::math::{Aabb, Point3, Vec3};
-use crate::ray::{Ray, RayKind, RayStats, Rays4, EPSILON};
-use wide::{f64x2, CmpEq};
+use crate::ray::{Ray, RayKind, RayLanes, RayStats, EPSILON};
 
 /// One object of the scene: a shape and the index of its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -166,34 +165,34 @@ impl Index {
     }
 }
 
-/// The nearest hits of four rays ([`World::nearest_t4`]), lane by lane.
+/// The nearest hits of the rays of a packet ([`World::nearest_lanes`]), lane by lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Nearest4 {
+pub struct LaneHits {
     /// The ray parameter of each hit (`t_max` for a miss).
-    pub t: [f64; 4],
+    pub t: [f64; MAX_LANES],
     /// The object each ray hit, `u32::MAX` for a miss.
-    pub object: [u32; 4],
+    pub object: [u32; MAX_LANES],
     /// The part of the object (a mesh's triangle, else 0).
-    pub part: [u32; 4],
+    pub part: [u32; MAX_LANES],
 }
 
-impl Nearest4 {
+impl LaneHits {
     /// Ray `k`'s hit as [`World::nearest_t`] gives it.
     pub fn get(&self, k: usize) -> Option<(f64, usize, u32)> {
         (self.object[k] != u32::MAX).then_some((self.t[k], self.object[k] as usize, self.part[k]))
     }
 }
 
-/// The object each of four shadow rays does not test ([`World::occluded4`]).
+/// The object each shadow ray of a packet does not test ([`World::occluded_lanes`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Skip<V> {
     /// Object `i` in every lane.
     One(u32),
-    /// An object index per lane, as a float (as in [`World::nearest_t4`]).
+    /// An object index per lane, as a float (as in [`World::nearest_lanes`]).
     Lanes(V),
 }
 
-impl<V: Lanes4> Skip<V> {
+impl<V: Lanes> Skip<V> {
     /// Whether every lane skips object `i`.
     #[inline(always)]
     fn all(&self, i: u32) -> bool {
@@ -203,7 +202,7 @@ impl<V: Lanes4> Skip<V> {
     /// The lanes of `active` that test object `i` (for [`Skip::One`], the caller has
     /// already passed over the object it skips).
     #[inline(always)]
-    fn testing(&self, i: u32, active: V) -> V {
+    fn testing(&self, i: u32, active: V::Mask) -> V::Mask {
         match *self {
             Skip::Lanes(skip) => skip.cmp_ne(V::splat(f64::from(i))) & active,
             Skip::One(_) => active,
@@ -211,32 +210,48 @@ impl<V: Lanes4> Skip<V> {
     }
 }
 
-/// `Plane::hit_t`'s denominator `d·n` and distance `(p − o)·n / d·n` in lanes, term by
-/// term in its order, for [`World::nearest_t4`] and [`World::occluded4`].
-#[inline(always)]
-fn plane_t4<V: Lanes4>(p: &Plane, origin: [V; 3], direction: [V; 3]) -> (V, V) {
-    let [ox, oy, oz] = origin;
-    let [dx, dy, dz] = direction;
-    let (nx, ny, nz) = (
-        V::splat(p.normal.x),
-        V::splat(p.normal.y),
-        V::splat(p.normal.z),
-    );
-    let denom = dx * nx + dy * ny + dz * nz;
-    let t = ((V::splat(p.point.x) - ox) * nx
-        + (V::splat(p.point.y) - oy) * ny
-        + (V::splat(p.point.z) - oz) * nz)
-        / denom;
-    (denom, t)
-}
-
 /// [`Best::offer`] in lanes, where `take` is set: nearer, or as near and earlier in the
 /// scene. (A function, not a closure: see the note in `math/lanes.rs`.)
 #[inline(always)]
-fn offer4<V: Lanes4>(take: V, t: V, i: V, best_t: &mut V, best_i: &mut V) {
+fn offer_lanes<V: Lanes>(take: V::Mask, t: V, i: V, best_t: &mut V, best_i: &mut V) {
     let take = take & (t.cmp_lt(*best_t) | (t.cmp_eq(*best_t) & i.cmp_lt(*best_i)));
-    *best_t = take.blend(t, *best_t);
-    *best_i = take.blend(i, *best_i);
+    *best_t = V::select(take, t, *best_t);
+    *best_i = V::select(take, i, *best_i);
+}
+
+/// [`World::nearest_many`]'s body, run by [`dispatch`] in the widest lanes.
+struct NearestMany<'a> {
+    world: &'a World,
+    rays: &'a [Ray],
+    t_max: f64,
+    out: &'a mut [Option<(f64, usize, u32)>],
+}
+
+impl WithLanes for NearestMany<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<V: Lanes>(self) {
+        let NearestMany {
+            world,
+            rays,
+            t_max,
+            out,
+        } = self;
+        let chunks = rays.chunks_exact(V::N);
+        let rest = chunks.remainder();
+        let mut outs = out.chunks_exact_mut(V::N);
+        // No lane operation in a closure (see `math/lanes.rs`): loops here.
+        for (chunk, out) in chunks.zip(&mut outs) {
+            let hits = world.nearest_lanes(&RayLanes::<V>::new(chunk), t_max);
+            for (k, out) in out.iter_mut().enumerate() {
+                *out = hits.get(k);
+            }
+        }
+        for (ray, out) in rest.iter().zip(outs.into_remainder()) {
+            *out = world.nearest_t(ray, t_max);
+        }
+    }
 }
 
 /// The running nearest hit: distance, object and part. `object == u32::MAX` until a hit.
@@ -323,14 +338,20 @@ impl World {
             object: u32::MAX,
             part: 0,
         };
+        // The shapes' kernels in one lane (`geometry/sphere.rs`, `plane.rs`).
+        let lane = RayLanes::from(ray);
+        let a = ray.direction.dot(ray.direction);
+        let unit = a == 1.0;
         // Passing the best t so far prunes farther roots.
         for (s, i) in &ix.spheres {
-            if let Some(t) = s.hit_t(ray, eps, best.t) {
+            let (hit, t) = s.lanes::<f64>().hit(&lane, a, unit, eps, best.t);
+            if hit {
                 best.offer(t, *i, 0);
             }
         }
         for (p, i) in &ix.planes {
-            if let Some(t) = p.hit_t(ray, eps, best.t) {
+            let (hit, t) = p.lanes::<f64>().hit(&lane, eps, best.t);
+            if hit {
                 best.offer(t, *i, 0);
             }
         }
@@ -340,97 +361,40 @@ impl World {
         (best.object != u32::MAX).then_some((best.t, best.object as usize, best.part))
     }
 
-    /// [`World::nearest_t`] for two rays at once, with the same result for each as
-    /// alone, bit for bit: the spheres' and planes' arithmetic runs in two lanes (SSE2
-    /// packs them: one `divpd` or `sqrtpd` for two rays), each lane with its own
-    /// nearest hit so far; the other shapes are then tested ray by ray. Camera rays come
-    /// in pairs from the pixel's samples (`render.rs`).
-    #[inline(always)]
-    pub fn nearest_t2(&self, rays: &[Ray; 2], t_max: f64) -> [Option<(f64, usize, u32)>; 2] {
-        let eps = self.epsilon;
-        let ix = &self.index;
-        let mut best = [Best {
-            t: t_max,
-            object: u32::MAX,
-            part: 0,
-        }; 2];
-        let pair = |a: f64, b: f64| f64x2::from([a, b]);
-        let splat = f64x2::splat;
-        let [o0, o1] = [rays[0].origin, rays[1].origin];
-        let [d0, d1] = [rays[0].direction, rays[1].direction];
-        let (ox, oy, oz) = (pair(o0.x, o1.x), pair(o0.y, o1.y), pair(o0.z, o1.z));
-        let (dx, dy, dz) = (pair(d0.x, d1.x), pair(d0.y, d1.y), pair(d0.z, d1.z));
-        // Sphere::roots, term by term in the same order (Ray Tracing Gems ch. 7); the
-        // negation flips the sign bit, as `-x` does on an `f64`.
-        let a = dx * dx + dy * dy + dz * dz;
-        // |d|² = 1 exactly: the divisions by `a` are exact no-ops and are skipped, as in
-        // `nearest_t4` (they were on the critical path of each sphere test).
-        let unit = a.cmp_eq(splat(1.0)).all();
-        for (s, i) in &ix.spheres {
-            let r2 = splat(s.radius * s.radius);
-            let fx = ox - splat(s.center.x);
-            let fy = oy - splat(s.center.y);
-            let fz = oz - splat(s.center.z);
-            let b = fx * dx + fy * dy + fz * dz;
-            let k = if unit { b } else { b / a };
-            let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
-            let disc = a * (r2 - (px * px + py * py + pz * pz));
-            let d = disc.to_array();
-            if !(d[0] >= 0.0 || d[1] >= 0.0) {
-                continue;
+    /// [`World::nearest_t`] for each of `rays`, into `out` (of the same length): the
+    /// batch entry of the renderer's camera rays (`integrator::Primaries`), which
+    /// shades them afterwards in order. Here the spheres and planes are tested in
+    /// packets of the widest lanes the CPU has ([`World::nearest_lanes`]) and the other
+    /// shapes ray by ray; a packet traversal of the scene's acceleration structure can
+    /// take the place of this body without a change to any caller, as long as each ray
+    /// gets what [`World::nearest_t`] gives it (`nearest_many_gets_what_each_ray_gets_alone`,
+    /// in `tests/properties.rs`).
+    ///
+    /// # Panics
+    /// If `out` is shorter than `rays`.
+    pub fn nearest_many(&self, rays: &[Ray], t_max: f64, out: &mut [Option<(f64, usize, u32)>]) {
+        let out = &mut out[..rays.len()];
+        if rays.len() < 2 {
+            for (ray, out) in rays.iter().zip(out) {
+                *out = self.nearest_t(ray, t_max);
             }
-            let c = (fx * fx + fy * fy + fz * fz) - r2;
-            let q = (b + disc.sqrt().copysign(b)) ^ splat(-0.0);
-            let t1 = if unit { q } else { q / a };
-            let (q, t0, t1) = (q.to_array(), (c / q).to_array(), t1.to_array());
-            for l in 0..2 {
-                if !(d[l] >= 0.0) {
-                    continue;
-                }
-                let (lo, hi) = if q[l] == 0.0 {
-                    (0.0, 0.0)
-                } else if t0[l] <= t1[l] {
-                    (t0[l], t1[l])
-                } else {
-                    (t1[l], t0[l])
-                };
-                let tm = best[l].t;
-                if lo >= eps && lo <= tm {
-                    best[l].offer(lo, *i, 0);
-                } else if hi >= eps && hi <= tm {
-                    best[l].offer(hi, *i, 0);
-                }
-            }
+            return;
         }
-        // Plane::hit_t likewise.
-        for (p, i) in &ix.planes {
-            let (nx, ny, nz) = (splat(p.normal.x), splat(p.normal.y), splat(p.normal.z));
-            let denom = dx * nx + dy * ny + dz * nz;
-            let t = ((splat(p.point.x) - ox) * nx
-                + (splat(p.point.y) - oy) * ny
-                + (splat(p.point.z) - oz) * nz)
-                / denom;
-            let (denom, t) = (denom.to_array(), t.to_array());
-            for l in 0..2 {
-                if denom[l] != 0.0 && t[l] >= eps && t[l] <= best[l].t && t[l].is_finite() {
-                    best[l].offer(t[l], *i, 0);
-                }
-            }
-        }
-        if !ix.others.is_empty() || !ix.bvh_prims.is_empty() {
-            self.nearest_rest(&rays[0], &mut best[0]);
-            self.nearest_rest(&rays[1], &mut best[1]);
-        }
-        best.map(|b| (b.object != u32::MAX).then_some((b.t, b.object as usize, b.part)))
+        dispatch(NearestMany {
+            world: self,
+            rays,
+            t_max,
+            out,
+        });
     }
 
-    /// [`World::nearest_t`] for four rays at once, with the same result for each as
-    /// alone, bit for bit: the spheres' and planes' arithmetic, and the choice of root
-    /// and of the nearest hit, run in four lanes without a branch per lane (a lane's
-    /// `if` in [`World::nearest_t2`] was a third of the flat seed scene's instructions);
-    /// the other shapes are then tested ray by ray. For the flat path of `render.rs`.
+    /// [`World::nearest_t`] for the [`Lanes::N`] rays of a packet, with the same result
+    /// for each as alone, bit for bit: the spheres' and planes' kernels, and the choice
+    /// of the nearest hit, run in lanes without a branch per lane (a lane's `if` was a
+    /// third of the flat seed scene's instructions); the other shapes are then tested
+    /// ray by ray. For the integrator's packets (`integrator/packets.rs`).
     #[inline(always)]
-    pub fn nearest_t4<V: Lanes4>(&self, rays: &Rays4<V>, t_max: f64) -> Nearest4 {
+    pub fn nearest_lanes<V: Lanes>(&self, rays: &RayLanes<V>, t_max: f64) -> LaneHits {
         let eps = V::splat(self.epsilon);
         let ix = &self.index;
         let splat = V::splat;
@@ -438,61 +402,36 @@ impl World {
         // moves it with `t`; u32::MAX is "no hit yet".
         let mut best_t = splat(t_max);
         let mut best_i = splat(f64::from(u32::MAX));
-        let [ox, oy, oz] = rays.origin;
         let [dx, dy, dz] = rays.direction;
-        // Sphere::roots and Sphere::hit_t, term by term in the same order, as in
-        // `nearest_t2`.
         let a = dx * dx + dy * dy + dz * dz;
-        // With |d|² = 1 exactly (an axis-aligned orthographic camera's rays) the two
-        // divisions by `a` are exact no-ops, x / 1 = x, and are skipped: the divider is
-        // the busiest unit of this loop.
+        // |d|² = 1 exactly (an axis-aligned orthographic camera's rays): the divisions
+        // by it are exact no-ops, skipped (see `SphereLanes::roots`).
         let unit = a.cmp_eq(splat(1.0)).all();
         for (s, i) in &ix.spheres {
-            let r2 = splat(s.radius * s.radius);
-            let fx = ox - splat(s.center.x);
-            let fy = oy - splat(s.center.y);
-            let fz = oz - splat(s.center.z);
-            let b = fx * dx + fy * dy + fz * dz;
-            let k = if unit { b } else { b / a };
-            let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
-            let disc = a * (r2 - (px * px + py * py + pz * pz));
-            let hit = disc.cmp_ge(splat(0.0));
-            if !hit.any() {
-                continue;
+            let (hit, t) = s.lanes::<V>().hit(rays, a, unit, eps, best_t);
+            if hit.any() {
+                offer_lanes(hit, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
             }
-            let c = (fx * fx + fy * fy + fz * fz) - r2;
-            let q = (b + disc.sqrt().copysign(b)) ^ splat(-0.0);
-            let (t0, t1) = (c / q, if unit { q } else { q / a });
-            let ordered = t0.cmp_le(t1);
-            let zero = q.cmp_eq(splat(0.0));
-            let lo = zero.blend(splat(0.0), ordered.blend(t0, t1));
-            let hi = zero.blend(splat(0.0), ordered.blend(t1, t0));
-            let lo_ok = lo.cmp_ge(eps) & lo.cmp_le(best_t);
-            let hi_ok = hi.cmp_ge(eps) & hi.cmp_le(best_t);
-            let t = lo_ok.blend(lo, hi);
-            let i = splat(f64::from(*i));
-            offer4(hit & (lo_ok | hi_ok), t, i, &mut best_t, &mut best_i);
         }
-        // Plane::hit_t likewise; `t >= eps` already rules out NaN and −∞, so `t < ∞`
-        // is `t.is_finite()`.
         for (p, i) in &ix.planes {
-            let (denom, t) = plane_t4(p, rays.origin, rays.direction);
-            let ok = denom.cmp_ne(splat(0.0))
-                & t.cmp_ge(eps)
-                & t.cmp_le(best_t)
-                & t.cmp_lt(splat(f64::INFINITY));
-            offer4(ok, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
+            let (hit, t) = p.lanes::<V>().hit(rays, eps, best_t);
+            offer_lanes(hit, t, splat(f64::from(*i)), &mut best_t, &mut best_i);
         }
         // The index's bits: an integer i < 2⁵² plus 2⁵² is exact, with i in the low bits
-        // of the mantissa (cheaper than four saturating `as u32`).
+        // of the mantissa (cheaper than saturating `as u32` lane by lane).
         let i = (best_i + splat(4503599627370496.0)).to_array();
-        let mut out = Nearest4 {
-            t: best_t.to_array(),
-            object: i.map(|i| i.to_bits() as u32),
-            part: [0; 4],
+        let t = best_t.to_array();
+        let mut out = LaneHits {
+            t: [0.0; MAX_LANES],
+            object: [u32::MAX; MAX_LANES],
+            part: [0; MAX_LANES],
         };
+        for k in 0..V::N {
+            out.t[k] = t.as_ref()[k];
+            out.object[k] = i.as_ref()[k].to_bits() as u32;
+        }
         if !ix.others.is_empty() || !ix.bvh_prims.is_empty() {
-            for k in 0..4 {
+            for k in 0..V::N {
                 let mut best = Best {
                     t: out.t[k],
                     object: out.object[k],
@@ -582,13 +521,15 @@ impl World {
         let ix = &self.index;
         let a = ray.direction.dot(ray.direction);
         let inv_a = 1.0 / a;
+        // The shapes' kernels in one lane (`geometry/sphere.rs`, `plane.rs`).
+        let lane = RayLanes::from(&ray);
         for (s, i) in &ix.spheres {
-            if *i != skip && s.occludes_segment(&ray, a, inv_a, eps, t_max) {
+            if *i != skip && s.lanes::<f64>().occludes(&lane, a, inv_a, eps, t_max, true) {
                 return true;
             }
         }
         for (p, i) in &ix.planes {
-            if *i != skip && p.occludes(&ray, eps, t_max) {
+            if *i != skip && p.lanes::<f64>().hit(&lane, eps, t_max).0 {
                 return true;
             }
         }
@@ -599,76 +540,44 @@ impl World {
             && self.occluded_rest(&Ray::new(ray.origin, ray.direction), t_max)
     }
 
-    /// Whether every object is a sphere or a plane: the shapes the four-lane queries
-    /// test themselves (those of [`World::occluded4`] test nothing else).
+    /// Whether every object is a sphere or a plane: the shapes the lane queries test
+    /// themselves (those of [`World::occluded_lanes`] test nothing else).
     pub(crate) fn only_spheres_and_planes(&self) -> bool {
         self.index.others.is_empty() && self.index.bvh_prims.is_empty()
     }
 
-    /// [`World::occluded_except`] for the four shadow rays of the lanes of `active`,
-    /// each with its own `t_max` and object to skip: the lanes that are blocked, with the
-    /// same answer, bit for bit, as each ray's own query. The spheres' and planes'
-    /// arithmetic is that of [`Sphere::occludes_segment`] and [`Plane::hit_t`], term by
-    /// term in the same order, its branches turned into lane selections. Only spheres
+    /// [`World::occluded_except`] for the shadow rays of the lanes of `active`, each with
+    /// its own `t_max` and object to skip: the lanes that are blocked, with the same
+    /// answer, bit for bit, as each ray's own query (the same kernels). Only spheres
     /// and planes are tested: the caller checks [`World::only_spheres_and_planes`]. For
-    /// the lit path of `render.rs`.
+    /// the lit packets (`integrator/lit_packets.rs`).
     #[inline(always)]
-    pub(crate) fn occluded4<V: Lanes4>(
+    pub(crate) fn occluded_lanes<V: Lanes>(
         &self,
-        origin: [V; 3],
-        direction: [V; 3],
+        rays: &RayLanes<V>,
         t_max: V,
         skip: Skip<V>,
-        active: V,
-    ) -> V {
-        let splat = V::splat;
-        let zero = V::zero();
+        active: V::Mask,
+    ) -> V::Mask {
         let ix = &self.index;
-        let eps = splat(self.epsilon);
-        let [ox, oy, oz] = origin;
-        let [dx, dy, dz] = direction;
+        let eps = V::splat(self.epsilon);
+        let [dx, dy, dz] = rays.direction;
         let a = dx * dx + dy * dy + dz * dz;
-        let inv_a = splat(1.0) / a;
-        let (min_a, max_a) = (eps * a, t_max * a);
-        // A ray grazing a sphere at its origin (q = 0, the double root t = 0).
-        let graze = eps.cmp_le(zero) & zero.cmp_le(t_max);
-        let mut blocked = zero;
+        let inv_a = V::splat(1.0) / a;
+        // No lane blocked yet (a comparison false in every lane).
+        let mut blocked = V::zero().cmp_lt(V::zero());
         for (s, i) in &ix.spheres {
             if skip.all(*i) {
                 continue;
             }
-            let fx = ox - splat(s.center.x);
-            let fy = oy - splat(s.center.y);
-            let fz = oz - splat(s.center.z);
-            let b_half = fx * dx + fy * dy + fz * dz;
-            let k = b_half * inv_a;
-            let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
-            let r2 = splat(s.radius * s.radius);
-            let disc = a * (r2 - (px * px + py * py + pz * pz));
-            let test = disc.cmp_ge(zero) & skip.testing(*i, active & !blocked);
-            if !test.any() {
-                continue;
-            }
-            let c = (fx * fx + fy * fy + fz * fz) - r2;
-            let q = (b_half + disc.sqrt().copysign(b_half)) ^ splat(-0.0);
-            let far = q.cmp_ge(min_a) & q.cmp_le(max_a);
-            let (min_q, max_q) = (eps * q, t_max * q);
-            let near = q.cmp_gt(zero).blend(
-                c.cmp_ge(min_q) & c.cmp_le(max_q),
-                c.cmp_le(min_q) & c.cmp_ge(max_q),
-            );
-            blocked |= test & q.cmp_eq(zero).blend(graze, far | near);
+            let test = skip.testing(*i, active & !blocked);
+            blocked |= s.lanes::<V>().occludes(rays, a, inv_a, eps, t_max, test);
         }
         for (p, i) in &ix.planes {
             if skip.all(*i) {
                 continue;
             }
-            let (denom, t) = plane_t4(p, origin, direction);
-            blocked |= denom.cmp_ne(zero)
-                & t.cmp_ge(eps)
-                & t.cmp_le(t_max)
-                & t.cmp_lt(splat(f64::INFINITY))
-                & skip.testing(*i, active);
+            blocked |= p.lanes::<V>().hit(rays, eps, t_max).0 & skip.testing(*i, active);
         }
         blocked
     }
@@ -734,6 +643,29 @@ impl World {
             t_max
         };
         !self.occluded_except(Ray::new(origin, wi), t_max, skip)
+    }
+
+    /// [`World::visible`] for the shadow rays from `surface` (on object `object`)
+    /// towards each `wi[k]` at distance `t_max[k]`, into `visible[k]`: the batch entry
+    /// of shadow rays (a shading point's samples of one area light), for a packet
+    /// traversal to take the place of this loop as in [`World::nearest_many`]. Counts
+    /// one shadow ray each.
+    ///
+    /// # Panics
+    /// If `t_max` or `visible` is shorter than `wi`.
+    pub fn visible_many(
+        &self,
+        surface: &SurfacePoint,
+        object: usize,
+        wi: &[Vec3],
+        t_max: &[f64],
+        visible: &mut [bool],
+        stats: &mut RayStats,
+    ) {
+        let n = wi.len();
+        for ((&wi, &t_max), visible) in wi.iter().zip(&t_max[..n]).zip(&mut visible[..n]) {
+            *visible = self.visible(surface, object, wi, t_max, stats);
+        }
     }
 
     /// The radiance of a ray that hits nothing: the environment's in its direction when

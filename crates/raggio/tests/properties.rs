@@ -6,7 +6,7 @@ use raggio::color::Color;
 use raggio::geometry::{AaBox, Geometry, Plane, Shape, Sphere, Triangle};
 use raggio::material::{Flat, Material};
 use raggio::math::Vec3;
-use raggio::ray::{Ray, RayStats, Rays4, EPSILON};
+use raggio::ray::{Ray, RayLanes, RayStats, EPSILON};
 use raggio::world::{Object, World};
 
 fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
@@ -194,37 +194,15 @@ proptest! {
         check_nearest(&geoms, &ray, t_max)?;
     }
 
-    /// Two rays traced as a pair get exactly what each gets alone (the paired search
-    /// repeats the sphere and plane arithmetic in SIMD lanes).
+    /// A batch of rays gets exactly what each ray gets alone ([`World::nearest_many`]
+    /// runs the sphere and plane kernels in the widest SIMD lanes, the rest ray by ray),
+    /// for any length of batch (full packets and a remainder), also when the rays share
+    /// a direction of unit length (its shortcut past the divisions by |d|²) or an
+    /// origin (a pinhole's camera rays).
     #[test]
-    fn a_ray_pair_gets_what_each_ray_gets_alone(
+    fn nearest_many_gets_what_each_ray_gets_alone(
         geoms in prop::collection::vec(mixed_geometry(), 0..14),
-        a in ray_towards(Vec3::ZERO, 800.0),
-        b in ray_towards(Vec3::ZERO, 800.0),
-        same_origin in any::<bool>(),
-        t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
-    ) {
-        let world = World::new(
-            geoms.into_iter().map(|geometry| Object { geometry, material: 0 }).collect(),
-            vec![Material::Flat(Flat { color: Color::WHITE.into() })],
-        );
-        // Camera rays of one pixel often share the origin (a pinhole).
-        let b = if same_origin { Ray::new(a.origin, b.direction) } else { b };
-        let pair = world.nearest_t2(&[a, b], t_max);
-        let alone = [world.nearest_t(&a, t_max), world.nearest_t(&b, t_max)];
-        // Bit for bit, NaN-free: compare the bits of t.
-        let bits = |h: [Option<(f64, usize, u32)>; 2]| h.map(|o| o.map(|(t, i, p)| (t.to_bits(), i, p)));
-        prop_assert_eq!(bits(pair), bits(alone));
-    }
-
-    /// Four rays traced together get exactly what each gets alone (the four-wide search
-    /// repeats the sphere and plane arithmetic, and the choice of root and of the
-    /// nearest, in SIMD lanes), also when they share a direction of unit length (its
-    /// shortcut past the divisions by |d|²) or an origin.
-    #[test]
-    fn four_rays_get_what_each_ray_gets_alone(
-        geoms in prop::collection::vec(mixed_geometry(), 0..14),
-        rays in prop::array::uniform4(ray_towards(Vec3::ZERO, 800.0)),
+        rays in prop::collection::vec(ray_towards(Vec3::ZERO, 800.0), 0..19),
         shared in 0..3u8,
         t_max in prop_oneof![Just(f64::INFINITY), 1.0..5e3f64],
     ) {
@@ -233,18 +211,26 @@ proptest! {
             vec![Material::Flat(Flat { color: Color::WHITE.into() })],
         );
         let d = Vec3::new(0.0, 0.0, -1.0);
-        let rays = rays.map(|r| match shared {
+        let rays: Vec<Ray> = rays.iter().map(|r| match shared {
             1 => Ray::new(r.origin, d),
             2 => Ray::new(rays[0].origin, r.direction),
-            _ => r,
-        });
-        // The portable lanes (`Rays4`'s default); the AVX2 ones are checked against
-        // them in `math::lanes` and on whole images in `render`.
-        let rays4: Rays4 = Rays4::new(&rays);
-        let four = world.nearest_t4(&rays4, t_max);
+            _ => *r,
+        }).collect();
+        let mut many = vec![None; rays.len()];
+        world.nearest_many(&rays, t_max, &mut many);
+        // The portable lanes; the AVX ones are checked against them in `math::lanes`
+        // and on whole images in `render`.
         let bits = |h: Option<(f64, usize, u32)>| h.map(|(t, i, p)| (t.to_bits(), i, p));
         for (k, ray) in rays.iter().enumerate() {
-            prop_assert_eq!(bits(four.get(k)), bits(world.nearest_t(ray, t_max)), "ray {}", k);
+            let alone = bits(world.nearest_t(ray, t_max));
+            prop_assert_eq!(bits(many[k]), alone, "ray {}", k);
+            if k + 4 <= rays.len() && k % 4 == 0 {
+                let four: RayLanes<wide::f64x4> = RayLanes::new(&rays[k..]);
+                let hits = world.nearest_lanes(&four, t_max);
+                for j in 0..4 {
+                    prop_assert_eq!(bits(hits.get(j)), bits(world.nearest_t(&rays[k + j], t_max)));
+                }
+            }
         }
     }
 

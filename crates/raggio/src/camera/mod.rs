@@ -18,8 +18,9 @@ pub use stereo::{Eye, Stereo, Viewing};
 pub use thin_lens::ThinLens;
 pub use view_plane::ViewPlane;
 
-use crate::math::lanes::Lanes4;
-use crate::ray::{Ray, Rays4};
+use crate::math::lanes::{Lanes, MAX_LANES};
+use crate::math::Vec3;
+use crate::ray::{Ray, RayLanes};
 
 /// One camera sample: which pixel, where inside it, and where on the lens.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,30 +54,29 @@ pub trait Camera: Send + Sync {
         false
     }
 
-    /// The rays of four samples of pixel `(col, row)` at `offsets`, with the lens at its
-    /// centre, as [`Camera::generate_ray`] makes them one by one (bit for bit), or
-    /// `None` when any of them sees nothing. Cameras whose rays are cheap to make in
-    /// SIMD lanes (orthographic) override it.
+    /// The rays of the first [`Lanes::N`] samples of pixel `(col, row)` at `offsets`,
+    /// with the lens at its centre, as [`Camera::generate_ray`] makes them one by one
+    /// (bit for bit), or `None` when any of them sees nothing. Cameras whose rays are
+    /// cheap to make in SIMD lanes (orthographic) override it.
     #[inline(always)]
-    fn generate_rays4<V: Lanes4>(
+    fn generate_lanes<V: Lanes>(
         &self,
         vp: &ViewPlane,
         col: u32,
         row: u32,
-        offsets: &[[f64; 2]; 4],
-    ) -> Option<Rays4<V>> {
-        let ray = |k: usize| {
-            self.generate_ray(
-                vp,
-                &CameraSample {
-                    col,
-                    row,
-                    offset: offsets[k],
-                    lens: [0.5; 2],
-                },
-            )
-        };
-        Some(Rays4::new(&[ray(0)?, ray(1)?, ray(2)?, ray(3)?]))
+        offsets: &[[f64; 2]],
+    ) -> Option<RayLanes<V>> {
+        let mut rays = [Ray::new(Vec3::ZERO, Vec3::ZERO); MAX_LANES];
+        for (ray, &offset) in rays.iter_mut().zip(&offsets[..V::N]) {
+            let sample = CameraSample {
+                col,
+                row,
+                offset,
+                lens: [0.5; 2],
+            };
+            *ray = self.generate_ray(vp, &sample)?;
+        }
+        Some(RayLanes::new(&rays))
     }
 }
 

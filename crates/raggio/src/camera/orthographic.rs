@@ -1,9 +1,9 @@
 //! The orthographic camera: parallel rays from the view plane (seed §4; RTFGU ch. 3).
 
 use super::{Camera, CameraSample, ViewPlane};
-use crate::math::lanes::Lanes4;
+use crate::math::lanes::Lanes;
 use crate::math::{Point3, Vec3};
-use crate::ray::{Ray, Rays4};
+use crate::ray::{Ray, RayLanes};
 
 /// Parallel projection. The view plane lies through `eye`, perpendicular to the viewing
 /// direction `look_at − eye`; every ray leaves it along that direction.
@@ -57,32 +57,32 @@ impl Camera for Orthographic {
         Some(self.ray_through(x, y))
     }
 
-    /// `ViewPlane::point` and [`Orthographic::ray_through`] in four lanes, operation
-    /// for operation: a quarter of the instructions of four calls.
+    /// `ViewPlane::point` and [`Orthographic::ray_through`] in lanes, operation for
+    /// operation: a fraction of the instructions of one call per ray.
     #[inline(always)]
-    fn generate_rays4<V: Lanes4>(
+    fn generate_lanes<V: Lanes>(
         &self,
         vp: &ViewPlane,
         col: u32,
         row: u32,
-        offsets: &[[f64; 2]; 4],
-    ) -> Option<Rays4<V>> {
+        offsets: &[[f64; 2]],
+    ) -> Option<RayLanes<V>> {
         let splat = V::splat;
         let s = vp.pixel_size;
         let c = f64::from(col) - 0.5 * f64::from(vp.width);
         let r = f64::from(vp.height - 1 - row) - 0.5 * f64::from(vp.height);
-        let sx = V::from(offsets.map(|o| o[0]));
-        let sy = V::from(offsets.map(|o| o[1]));
+        let sx = V::from_fn(|k| offsets[k][0]);
+        let sy = V::from_fn(|k| offsets[k][1]);
         let x = splat(s) * (splat(c) + sx);
         let y = splat(s) * (splat(r) + (splat(1.0) - sy));
         // eye + u x + v y, coordinate by coordinate.
         // Not a closure: see the note in `math/lanes.rs`.
         #[inline(always)]
-        fn along<V: Lanes4>(e: f64, u: f64, v: f64, x: V, y: V) -> V {
+        fn along<V: Lanes>(e: f64, u: f64, v: f64, x: V, y: V) -> V {
             V::splat(e) + V::splat(u) * x + V::splat(v) * y
         }
         let (e, u, v, d) = (self.eye, self.u, self.v, self.direction);
-        Some(Rays4 {
+        Some(RayLanes {
             origin: [
                 along(e.x, u.x, v.x, x, y),
                 along(e.y, u.y, v.y, x, y),
@@ -123,7 +123,10 @@ mod tests {
             .unwrap(),
         ] {
             for (col, row) in [(0, 0), (36, 20), (17, 3)] {
-                let four: Rays4 = cam.generate_rays4(&vp, col, row, &offsets).unwrap();
+                let four: RayLanes<wide::f64x4> =
+                    cam.generate_lanes(&vp, col, row, &offsets).unwrap();
+                let one: RayLanes<f64> = cam.generate_lanes(&vp, col, row, &offsets).unwrap();
+                assert_eq!(Some(one.get(0)), Some(four.get(0)));
                 for (k, &offset) in offsets.iter().enumerate() {
                     let s = CameraSample {
                         col,

@@ -22,9 +22,9 @@ mod mesh;
 mod triangle;
 
 pub use disk::Disk;
-pub use plane::Plane;
+pub use plane::{Plane, PlaneLanes};
 pub use rectangle::Rectangle;
-pub use sphere::Sphere;
+pub use sphere::{Sphere, SphereLanes};
 // Shapes and instancing (RTFGU ch. 19–21).
 pub use aa_box::AaBox;
 pub use annulus::Annulus;

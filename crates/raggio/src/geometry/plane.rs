@@ -2,8 +2,9 @@
 
 use super::Shape;
 use crate::hit::SurfacePoint;
+use crate::math::lanes::Lanes;
 use crate::math::{gamma, Aabb, Point3, Vec3};
-use crate::ray::Ray;
+use crate::ray::{Ray, RayLanes};
 
 /// An infinite plane through `point` with unit normal `normal`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,6 +26,57 @@ impl Plane {
     }
 }
 
+impl Plane {
+    /// This plane in every lane, for its kernels ([`PlaneLanes`]).
+    #[inline(always)]
+    pub fn lanes<V: Lanes>(&self) -> PlaneLanes<V> {
+        let (p, n) = (self.point, self.normal);
+        PlaneLanes {
+            point: [V::splat(p.x), V::splat(p.y), V::splat(p.z)],
+            normal: [V::splat(n.x), V::splat(n.y), V::splat(n.z)],
+        }
+    }
+}
+
+/// Planes in lanes: lane `k` is the plane through `point`'s lane `k` with unit normal
+/// `normal`'s lane `k` (one plane in all lanes from [`Plane::lanes`], or one per lane).
+/// Its kernels are the plane's only intersection and surface-point code: [`Plane`]'s
+/// scalar methods run them in one lane (`f64`), the packet paths in SIMD lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct PlaneLanes<V> {
+    /// A point on each plane.
+    pub point: [V; 3],
+    /// Each plane's unit normal.
+    pub normal: [V; 3],
+}
+
+impl<V: Lanes> PlaneLanes<V> {
+    /// The lanes whose ray meets the plane at a finite `t = (a − o)·n / d·n` in
+    /// `[t_min, t_max]`, and that `t`. A parallel ray (`d·n = 0`, also the sign-less
+    /// zero of a subnormal product) misses; the finiteness test catches the rest (tiny
+    /// denominators, and the 0/0 of a ray in the plane).
+    #[inline(always)]
+    pub fn hit(&self, rays: &RayLanes<V>, t_min: V, t_max: V) -> (V::Mask, V) {
+        let [ox, oy, oz] = rays.origin;
+        let [dx, dy, dz] = rays.direction;
+        let [ax, ay, az] = self.point;
+        let [nx, ny, nz] = self.normal;
+        let denom = dx * nx + dy * ny + dz * nz;
+        let t = ((ax - ox) * nx + (ay - oy) * ny + (az - oz) * nz) / denom;
+        let finite = t.cmp_lt(V::splat(f64::INFINITY)) & t.cmp_gt(V::splat(f64::NEG_INFINITY));
+        let ok = denom.cmp_ne(V::zero()) & t.cmp_ge(t_min) & t.cmp_le(t_max) & finite;
+        (ok, t)
+    }
+
+    /// The hit point `o + t d` of each lane's ray, and its normal.
+    #[inline(always)]
+    pub fn surface(&self, rays: &RayLanes<V>, t: V) -> ([V; 3], [V; 3]) {
+        let [ox, oy, oz] = rays.origin;
+        let [dx, dy, dz] = rays.direction;
+        ([ox + dx * t, oy + dy * t, oz + dz * t], self.normal)
+    }
+}
+
 impl Shape for Plane {
     /// A plane is unbounded: acceleration structures keep it outside.
     fn bounds(&self) -> Option<Aabb> {
@@ -33,26 +85,21 @@ impl Shape for Plane {
 
     #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let denom = ray.direction.dot(self.normal);
-        // Parallel ray: no hit. The check also covers the sign-less zero of a subnormal
-        // product; the finiteness test below catches the rest (tiny denominators).
-        if denom == 0.0 {
-            return None;
-        }
-        let t = (self.point - ray.origin).dot(self.normal) / denom;
-        (t >= t_min && t <= t_max && t.is_finite()).then_some(t)
+        let (hit, t) = self.lanes::<f64>().hit(&ray.into(), t_min, t_max);
+        hit.then_some(t)
     }
 
     #[inline]
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
-        let point = ray.at(t);
+        let (point, normal) = self.lanes::<f64>().surface(&ray.into(), t);
+        let (point, normal) = (Vec3::from(point), Vec3::from(normal));
         // o + t d: one multiply and one add per component, over the error of t itself
         // (a dot product and a division, ≈ γ5 relative).
         let error = (ray.origin.abs() + (ray.direction * t).abs() * 2.0) * gamma(7);
         SurfacePoint {
             point,
-            normal: self.normal,
-            shading_normal: self.normal,
+            normal,
+            shading_normal: normal,
             error,
             uv: [0.0, 0.0],
             local: point,

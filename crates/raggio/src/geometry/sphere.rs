@@ -2,8 +2,9 @@
 
 use super::Shape;
 use crate::hit::SurfacePoint;
+use crate::math::lanes::{Lanes, Mask};
 use crate::math::{gamma, Aabb, Point3, Vec3};
-use crate::ray::Ray;
+use crate::ray::{Ray, RayLanes};
 
 /// A sphere with centre `center` and radius `radius > 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,8 +21,54 @@ impl Sphere {
         Sphere { center, radius }
     }
 
+    /// This sphere in every lane, for its kernels ([`SphereLanes`]).
+    #[inline(always)]
+    pub fn lanes<V: Lanes>(&self) -> SphereLanes<V> {
+        let c = self.center;
+        SphereLanes {
+            center: [V::splat(c.x), V::splat(c.y), V::splat(c.z)],
+            radius: V::splat(self.radius),
+        }
+    }
+
     /// Both roots of `a t² + b t + c' = 0` in ascending order, or `None` when the ray
-    /// misses (negative discriminant).
+    /// misses (negative discriminant): [`SphereLanes::roots`] in one lane.
+    #[inline(always)]
+    pub fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        let a = ray.direction.dot(ray.direction);
+        let (hit, t0, t1) = self.lanes::<f64>().roots(&ray.into(), a, a == 1.0);
+        hit.then_some((t0, t1))
+    }
+
+    /// Whether `ray` meets the sphere at some `t` in `[t_min, t_max]`: the shadow-ray
+    /// form of [`Shape::hit_t`], [`SphereLanes::occludes`] in one lane, with `a = d·d`
+    /// and `inv_a = 1 / a` computed once per ray by the caller.
+    #[inline(always)]
+    pub fn occludes_segment(&self, ray: &Ray, a: f64, inv_a: f64, t_min: f64, t_max: f64) -> bool {
+        self.lanes::<f64>()
+            .occludes(&ray.into(), a, inv_a, t_min, t_max, true)
+    }
+}
+
+/// Spheres in lanes: lane `k` is the sphere with centre `center[·]`'s lane `k` and
+/// radius `radius`'s lane `k` (one sphere in all lanes from [`Sphere::lanes`], or one per
+/// lane, as the integrator's packets gather them). Its kernels are the sphere's only
+/// intersection, occlusion and surface-point code: [`Sphere`]'s scalar methods run them
+/// in one lane (`f64`), the packet paths in SIMD lanes, so both give the same bits.
+#[derive(Clone, Copy, Debug)]
+pub struct SphereLanes<V> {
+    /// The centres' x, y and z.
+    pub center: [V; 3],
+    /// The radii.
+    pub radius: V,
+}
+
+impl<V: Lanes> SphereLanes<V> {
+    /// Where the roots of each lane's ray are: the lanes with real roots (`a t² + b t +
+    /// c' = 0` with a non-negative discriminant), and the smaller and larger root there
+    /// (unspecified elsewhere). `a` is `d·d`; `unit` says that it is exactly 1 in every
+    /// lane, when the divisions by it are exact no-ops and are skipped (the divider is
+    /// the busiest unit of the nearest-hit loop).
     ///
     /// This is the numerically stable form of Haines et al., "Precision Improvements for
     /// Ray/Sphere Intersection", *Ray Tracing Gems* ch. 7 (2019): the discriminant is
@@ -30,70 +77,120 @@ impl Sphere {
     /// come from `q = −½(b + sign(b)√Δ)` as `c'/q` and `q/a`, which avoids subtracting
     /// nearly equal numbers (Press et al., *Numerical Recipes* §5.6).
     #[inline(always)]
-    pub fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
-        let f = ray.origin - self.center;
-        let d = ray.direction;
-        let a = d.dot(d);
+    pub fn roots(&self, rays: &RayLanes<V>, a: V, unit: bool) -> (V::Mask, V, V) {
+        let [ox, oy, oz] = rays.origin;
+        let [dx, dy, dz] = rays.direction;
+        let [cx, cy, cz] = self.center;
+        let (fx, fy, fz) = (ox - cx, oy - cy, oz - cz);
         // Half of b: b = 2 f·d.
-        let b_half = f.dot(d);
+        let b_half = fx * dx + fy * dy + fz * dz;
         // f − (f·d / d·d) d is the offset of the centre from the ray's line.
-        let perp = f - d * (b_half / a);
+        let k = if unit { b_half } else { b_half / a };
+        let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
         // A quarter of Δ = b² − 4ac', rewritten as a (r² − |perp|²).
         let r2 = self.radius * self.radius;
-        let disc = a * (r2 - perp.dot(perp));
-        if !(disc >= 0.0) {
-            return None;
+        let disc = a * (r2 - (px * px + py * py + pz * pz));
+        // False for NaN too.
+        let real = disc.cmp_ge(V::zero());
+        if !real.any() {
+            return (real, V::zero(), V::zero());
         }
-        let c = f.dot(f) - r2;
-        let q = -(b_half + disc.sqrt().copysign(b_half));
-        if q == 0.0 {
-            // b = 0 and Δ = 0: a double root at t = 0, the ray grazes the sphere at its origin.
-            return Some((0.0, 0.0));
-        }
-        let t0 = c / q;
-        let t1 = q / a;
-        Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+        let c = (fx * fx + fy * fy + fz * fz) - r2;
+        let q = (b_half + disc.sqrt().copysign(b_half)).negate();
+        let (t0, t1) = (c / q, if unit { q } else { q / a });
+        // q = 0: b = 0 and Δ = 0, a double root at t = 0 (the ray grazes the sphere at
+        // its origin).
+        let zero = q.cmp_eq(V::zero());
+        let ordered = t0.cmp_le(t1);
+        let lo = V::select(zero, V::zero(), V::select(ordered, t0, t1));
+        let hi = V::select(zero, V::zero(), V::select(ordered, t1, t0));
+        (real, lo, hi)
     }
-}
 
-impl Sphere {
-    /// Whether `ray` meets the sphere at some `t` in `[t_min, t_max]`: the shadow-ray
-    /// form of [`Shape::hit_t`], with `a = d·d` and `inv_a = 1 / a` computed once per
-    /// ray by the caller instead of three divisions per sphere.
-    ///
-    /// The same stable roots as [`Sphere::roots`] (Haines et al., *Ray Tracing Gems*
-    /// ch. 7), but `b/a` is taken as `b · inv_a` and the roots `q/a` and `c/q` are
-    /// compared with the segment's ends multiplied through (`a > 0`, and `q`'s sign is
-    /// known). The answer can differ from `hit_t` only where rounding decides anyway: a
-    /// ray grazing the sphere (Δ within rounding of 0), or a root within an ulp of
-    /// `t_min` or `t_max`. Shadow rays were a quarter of the lit seed scene's time,
-    /// much of it waiting on those divisions.
+    /// The lanes whose ray meets the sphere at some `t` in `[t_min, t_max]`, and that
+    /// `t`: the smaller root if it is in range, else the larger (the origin may be
+    /// inside the sphere). [`SphereLanes::roots`]'s `a` and `unit`.
     #[inline(always)]
-    pub fn occludes_segment(&self, ray: &Ray, a: f64, inv_a: f64, t_min: f64, t_max: f64) -> bool {
-        let f = ray.origin - self.center;
-        let d = ray.direction;
-        let b_half = f.dot(d);
-        let perp = f - d * (b_half * inv_a);
+    pub fn hit(&self, rays: &RayLanes<V>, a: V, unit: bool, t_min: V, t_max: V) -> (V::Mask, V) {
+        let (real, lo, hi) = self.roots(rays, a, unit);
+        if !real.any() {
+            return (real, hi);
+        }
+        let lo_ok = lo.cmp_ge(t_min) & lo.cmp_le(t_max);
+        let hi_ok = hi.cmp_ge(t_min) & hi.cmp_le(t_max);
+        (real & (lo_ok | hi_ok), V::select(lo_ok, lo, hi))
+    }
+
+    /// The lanes of `active` whose ray meets the sphere at some `t` in `[t_min,
+    /// t_max]`: the shadow-ray form of [`SphereLanes::hit`], with `a = d·d` and `inv_a =
+    /// 1 / a` computed once per ray by the caller instead of three divisions per sphere.
+    ///
+    /// The same stable roots as [`SphereLanes::roots`], but `b/a` is taken as `b · inv_a`
+    /// and the roots `q/a` and `c/q` are compared with the segment's ends multiplied
+    /// through (`a > 0`, and `q`'s sign is known). The answer can differ from `hit` only
+    /// where rounding decides anyway: a ray grazing the sphere (Δ within rounding of 0),
+    /// or a root within an ulp of `t_min` or `t_max`. Shadow rays spent much of their
+    /// time waiting on those divisions.
+    #[inline(always)]
+    pub fn occludes(
+        &self,
+        rays: &RayLanes<V>,
+        a: V,
+        inv_a: V,
+        t_min: V,
+        t_max: V,
+        active: V::Mask,
+    ) -> V::Mask {
+        let zero = V::zero();
+        let [ox, oy, oz] = rays.origin;
+        let [dx, dy, dz] = rays.direction;
+        let [cx, cy, cz] = self.center;
+        let (fx, fy, fz) = (ox - cx, oy - cy, oz - cz);
+        let b_half = fx * dx + fy * dy + fz * dz;
+        let k = b_half * inv_a;
+        let (px, py, pz) = (fx - dx * k, fy - dy * k, fz - dz * k);
         let r2 = self.radius * self.radius;
-        let disc = a * (r2 - perp.dot(perp));
-        if !(disc >= 0.0) {
-            return false;
+        let disc = a * (r2 - (px * px + py * py + pz * pz));
+        let test = disc.cmp_ge(zero) & active;
+        if !test.any() {
+            return test;
         }
-        let c = f.dot(f) - r2;
-        let q = -(b_half + disc.sqrt().copysign(b_half));
-        if q == 0.0 {
-            // The double root t = 0 of a ray grazing the sphere at its origin.
-            return t_min <= 0.0 && 0.0 <= t_max;
-        }
+        let c = (fx * fx + fy * fy + fz * fz) - r2;
+        let q = (b_half + disc.sqrt().copysign(b_half)).negate();
         // t = q / a, a > 0.
-        let far = q >= t_min * a && q <= t_max * a;
+        let far = q.cmp_ge(t_min * a) & q.cmp_le(t_max * a);
         // t = c / q.
-        let near = if q > 0.0 {
-            c >= t_min * q && c <= t_max * q
-        } else {
-            c <= t_min * q && c >= t_max * q
-        };
-        far || near
+        let (min_q, max_q) = (t_min * q, t_max * q);
+        let positive = c.cmp_ge(min_q) & c.cmp_le(max_q);
+        let negative = c.cmp_le(min_q) & c.cmp_ge(max_q);
+        let near = q.cmp_gt(zero).blend(positive, negative);
+        // The double root t = 0 of a ray grazing the sphere at its origin (q = 0).
+        let graze = t_min.cmp_le(zero) & zero.cmp_le(t_max);
+        test & q.cmp_eq(zero).blend(graze, far | near)
+    }
+
+    /// The hit point and the seed's normal `(o − c + t d) / r` at parameter `t` of each
+    /// lane's ray, the point re-projected onto the sphere (pbrt-v4 §6.8.5): this leaves
+    /// an error of a few ulps of |o − c + t d| instead of one proportional to t |d|.
+    /// Returns `(point, normal, offset)`, `offset` being the re-projected `p − c`.
+    #[inline(always)]
+    pub fn surface(&self, rays: &RayLanes<V>, t: V) -> ([V; 3], [V; 3], [V; 3]) {
+        let [ox, oy, oz] = rays.origin;
+        let [dx, dy, dz] = rays.direction;
+        let [cx, cy, cz] = self.center;
+        let r = self.radius;
+        let (fx, fy, fz) = ((ox - cx) + dx * t, (oy - cy) + dy * t, (oz - cz) + dz * t);
+        let normal = [fx / r, fy / r, fz / r];
+        let len = (fx * fx + fy * fy + fz * fz).sqrt();
+        let scale = r / len;
+        let scaled = len.cmp_gt(V::zero());
+        let projected = [
+            V::select(scaled, fx * scale, fx),
+            V::select(scaled, fy * scale, fy),
+            V::select(scaled, fz * scale, fz),
+        ];
+        let point = [cx + projected[0], cy + projected[1], cz + projected[2]];
+        (point, normal, projected)
     }
 }
 
@@ -105,15 +202,11 @@ impl Shape for Sphere {
 
     #[inline(always)]
     fn hit_t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let (t0, t1) = self.roots(ray)?;
-        // The smaller root first, then the larger (the origin may be inside the sphere).
-        if t0 >= t_min && t0 <= t_max {
-            Some(t0)
-        } else if t1 >= t_min && t1 <= t_max {
-            Some(t1)
-        } else {
-            None
-        }
+        let a = ray.direction.dot(ray.direction);
+        let (hit, t) = self
+            .lanes::<f64>()
+            .hit(&ray.into(), a, a == 1.0, t_min, t_max);
+        hit.then_some(t)
     }
 
     #[inline]
@@ -128,18 +221,8 @@ impl Sphere {
     /// texture mapping reads them. Without, `uv` is NaN, so a reader would show.
     #[inline(always)]
     pub fn surface_point(&self, ray: &Ray, t: f64, uv: bool) -> SurfacePoint {
-        // The seed's normal (o − c + t d) / r.
-        let offset = (ray.origin - self.center) + ray.direction * t;
-        let normal = offset / self.radius;
-        // Re-project the hit point onto the sphere (pbrt-v4 §6.8.5): this leaves an error
-        // of a few ulps of |offset| instead of one proportional to t |d|.
-        let len = offset.length();
-        let projected = if len > 0.0 {
-            offset * (self.radius / len)
-        } else {
-            offset
-        };
-        let point = self.center + projected;
+        let (point, normal, projected) = self.lanes::<f64>().surface(&ray.into(), t);
+        let [point, normal, projected] = [point, normal, projected].map(Vec3::from);
         // Error of the projected offset (γ5 |offset|) plus that of adding the centre.
         let error = (projected.abs() * gamma(5)) + (self.center.abs() + projected.abs()) * gamma(1);
         // Spherical (u, v): u from the azimuth about +y, v from the polar angle

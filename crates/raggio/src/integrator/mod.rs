@@ -16,6 +16,12 @@ use crate::sampling::mapping::hemisphere_cosine_power;
 use crate::sampling::Pcg32;
 use crate::world::{offset_ray_origin, World};
 
+mod lit_packets;
+mod packets;
+mod primaries;
+
+pub use primaries::Primaries;
+
 /// The integrators raggio knows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Integrator {
@@ -45,6 +51,28 @@ impl Integrator {
             Integrator::RayCast => "raycast",
             Integrator::Whitted { .. } => "whitted",
             Integrator::AreaLighting { .. } => "area_lighting",
+        }
+    }
+
+    /// Whether this integrator's radiance along a camera ray is the unlit colour of the
+    /// surface it hits, or the ambient term plus the direct lighting of point and
+    /// directional lights there for a matte one, as [`crate::material::Matte::shade`]
+    /// computes it: then [`Primaries`] may trace camera rays as packets in SIMD lanes,
+    /// which compute just that (`integrator/packets.rs`), on the worlds they know.
+    ///
+    /// Every integrator must answer here, so that none is silently replaced by direct
+    /// lighting: one that does something else at a matte surface (a path tracer, an
+    /// integrator that shows normals) answers `false`. The test
+    /// `every_integrator_gets_its_own_image_through_the_batch` (in `render.rs`) renders
+    /// each integrator through the batch and ray by ray and compares the bits.
+    pub fn shades_first_hits_directly(self) -> bool {
+        match self {
+            // Matte shading at the first hit is direct lighting, and a matte or flat
+            // surface casts no secondary rays; area lights and environments, where these
+            // differ, are not on the packets' worlds.
+            Integrator::RayCast | Integrator::Whitted { .. } | Integrator::AreaLighting { .. } => {
+                true
+            }
         }
     }
 
@@ -108,19 +136,15 @@ impl<'a> Tracer<'a> {
         self.radiance(ray)
     }
 
-    /// [`Tracer::trace_primary`] for two camera rays, traced together
-    /// ([`World::nearest_t2`]) and shaded in order, first `rays[0]` then `rays[1]`: the
-    /// same colours, and the same random numbers drawn in the same order, as two calls.
+    /// [`Tracer::trace_primary`] for a camera ray whose nearest hit (`World::nearest_t`'s
+    /// answer) was found already, in a batch ([`Primaries`]): the same colour, and the
+    /// same random numbers drawn.
     #[inline]
-    pub fn trace_primary2(&mut self, rays: &[Ray; 2]) -> [Color; 2] {
+    pub fn trace_primary_hit(&mut self, ray: &Ray, nearest: Option<(f64, usize, u32)>) -> Color {
         self.depth = 0;
-        self.stats.count(RayKind::Primary);
-        self.stats.count(RayKind::Primary);
-        let hits = self.world.nearest_t2(rays, f64::INFINITY);
         self.secondary_left = MAX_SECONDARY_RAYS;
-        let first = self.shade_nearest(&rays[0], hits[0]).0;
-        self.secondary_left = MAX_SECONDARY_RAYS;
-        [first, self.shade_nearest(&rays[1], hits[1]).0]
+        self.stats.count(RayKind::Primary);
+        self.shade_nearest(ray, nearest).0
     }
 
     /// The radiance arriving along a reflected or refracted ray, one bounce deeper, or
@@ -159,6 +183,14 @@ impl<'a> Tracer<'a> {
     pub fn visible(&mut self, hit: &Hit, wi: Vec3, distance: f64) -> bool {
         self.world
             .visible(&hit.surface, hit.object, wi, distance, self.stats)
+    }
+
+    /// [`Tracer::visible`] for the shadow rays towards each `wi[k]` at `distance[k]` from
+    /// the surface of `hit`, into `visible[k]`: one batch ([`World::visible_many`]).
+    #[inline]
+    pub fn visible_many(&mut self, hit: &Hit, wi: &[Vec3], distance: &[f64], visible: &mut [bool]) {
+        self.world
+            .visible_many(&hit.surface, hit.object, wi, distance, visible, self.stats);
     }
 
     /// Shadow samples to take of `light` at one shading point: its `samples`, except

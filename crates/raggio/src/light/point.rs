@@ -2,6 +2,7 @@
 
 use super::{Illuminate, LightSample};
 use crate::color::Color;
+use crate::math::lanes::Lanes;
 use crate::math::{Point3, Vec3};
 
 /// How a point light's irradiance falls off with distance.
@@ -28,25 +29,50 @@ pub struct PointLight {
     pub shadows: bool,
 }
 
+impl PointLight {
+    /// [`Illuminate::sample_li`] at the points `p` of a packet's lanes, for lights at
+    /// `position` (a lane each) radiating `radiance = color · intensity`: the direction
+    /// `wi` to the light, its distance and the irradiance `E` at normal incidence, and
+    /// the lanes where the light reaches the point (`distance > 0`). The scalar
+    /// `sample_li` is this kernel in one lane, so the lit packets give its bits.
+    #[inline(always)]
+    pub fn sample_lanes<V: Lanes>(
+        position: [V; 3],
+        radiance: [V; 3],
+        inverse_square: bool,
+        p: [V; 3],
+    ) -> ([V; 3], V, [V; 3], V::Mask) {
+        let (tx, ty, tz) = (position[0] - p[0], position[1] - p[1], position[2] - p[2]);
+        let d2 = tx * tx + ty * ty + tz * tz;
+        let distance = d2.sqrt();
+        // Reciprocals taken once: two divisions per shading point instead of six.
+        let [rr, rg, rb] = radiance;
+        let irradiance = if inverse_square {
+            let k = V::splat(1.0) / d2;
+            [rr * k, rg * k, rb * k]
+        } else {
+            radiance
+        };
+        let k = V::splat(1.0) / distance;
+        let valid = distance.cmp_gt(V::zero());
+        ([tx * k, ty * k, tz * k], distance, irradiance, valid)
+    }
+}
+
 impl Illuminate for PointLight {
     #[inline]
     fn sample_li(&self, p: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
-        let to_light = self.position - p;
-        let d2 = to_light.length_squared();
-        let distance = d2.sqrt();
-        if !(distance > 0.0) {
-            return None;
-        }
         let radiance = self.color * self.intensity;
-        // Reciprocals taken once: two divisions per shading point instead of six.
-        let irradiance = match self.falloff {
-            Falloff::InverseSquare => radiance * (1.0 / d2),
-            Falloff::None => radiance,
-        };
-        Some(LightSample {
-            wi: to_light * (1.0 / distance),
+        let (wi, distance, e, valid) = PointLight::sample_lanes::<f64>(
+            [self.position.x, self.position.y, self.position.z],
+            [radiance.r, radiance.g, radiance.b],
+            self.falloff == Falloff::InverseSquare,
+            [p.x, p.y, p.z],
+        );
+        valid.then_some(LightSample {
+            wi: wi.into(),
             distance,
-            irradiance,
+            irradiance: Color::new(e[0], e[1], e[2]),
         })
     }
 

@@ -67,9 +67,16 @@ fn contribution(
     Some(f(sample.wi) * sample.irradiance * cos)
 }
 
+/// The most shadow rays of one light that [`sampled_light`] tests in one batch.
+const SHADOW_BATCH: usize = 8;
+
 /// [`direct_lighting`] for one light that is not a delta light: adds the average over
-/// its shadow samples to `radiance`, sample by sample (the sum in the same order as
-/// when this loop was inline).
+/// its shadow samples to `radiance`, in the order of the samples. The samples are drawn
+/// and their shadow rays tested in batches of up to [`SHADOW_BATCH`]
+/// ([`Tracer::visible_many`]: rays from one point towards one light are coherent): no
+/// random number is drawn during a visibility test, so drawing a batch's samples first
+/// changes nothing, and each sample's term is added in order, as when this loop tested
+/// one ray at a time.
 #[inline(never)]
 fn sampled_light(
     hit: &Hit,
@@ -82,10 +89,42 @@ fn sampled_light(
     let p = hit.point();
     let count = tracer.light_samples(light);
     let weight = 1.0 / f64::from(count);
-    for _ in 0..count {
-        let u = tracer.light_u(light);
-        let sample = light.sample_li(p, n, u);
-        if let Some(c) = contribution(hit, n, tracer, f, light, sample) {
+    let shadows = light.casts_shadows();
+    let mut left = count as usize;
+    while left > 0 {
+        let m = left.min(SHADOW_BATCH);
+        left -= m;
+        // The samples in front of the surface, with their cos θ, and the shadow rays
+        // of those that cast shadows.
+        let mut lit = [None; SHADOW_BATCH];
+        let (mut wi, mut distance) = ([Vec3::ZERO; SHADOW_BATCH], [0.0; SHADOW_BATCH]);
+        let mut rays = 0;
+        for slot in &mut lit[..m] {
+            let u = tracer.light_u(light);
+            let Some(sample) = light.sample_li(p, n, u) else {
+                continue;
+            };
+            let cos = n.dot(sample.wi);
+            if cos <= 0.0 {
+                continue;
+            }
+            *slot = Some((sample, cos));
+            if shadows {
+                (wi[rays], distance[rays]) = (sample.wi, sample.distance);
+                rays += 1;
+            }
+        }
+        let mut visible = [true; SHADOW_BATCH];
+        tracer.visible_many(hit, &wi[..rays], &distance[..rays], &mut visible[..rays]);
+        let mut ray = 0;
+        for (sample, cos) in lit[..m].iter().flatten() {
+            if shadows {
+                ray += 1;
+                if !visible[ray - 1] {
+                    continue;
+                }
+            }
+            let c = f(sample.wi) * sample.irradiance * *cos;
             *radiance += if count == 1 { c } else { c * weight };
         }
     }

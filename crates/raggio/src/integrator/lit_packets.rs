@@ -1,26 +1,27 @@
-//! The lit path: matte (and flat) spheres and planes under point and directional
-//! lights, four camera rays at a time.
+//! The lit packets: matte (and flat) spheres and planes under point and directional
+//! lights, a packet of camera rays at a time.
 //!
 //! The general path shades each camera ray on its own, through the material's dispatch,
 //! a `Hit` and one shadow-ray query per light. For the scenes the seed's lit examples
-//! are made of, this path runs the same arithmetic in four lanes ([`Lanes4`]): the
-//! nearest hit ([`World::nearest_t4`]), the hit point and normal (`Sphere::surface_point`,
-//! `Plane::surface_at`), each light's sample (`PointLight::sample_li`), the shadow rays
-//! ([`World::occluded4`]) and the Lambertian sum (`Matte::shade`, `direct_lighting`),
-//! each operation in the same order as there, so that the image is the same, bit for
-//! bit (`the_lit_path_gives_the_general_path_s_image`, in `render.rs`). Where the
-//! general path branches per ray, the lanes compute both sides and select.
+//! are made of, this path runs the same kernels in lanes ([`Lanes`]): the nearest hit
+//! ([`World::nearest_lanes`]), the hit point and normal ([`SphereLanes::surface`],
+//! [`PlaneLanes::surface`]), each light's sample ([`PointLight::sample_lanes`]), the
+//! shadow rays ([`World::occluded_lanes`]) and the Lambertian sum (`Matte::shade`,
+//! `direct_lighting`, restated here: see the note at [`LitPackets::shade`]), so that the
+//! image is the same, bit for bit (`the_lit_path_gives_the_general_path_s_image`, in
+//! `render.rs`). Where the general path branches per ray, the lanes compute both sides
+//! and select.
 //!
 //! A shadow ray from inside a sphere must start off its surface (`offset_ray_origin`);
-//! this path does not do that, and hands the four rays back to the general path.
+//! this path does not do that, and hands the rays back to the general path.
 
 use crate::color::Color;
-use crate::geometry::Geometry;
-use crate::light::{Falloff, Light};
+use crate::geometry::{Geometry, PlaneLanes, SphereLanes};
+use crate::light::{Falloff, Light, PointLight};
 use crate::material::brdf::Lambertian;
 use crate::material::Material;
-use crate::math::lanes::Lanes4;
-use crate::ray::{RayStats, Rays4};
+use crate::math::lanes::{Lanes, Mask, MAX_LANES};
+use crate::ray::{RayLanes, RayStats};
 use crate::world::{Skip, World};
 
 /// What the lit path needs of one object, or of a miss: its shape and its shading.
@@ -43,7 +44,7 @@ struct Surface {
 
 /// One light, as the lit path samples it.
 #[derive(Clone, Copy, Debug)]
-enum QuadLight {
+enum PacketLight {
     /// A point light: where it is, `intensity·color`, and its falloff.
     Point {
         /// The light's position.
@@ -66,87 +67,86 @@ enum QuadLight {
     },
 }
 
-/// The lit path's view of a world ([`LitQuads::new`]), built once per tile.
-pub(super) struct LitQuads {
+/// The lit packets' view of a world ([`LitPackets::new`]), built once per tile.
+pub(super) struct LitPackets {
     /// Entry `i` is object `i`; entry `len` a miss.
-    surfaces: [Surface; LitQuads::MAX + 1],
+    surfaces: [Surface; LitPackets::MAX + 1],
     /// The number of objects.
     len: usize,
     /// The lights, in the world's order (the order of the sum).
-    lights: Vec<QuadLight>,
+    lights: Vec<PacketLight>,
 }
 
-/// The surfaces four camera rays hit, for reading their fields in lanes.
-struct Hit4<'a> {
+/// The surfaces the camera rays of a packet hit, for reading their fields in lanes.
+struct Gathered<'a> {
     /// Each lane's surface.
-    lanes: [&'a Surface; 4],
-    /// Whether all four are the same (most quads, inside an object's silhouette): their
+    lanes: [&'a Surface; MAX_LANES],
+    /// Whether all are the same (most packets, inside an object's silhouette): their
     /// fields are then broadcast rather than gathered lane by lane.
     uniform: bool,
 }
 
-impl Hit4<'_> {
-    /// Four lanes of one field.
+impl Gathered<'_> {
+    /// The lanes of one field.
     #[inline(always)]
-    fn get<V: Lanes4>(&self, field: impl Fn(&Surface) -> f64) -> V {
+    fn get<V: Lanes>(&self, field: impl Fn(&Surface) -> f64) -> V {
         if self.uniform {
             V::splat(field(self.lanes[0]))
         } else {
-            V::from(self.lanes.map(field))
+            V::from_fn(|k| field(self.lanes[k]))
         }
     }
 }
 
-/// A lane mask with whether it is uniform, found once: most quads lie inside one
+/// A lane mask with whether it is uniform, found once: most packets lie inside one
 /// object's silhouette, where a mask is all set or all clear and a selection by it is no
-/// work at all (a blend is three operations per register pair on SSE2).
+/// work at all.
 #[derive(Clone, Copy)]
-struct Mask<V> {
+struct Picked<M> {
     /// The mask.
-    mask: V,
+    mask: M,
     /// Every lane set.
     all: bool,
     /// No lane set.
     none: bool,
 }
 
-impl<V: Lanes4> Mask<V> {
+impl<M: Mask> Picked<M> {
     /// `mask`, with its uniformity.
     #[inline(always)]
-    fn of(mask: V) -> Mask<V> {
-        let bits = mask.move_mask();
-        Mask {
+    fn of(mask: M) -> Picked<M> {
+        Picked {
             mask,
-            all: bits == 0b1111,
-            none: bits == 0,
+            all: mask.all(),
+            none: !mask.any(),
         }
     }
 
     /// `t`'s lanes where the mask is set, `f`'s elsewhere.
     #[inline(always)]
-    fn pick(self, t: V, f: V) -> V {
+    fn pick<V: Lanes<Mask = M>>(self, t: V, f: V) -> V {
         if self.all {
             t
         } else if self.none {
             f
         } else {
-            self.mask.blend(t, f)
+            V::select(self.mask, t, f)
         }
     }
 }
 
-impl LitQuads {
-    /// The most objects the lit path takes (more go through the general path, whose
+impl LitPackets {
+    /// The most objects the lit packets take (more go through the general path, whose
     /// nearest-hit search then dominates anyway).
     const MAX: usize = 16;
 
-    /// The lit path for `world`, or `None` when it has anything the path does not do:
+    /// The lit packets for `world`, or `None` when it has anything the path does not do:
     /// a shape other than a sphere or a plane, a material other than matte or flat with
     /// constant colours, ambient occlusion, an environment, or a light other than point
     /// and directional ones.
-    pub(super) fn new(world: &World) -> Option<LitQuads> {
+    pub(super) fn new(world: &World) -> Option<LitPackets> {
         let objects = world.objects();
-        if objects.len() > LitQuads::MAX
+        if objects.len() > LitPackets::MAX
             || !world.only_spheres_and_planes()
             || world.environment.is_some()
             || world.ambient_occlusion.is_some()
@@ -154,7 +154,7 @@ impl LitQuads {
             return None;
         }
         let rgb = |c: Color| [c.r, c.g, c.b];
-        let mut surfaces = [Surface::default(); LitQuads::MAX + 1];
+        let mut surfaces = [Surface::default(); LitPackets::MAX + 1];
         for (slot, o) in surfaces.iter_mut().zip(objects) {
             *slot = match &o.geometry {
                 Geometry::Sphere(s) => Surface {
@@ -194,7 +194,7 @@ impl LitQuads {
             .lights
             .iter()
             .map(|light| match light {
-                Light::Point(l) => Some(QuadLight::Point {
+                Light::Point(l) => Some(PacketLight::Point {
                     position: [l.position.x, l.position.y, l.position.z],
                     radiance: rgb(l.color * l.intensity),
                     inverse_square: l.falloff == Falloff::InverseSquare,
@@ -202,7 +202,7 @@ impl LitQuads {
                 }),
                 Light::Directional(l) => {
                     let wi = -l.direction;
-                    Some(QuadLight::Directional {
+                    Some(PacketLight::Directional {
                         wi: [wi.x, wi.y, wi.z],
                         irradiance: rgb(l.color * l.intensity),
                         shadows: l.shadows,
@@ -211,108 +211,110 @@ impl LitQuads {
                 _ => None,
             })
             .collect::<Option<Vec<_>>>()?;
-        Some(LitQuads {
+        Some(LitPackets {
             surfaces,
             len: objects.len(),
             lights,
         })
     }
 
-    /// The radiance along four camera rays, one `[r, g, b, 0]` register per ray, with
-    /// their primary and shadow rays counted in `stats`; or `None`, with nothing
+    /// The radiance along the [`Lanes::N`] camera rays of `rays`, into `out[..N]`, with
+    /// their primary and shadow rays counted in `stats`; or `false`, with nothing
     /// counted, when a shadow ray would start inside a sphere (see the module's
-    /// comment), and the caller traces the four rays on the general path.
+    /// comment), and the caller traces the rays on the general path.
+    ///
+    /// The Lambertian sum restates `Matte::shade` and `direct_lighting`: they evaluate a
+    /// texture, an occlusion-weighted ambient term and any light (area lights and
+    /// environments draw random numbers per sample) through one `Tracer`, which lanes of
+    /// different pixels' states cannot share; the restated part is the three products
+    /// and sums of `f · E · cos θ`, in their order.
     #[inline(always)]
-    pub(super) fn shade4<V: Lanes4>(
+    pub(super) fn shade<V: Lanes>(
         &self,
         world: &World,
-        rays: &Rays4<V>,
+        rays: &RayLanes<V>,
         stats: &mut RayStats,
-    ) -> Option<[V; 4]> {
+        out: &mut [Color],
+    ) -> bool {
         let splat = V::splat;
         let zero = V::zero();
-        let hits = world.nearest_t4(rays, f64::INFINITY);
+        let hits = world.nearest_lanes(rays, f64::INFINITY);
         let o = hits.object;
-        let s = Hit4 {
-            lanes: o.map(|o| &self.surfaces[(o as usize).min(self.len)]),
-            uniform: o[1] == o[0] && o[2] == o[0] && o[3] == o[0],
+        let mut lanes = [&self.surfaces[self.len]; MAX_LANES];
+        for (lane, &o) in lanes.iter_mut().zip(&o[..V::N]) {
+            *lane = &self.surfaces[(o as usize).min(self.len)];
+        }
+        let s = Gathered {
+            lanes,
+            uniform: o[..V::N].iter().all(|&i| i == o[0]),
         };
-        let t = V::from(hits.t);
-        let [ox, oy, oz] = rays.origin;
+        let t = V::from_fn(|k| hits.t[k]);
         let [dx, dy, dz] = rays.direction;
         let (ax, ay, az): (V, V, V) = (s.get(|s| s.a[0]), s.get(|s| s.a[1]), s.get(|s| s.a[2]));
         let sphere = s.get::<V>(|s| s.sphere).cmp_eq(splat(1.0));
         let lit = s.get::<V>(|s| s.lit).cmp_eq(splat(1.0));
-        // The hit point and the geometric normal: a plane's (Plane::surface_at: o + t d
-        // and its normal) and, where a lane hit a sphere, a sphere's
-        // (Sphere::surface_point: the normal (o − c + t d) / r, the point re-projected
-        // onto the sphere).
-        let (mut px, mut py, mut pz) = (ox + dx * t, oy + dy * t, oz + dz * t);
-        let (mut gx, mut gy, mut gz) = (ax, ay, az);
+        // The hit point and the geometric normal: a plane's (its kernel: o + t d and its
+        // normal) and, where a lane hit a sphere, a sphere's (its kernel: the normal
+        // (o − c + t d) / r, the point re-projected onto the sphere).
+        let plane = PlaneLanes {
+            point: [ax, ay, az],
+            normal: [ax, ay, az],
+        };
+        let ([mut px, mut py, mut pz], [mut gx, mut gy, mut gz]) = plane.surface(rays, t);
         if (sphere & lit).any() {
-            let r: V = s.get(|s| s.radius);
-            let (fx, fy, fz) = ((ox - ax) + dx * t, (oy - ay) + dy * t, (oz - az) + dz * t);
-            let len = (fx * fx + fy * fy + fz * fz).sqrt();
-            let scale = r / len;
-            let scaled = Mask::of(len.cmp_gt(zero));
-            let sphere = Mask::of(sphere);
-            gx = sphere.pick(fx / r, gx);
-            gy = sphere.pick(fy / r, gy);
-            gz = sphere.pick(fz / r, gz);
-            px = sphere.pick(ax + scaled.pick(fx * scale, fx), px);
-            py = sphere.pick(ay + scaled.pick(fy * scale, fy), py);
-            pz = sphere.pick(az + scaled.pick(fz * scale, fz), pz);
+            let balls = SphereLanes {
+                center: [ax, ay, az],
+                radius: s.get(|s| s.radius),
+            };
+            let ([sx, sy, sz], [nx, ny, nz], _) = balls.surface(rays, t);
+            let sphere = Picked::of(sphere);
+            gx = sphere.pick(nx, gx);
+            gy = sphere.pick(ny, gy);
+            gz = sphere.pick(nz, gz);
+            px = sphere.pick(sx, px);
+            py = sphere.pick(sy, py);
+            pz = sphere.pick(sz, pz);
         }
         // Hit::facing_normal: the normal turned to face the viewer.
-        let flip = Mask::of((gx * dx + gy * dy + gz * dz).cmp_gt(zero));
-        let neg = splat(-0.0);
+        let flip = Picked::of((gx * dx + gy * dy + gz * dz).cmp_gt(zero));
         let (nx, ny, nz) = (
-            flip.pick(gx ^ neg, gx),
-            flip.pick(gy ^ neg, gy),
-            flip.pick(gz ^ neg, gz),
+            flip.pick(gx.negate(), gx),
+            flip.pick(gy.negate(), gy),
+            flip.pick(gz.negate(), gz),
         );
         let (fr, fg, fb): (V, V, V) = (s.get(|s| s.f[0]), s.get(|s| s.f[1]), s.get(|s| s.f[2]));
         let skip = if s.uniform {
             Skip::One(o[0])
         } else {
-            Skip::Lanes(V::from(o.map(f64::from)))
+            Skip::Lanes(V::from_fn(|k| f64::from(o[k])))
         };
         let mut shadow_rays = 0;
         let (mut lr, mut lg, mut lb) = (zero, zero, zero);
         for light in &self.lights {
-            // PointLight::sample_li and Directional::sample_li.
-            let (wx, wy, wz, distance, ir, ig, ib, valid, shadows) = match *light {
-                QuadLight::Point {
+            // PointLight::sample_li's kernel, and Directional::sample_li.
+            let ([wx, wy, wz], distance, [ir, ig, ib], valid, shadows) = match *light {
+                PacketLight::Point {
                     position,
                     radiance,
                     inverse_square,
                     shadows,
                 } => {
-                    let tx = splat(position[0]) - px;
-                    let ty = splat(position[1]) - py;
-                    let tz = splat(position[2]) - pz;
-                    let d2 = tx * tx + ty * ty + tz * tz;
-                    let distance = d2.sqrt();
-                    let [rr, rg, rb] = splat3(radiance);
-                    let (ir, ig, ib) = if inverse_square {
-                        let k = splat(1.0) / d2;
-                        (rr * k, rg * k, rb * k)
-                    } else {
-                        (rr, rg, rb)
-                    };
-                    let k = splat(1.0) / distance;
-                    let valid = distance.cmp_gt(zero);
-                    (tx * k, ty * k, tz * k, distance, ir, ig, ib, valid, shadows)
+                    let (wi, distance, e, valid) = PointLight::sample_lanes(
+                        splat3(position),
+                        splat3(radiance),
+                        inverse_square,
+                        [px, py, pz],
+                    );
+                    (wi, distance, e, valid, shadows)
                 }
-                QuadLight::Directional {
+                PacketLight::Directional {
                     wi,
                     irradiance,
                     shadows,
                 } => {
-                    let [wx, wy, wz] = splat3(wi);
-                    let [ir, ig, ib] = splat3(irradiance);
-                    let all = splat(0.0).cmp_eq(zero);
-                    (wx, wy, wz, splat(f64::INFINITY), ir, ig, ib, all, shadows)
+                    let all = zero.cmp_eq(zero);
+                    let infinity = splat(f64::INFINITY);
+                    (splat3(wi), infinity, splat3(irradiance), all, shadows)
                 }
             };
             // direct_lighting's `contribution`: lit only from in front, and if visible.
@@ -327,44 +329,45 @@ impl LitQuads {
                 // general path's.
                 let outwards = (gx * wx + gy * wy + gz * wz).cmp_gt(zero);
                 if (on & sphere & !outwards).any() {
-                    return None;
+                    return false;
                 }
-                shadow_rays += on.move_mask().count_ones();
+                shadow_rays += on.bits().count_ones();
                 // The segment shortened as in World::visible (∞ stays ∞).
                 let t_max = distance * splat(1.0 - 1e-9);
-                let blocked = world.occluded4([px, py, pz], [wx, wy, wz], t_max, skip, on);
+                let shadow = RayLanes {
+                    origin: [px, py, pz],
+                    direction: [wx, wy, wz],
+                };
+                let blocked = world.occluded_lanes(&shadow, t_max, skip, on);
                 on &= !blocked;
             }
-            // f · E · cos θ, summed over the lights in order.
-            // A mask's lanes are all ones or all zeros: `on & c` is `c` or +0.
-            lr += on & ((fr * ir) * cos);
-            lg += on & ((fg * ig) * cos);
-            lb += on & ((fb * ib) * cos);
+            // f · E · cos θ, summed over the lights in order (+0 where a lane is off).
+            lr += V::keep(on, (fr * ir) * cos);
+            lg += V::keep(on, (fg * ig) * cos);
+            lb += V::keep(on, (fb * ib) * cos);
         }
         let (br, bg, bb): (V, V, V) = (
             s.get(|s| s.base[0]),
             s.get(|s| s.base[1]),
             s.get(|s| s.base[2]),
         );
-        let lit = Mask::of(lit);
+        let lit = Picked::of(lit);
         let r = lit.pick(br + lr, br).to_array();
         let g = lit.pick(bg + lg, bg).to_array();
         let b = lit.pick(bb + lb, bb).to_array();
-        stats.primary += 4;
+        for (k, out) in out[..V::N].iter_mut().enumerate() {
+            *out = Color::new(r.as_ref()[k], g.as_ref()[k], b.as_ref()[k]);
+        }
+        stats.primary += V::N as u64;
         stats.shadow += u64::from(shadow_rays);
-        Some([
-            V::from([r[0], g[0], b[0], 0.0]),
-            V::from([r[1], g[1], b[1], 0.0]),
-            V::from([r[2], g[2], b[2], 0.0]),
-            V::from([r[3], g[3], b[3], 0.0]),
-        ])
+        true
     }
 }
 
 /// Each coordinate of `a` in every lane. (Not `a.map(V::splat)`: no lane operation may
 /// run in a closure or in a function that is not `#[inline(always)]`, or it is compiled
-/// without the AVX2 of `math::lanes::dispatch`; see `math/lanes.rs`.)
+/// without the AVX of `math::lanes::dispatch`; see `math/lanes.rs`.)
 #[inline(always)]
-fn splat3<V: Lanes4>(a: [f64; 3]) -> [V; 3] {
+fn splat3<V: Lanes>(a: [f64; 3]) -> [V; 3] {
     [V::splat(a[0]), V::splat(a[1]), V::splat(a[2])]
 }
