@@ -62,8 +62,10 @@ fn has_avx512() -> bool {
 }
 
 /// Runs `op` with the lanes of `isa` if this CPU has them, else hands it back.
-/// [`Isa::Best`] is AVX2 where AVX-512 is not faster (see `bench/README.md`, "Lane
-/// width"): the widest registers are not the fastest on every CPU.
+/// [`Isa::Best`] is the widest this CPU has: AVX-512, else AVX2. Eight lanes were
+/// measured faster than four on the seed scenes on the AVX-512 machine the bench runs
+/// on (`bench/README.md`, "Lane width"); where a CPU's 512-bit units are slower, this
+/// is the one place to choose otherwise.
 #[inline]
 pub(super) fn run<Op: WithLanes>(isa: Isa, op: Op) -> Result<Op::Output, Op> {
     match isa {
