@@ -524,7 +524,7 @@ impl World {
         // The shapes' kernels in one lane (`geometry/sphere.rs`, `plane.rs`).
         let lane = RayLanes::from(&ray);
         for (s, i) in &ix.spheres {
-            if *i != skip && s.lanes::<f64>().occludes(&lane, a, inv_a, eps, t_max, true) {
+            if *i != skip && s.occludes_segment(&ray, a, inv_a, eps, t_max) {
                 return true;
             }
         }
