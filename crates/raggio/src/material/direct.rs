@@ -13,12 +13,6 @@ use crate::math::Vec3;
 /// (`n·wi ≤ 0`) or a shadow ray finds it blocked, else `f(wi) · E · (n·wi)`. The
 /// environment light samples the hemisphere about `n`, so `n` is passed to it.
 ///
-/// The lights are taken [`SHADOW_BATCH`] at a time: the shadow rays towards that
-/// many point and directional lights are tested in one batch ([`Tracer::visible_many`]),
-/// then the terms are added in the lights' order. Delta lights draw no random number,
-/// nor does a visibility test, so testing their rays before the sampled lights of the
-/// same batch draw theirs changes nothing: the same sum, bit for bit.
-///
 /// `n` is the shading normal, already turned to face the viewer; `f` is the BRDF as a
 /// function of `wi` (the material closes over `wo`, `n` and its evaluated colours), so
 /// the loop is monomorphised per material and allocates nothing.
@@ -30,64 +24,50 @@ pub fn direct_lighting(
     mut f: impl FnMut(Vec3) -> Color,
 ) -> Color {
     let p = hit.point();
-    let world = tracer.world;
     let mut radiance = Color::BLACK;
-    for lights in world.lights.chunks(SHADOW_BATCH) {
-        // The delta lights' samples in front of the surface, with cos θ, and the shadow
-        // rays of those that cast shadows. Delta lights take their one sample here,
-        // inline; the lights that are sampled go through `sampled_light`, out of line,
-        // so that their loop invariants are not hoisted into every shading point of a
-        // scene lit by point lights alone.
-        let mut lit: [Option<(LightSample, f64)>; SHADOW_BATCH] = [None; SHADOW_BATCH];
-        let (mut wi, mut distance) = ([Vec3::ZERO; SHADOW_BATCH], [0.0; SHADOW_BATCH]);
-        let mut rays = 0;
-        for (slot, light) in lit.iter_mut().zip(lights) {
-            let sample = match light {
-                Light::Point(l) => l.sample_li(p, n, [0.5; 2]),
-                Light::Directional(l) => l.sample_li(p, n, [0.5; 2]),
-                _ => None,
-            };
-            let Some(sample) = sample else {
-                continue;
-            };
-            let cos = n.dot(sample.wi);
-            if cos <= 0.0 {
+    for light in &tracer.world.lights {
+        // Delta lights take their one sample here, inline; the lights that are sampled
+        // go through `sampled_light`, out of line, so that their loop invariants are not
+        // hoisted into every shading point of a scene lit by point lights alone (a
+        // tenth of the lit seed scene's instructions were such invariants).
+        let sample = match light {
+            Light::Point(l) => l.sample_li(p, n, [0.5; 2]),
+            Light::Directional(l) => l.sample_li(p, n, [0.5; 2]),
+            _ => {
+                sampled_light(hit, n, tracer, &mut f, light, &mut radiance);
                 continue;
             }
-            *slot = Some((sample, cos));
-            if light.casts_shadows() {
-                (wi[rays], distance[rays]) = (sample.wi, sample.distance);
-                rays += 1;
-            }
-        }
-        let mut visible = [true; SHADOW_BATCH];
-        if rays > 0 {
-            tracer.visible_many(hit, &wi[..rays], &distance[..rays], &mut visible[..rays]);
-        }
-        let mut ray = 0;
-        for (slot, light) in lit.iter().zip(lights) {
-            match light {
-                Light::Point(_) | Light::Directional(_) => {
-                    let Some((sample, cos)) = slot else {
-                        continue;
-                    };
-                    if light.casts_shadows() {
-                        ray += 1;
-                        if !visible[ray - 1] {
-                            continue;
-                        }
-                    }
-                    radiance += f(sample.wi) * sample.irradiance * *cos;
-                }
-                _ => sampled_light(hit, n, tracer, &mut f, light, &mut radiance),
-            }
+        };
+        if let Some(c) = contribution(hit, n, tracer, &mut f, light, sample) {
+            radiance += c;
         }
     }
     radiance
 }
 
-/// The most shadow rays that [`direct_lighting`] and [`sampled_light`] test in one
-/// batch.
+/// One light sample's `f · E · cos θ`, or `None` when the light is behind the surface
+/// or a shadow ray finds it blocked.
+#[inline(always)]
+fn contribution(
+    hit: &Hit,
+    n: Vec3,
+    tracer: &mut Tracer<'_>,
+    f: &mut impl FnMut(Vec3) -> Color,
+    light: &Light,
+    sample: Option<LightSample>,
+) -> Option<Color> {
+    let sample = sample?;
+    let cos = n.dot(sample.wi);
+    if cos <= 0.0 {
+        return None;
+    }
+    if light.casts_shadows() && !tracer.visible(hit, sample.wi, sample.distance) {
+        return None;
+    }
+    Some(f(sample.wi) * sample.irradiance * cos)
+}
+
+/// The most shadow rays of one light that [`sampled_light`] tests in one batch.
 const SHADOW_BATCH: usize = 8;
 
 /// [`direct_lighting`] for one light that is not a delta light: adds the average over
