@@ -243,7 +243,7 @@ impl WithLanes for NearestMany<'_> {
         let mut outs = out.chunks_exact_mut(V::N);
         // No lane operation in a closure (see `math/lanes.rs`): loops here.
         for (chunk, out) in chunks.zip(&mut outs) {
-            let hits = world.nearest_lanes(&RayLanes::<V>::new(chunk), t_max);
+            let hits = world.nearest_lanes_of(&RayLanes::<V>::new(chunk), Some(chunk), t_max);
             for (k, out) in out.iter_mut().enumerate() {
                 *out = hits.get(k);
             }
@@ -363,9 +363,9 @@ impl World {
 
     /// [`World::nearest_t`] for each of `rays`, into `out` (of the same length): the
     /// batch entry of the renderer's camera rays (`integrator::Primaries`), which
-    /// shades them afterwards in order. Here the spheres and planes are tested in
-    /// packets of the widest lanes the CPU has ([`World::nearest_lanes`]) and the other
-    /// shapes ray by ray; a packet traversal of the scene's acceleration structure can
+    /// shades them afterwards in order. Here a world of spheres and planes only is
+    /// searched in packets of the widest lanes the CPU has ([`World::nearest_lanes`]),
+    /// any other ray by ray; a packet traversal of the scene's acceleration structure can
     /// take the place of this body without a change to any caller, as long as each ray
     /// gets what [`World::nearest_t`] gives it (`nearest_many_gets_what_each_ray_gets_alone`,
     /// in `tests/properties.rs`).
@@ -374,7 +374,9 @@ impl World {
     /// If `out` is shorter than `rays`.
     pub fn nearest_many(&self, rays: &[Ray], t_max: f64, out: &mut [Option<(f64, usize, u32)>]) {
         let out = &mut out[..rays.len()];
-        if rays.len() < 2 {
+        // Lanes where spheres and planes are all there is; with other shapes, whose
+        // search is ray by ray, packing the rays cost more than the lanes saved.
+        if rays.len() < 2 || !self.only_spheres_and_planes() {
             for (ray, out) in rays.iter().zip(out) {
                 *out = self.nearest_t(ray, t_max);
             }
@@ -395,6 +397,21 @@ impl World {
     /// ray by ray. For the integrator's packets (`integrator/packets.rs`).
     #[inline(always)]
     pub fn nearest_lanes<V: Lanes>(&self, rays: &RayLanes<V>, t_max: f64) -> LaneHits {
+        self.nearest_lanes_of(rays, None, t_max)
+    }
+
+    /// [`World::nearest_lanes`], with the packet's rays also as `Ray`s in memory when
+    /// the caller has them (`scalar`): the other shapes' search reads those. A ray put
+    /// together from the lanes would be read from the narrow stores that built it by the
+    /// wider loads of the search, which stalls on the failed store-to-load forwarding
+    /// (Intel optimization manual §3.6.5).
+    #[inline(always)]
+    fn nearest_lanes_of<V: Lanes>(
+        &self,
+        rays: &RayLanes<V>,
+        scalar: Option<&[Ray]>,
+        t_max: f64,
+    ) -> LaneHits {
         let eps = V::splat(self.epsilon);
         let ix = &self.index;
         let splat = V::splat;
@@ -437,7 +454,10 @@ impl World {
                     object: out.object[k],
                     part: 0,
                 };
-                self.nearest_rest(&rays.get(k), &mut best);
+                match scalar {
+                    Some(scalar) => self.nearest_rest(&scalar[k], &mut best),
+                    None => self.nearest_rest(&rays.get(k), &mut best),
+                }
                 (out.t[k], out.object[k], out.part[k]) = (best.t, best.object, best.part);
             }
         }
