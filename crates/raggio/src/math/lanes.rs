@@ -8,7 +8,7 @@
 //! `World::occluded_lanes`, the integrator's packets) run it at the widest lane type.
 //! [`wide::f64x4`] uses the instructions the build targets (two SSE2 registers per value
 //! on the default x86-64 target, which every x86-64 CPU runs); on a CPU with AVX2 or
-//! AVX-512, [`dispatch`] runs the same code with one 256-bit or 512-bit register per
+//! AVX-512, `dispatch` runs the same code with one 256-bit or 512-bit register per
 //! value instead (`lanes_avx.rs`), chosen at run time. `wide` picks its instructions
 //! when it is compiled, so it cannot be the AVX types too.
 //!
