@@ -375,3 +375,50 @@ fn degenerate_rays_through_the_scene_accelerator() {
         assert_eq!(w.occluded(&ray, 10.0), brute_occluded(&w, &ray, 10.0));
     }
 }
+
+/// The shadow rays from hit points of the mixed scenes towards eight samples of a
+/// light, as one batch (`World::visible_many`, packets through the accelerator) and
+/// one by one (`World::visible`): the same answers and the same ray counts. The
+/// samples spread from a square light so that some rays are blocked and some not.
+#[test]
+fn shadow_ray_batches_agree_with_single_shadow_rays() {
+    use raggio::ray::RayStats;
+    for seed in 1..=3 {
+        let w = mixed_scene(seed);
+        let rays = pinhole(Vec3::new(1.0, 2.0, 12.0), Vec3::ZERO, 24, 0.7);
+        let (mut blocked, mut open) = (0, 0);
+        for ray in &rays {
+            let Some(h) = w.nearest_hit(ray, f64::INFINITY) else {
+                continue;
+            };
+            let p = h.surface.point;
+            let (mut wi, mut dist) = (Vec::new(), Vec::new());
+            for k in 0..8 {
+                let light = Vec3::new(
+                    -3.0 + f64::from(k % 4) * 2.0,
+                    6.0,
+                    -1.0 + f64::from(k / 4) * 2.0,
+                );
+                let d = light - p;
+                wi.push(d.normalize());
+                dist.push(if k == 7 { f64::INFINITY } else { d.length() });
+            }
+            let (mut one, mut many) = (RayStats::default(), RayStats::default());
+            let want: Vec<bool> = wi
+                .iter()
+                .zip(&dist)
+                .map(|(&wi, &d)| w.visible(&h.surface, h.object, wi, d, &mut one))
+                .collect();
+            let mut got = vec![false; wi.len()];
+            w.visible_many(&h.surface, h.object, &wi, &dist, &mut got, &mut many);
+            assert_eq!(got, want, "seed {seed}, from {p:?} on object {}", h.object);
+            assert_eq!(one, many, "ray counts");
+            blocked += want.iter().filter(|v| !**v).count();
+            open += want.iter().filter(|v| **v).count();
+        }
+        assert!(
+            blocked > 20 && open > 20,
+            "seed {seed}: {blocked} blocked, {open} open"
+        );
+    }
+}
