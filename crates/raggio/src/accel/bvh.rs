@@ -19,6 +19,7 @@
 use super::Primitive;
 use crate::math::{gamma, Aabb, Vec3};
 use crate::ray::Ray;
+use wide::f32x4;
 
 /// The most primitives a leaf holds. Small leaves favour expensive primitives (spheres,
 /// triangles in `f64`); pbrt-v4 allows up to 255 but splits as long as the SAH says so.
@@ -221,48 +222,75 @@ pub struct Bvh {
 }
 
 /// A primitive as the build sees it: its box (rounded outward to `f32`), its centroid
-/// and its index in the caller's slice. 40 bytes, so a million fit in cache-friendly
-/// 40 MB.
+/// and its index in the caller's slice, as three 16-byte rows that load straight into
+/// SIMD registers (Wald 2007, "On fast Construction of SAH-based Bounding Volume
+/// Hierarchies", §3: the binning pass is the build's inner loop). The index rides in
+/// the fourth lane of `lo`; box operations carry that lane along and ignore it. 48
+/// bytes.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
 struct PrimRef {
-    min: [f32; 3],
-    max: [f32; 3],
-    centroid: [f32; 3],
-    index: u32,
+    /// The lower corner, then the index's bits.
+    lo: [f32; 4],
+    /// The upper corner, then zero.
+    hi: [f32; 4],
+    /// The centroid, then zero.
+    c: [f32; 4],
 }
 
-/// An `f32` box during the build.
+impl PrimRef {
+    #[inline(always)]
+    fn index(&self) -> u32 {
+        self.lo[3].to_bits()
+    }
+}
+
+/// An `f32` box during the build, in SIMD lanes 0–2 (lane 3 is not part of the box).
+///
+/// `fast_min`/`fast_max` equal `f32::min`/`max` here: no lane 0–2 of a [`PrimRef`] is
+/// NaN (the build maps NaN bounds to ±∞ and NaN centroids to 0).
 #[derive(Clone, Copy, Debug)]
 struct Box32 {
-    min: [f32; 3],
-    max: [f32; 3],
+    lo: f32x4,
+    hi: f32x4,
 }
 
 impl Box32 {
     const EMPTY: Box32 = Box32 {
-        min: [f32::INFINITY; 3],
-        max: [f32::NEG_INFINITY; 3],
+        lo: f32x4::new([f32::INFINITY; 4]),
+        hi: f32x4::new([f32::NEG_INFINITY; 4]),
     };
 
     #[inline(always)]
-    fn grow(&mut self, min: &[f32; 3], max: &[f32; 3]) {
-        for a in 0..3 {
-            self.min[a] = self.min[a].min(min[a]);
-            self.max[a] = self.max[a].max(max[a]);
-        }
+    fn grow(&mut self, lo: f32x4, hi: f32x4) {
+        self.lo = self.lo.fast_min(lo);
+        self.hi = self.hi.fast_max(hi);
     }
 
-    #[inline]
+    #[inline(always)]
     fn union(mut self, o: &Box32) -> Box32 {
-        self.grow(&o.min, &o.max);
+        self.grow(o.lo, o.hi);
         self
+    }
+
+    #[inline(always)]
+    fn min(&self) -> [f32; 3] {
+        let a = self.lo.to_array();
+        [a[0], a[1], a[2]]
+    }
+
+    #[inline(always)]
+    fn max(&self) -> [f32; 3] {
+        let a = self.hi.to_array();
+        [a[0], a[1], a[2]]
     }
 
     /// Half the surface area, in `f64` so that large boxes do not overflow (∞ or NaN
     /// only for truly infinite boxes, which the split search then ignores).
+    #[inline(always)]
     fn half_area(&self) -> f64 {
-        let d: [f64; 3] =
-            std::array::from_fn(|a| (f64::from(self.max[a]) - f64::from(self.min[a])).max(0.0));
+        let (lo, hi) = (self.lo.to_array(), self.hi.to_array());
+        let d: [f64; 3] = std::array::from_fn(|a| (f64::from(hi[a]) - f64::from(lo[a])).max(0.0));
         d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
     }
 }
@@ -297,10 +325,16 @@ impl Extent {
     fn of(refs: &[PrimRef]) -> Extent {
         let mut e = Extent::EMPTY;
         for r in refs {
-            e.bounds.grow(&r.min, &r.max);
-            e.centroids.grow(&r.centroid, &r.centroid);
+            e.add(r);
         }
         e
+    }
+
+    #[inline(always)]
+    fn add(&mut self, r: &PrimRef) {
+        let c = f32x4::from(r.c);
+        self.bounds.grow(f32x4::from(r.lo), f32x4::from(r.hi));
+        self.centroids.grow(c, c);
     }
 
     fn merge(self, o: Extent) -> Extent {
@@ -341,8 +375,7 @@ impl Bins {
         for r in refs {
             let i = binner.bin(r);
             b.count[i] += 1;
-            b.extent[i].bounds.grow(&r.min, &r.max);
-            b.extent[i].centroids.grow(&r.centroid, &r.centroid);
+            b.extent[i].add(r);
         }
         b
     }
@@ -378,7 +411,16 @@ impl Binner {
     #[inline(always)]
     fn bin(&self, r: &PrimRef) -> usize {
         // `as usize` saturates (and maps NaN to 0), so the index is always in range.
-        (((f64::from(r.centroid[self.axis]) - self.min) * self.scale) as usize).min(BINS - 1)
+        (((f64::from(r.c[self.axis]) - self.min) * self.scale) as usize).min(BINS - 1)
+    }
+
+    /// `bin(r) <= split` for a split boundary (`split < BINS − 1`), without the
+    /// float-to-integer conversion: `⌊v⌋ ≤ s ⇔ v < s + 1` for `v ≥ 0`, and a negative `v`
+    /// is bin 0 on both sides. `v` is never NaN: centroids and the bin origin are finite
+    /// and the scale is finite and positive, so `v` is finite too.
+    #[inline(always)]
+    fn at_most(&self, r: &PrimRef, split: usize) -> bool {
+        (f64::from(r.c[self.axis]) - self.min) * self.scale < (split + 1) as f64
     }
 }
 
@@ -387,9 +429,9 @@ impl Binner {
 fn median_split(refs: &mut [PrimRef], axis: usize) -> Split {
     let mid = refs.len() / 2;
     refs.select_nth_unstable_by(mid, |a, b| {
-        a.centroid[axis]
-            .total_cmp(&b.centroid[axis])
-            .then(a.index.cmp(&b.index))
+        a.c[axis]
+            .total_cmp(&b.c[axis])
+            .then(a.index().cmp(&b.index()))
     });
     Split::At {
         mid,
@@ -408,8 +450,8 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
     if n <= MIN_LEAF_SIZE {
         return Split::Leaf;
     }
-    let c = &extent.centroids;
-    let spread: [f64; 3] = std::array::from_fn(|a| f64::from(c.max[a]) - f64::from(c.min[a]));
+    let (cmin, cmax) = (extent.centroids.min(), extent.centroids.max());
+    let spread: [f64; 3] = std::array::from_fn(|a| f64::from(cmax[a]) - f64::from(cmin[a]));
     let mut axis = 0;
     for a in 1..3 {
         if spread[a] > spread[axis] {
@@ -432,7 +474,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
     }
     let binner = Binner {
         axis,
-        min: f64::from(c.min[axis]),
+        min: f64::from(cmin[axis]),
         scale,
     };
     let bins = Bins::of_par(refs, &binner);
@@ -477,7 +519,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
     let split_bin = best.1;
     let (mut i, mut j) = (0, n);
     while i < j {
-        if binner.bin(&refs[i]) <= split_bin {
+        if binner.at_most(&refs[i], split_bin) {
             i += 1;
         } else {
             j -= 1;
@@ -506,8 +548,8 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
 
 fn leaf(bounds: &Box32, first: usize, count: usize) -> Node {
     Node {
-        min: bounds.min,
-        max: bounds.max,
+        min: bounds.min(),
+        max: bounds.max(),
         offset: first as u32,
         meta: count as u32,
     }
@@ -515,8 +557,8 @@ fn leaf(bounds: &Box32, first: usize, count: usize) -> Node {
 
 fn interior(bounds: &Box32, second: usize, axis: usize) -> Node {
     Node {
-        min: bounds.min,
-        max: bounds.max,
+        min: bounds.min(),
+        max: bounds.max(),
         offset: second as u32,
         meta: INTERIOR | axis as u32,
     }
@@ -551,25 +593,34 @@ fn build_serial(
     }
 }
 
+/// A subtree built by [`build_parallel`]: a flat array from a serial build, or a node
+/// over two subtrees built in parallel. The pieces are joined once, by [`flatten`], so
+/// that no node is copied more than once however deep the parallel levels go.
+enum Subtree {
+    /// Nodes in depth-first order, child links relative to the array's start.
+    Flat(Vec<Node>),
+    /// An interior node (its second-child link is set by [`flatten`]) and its children.
+    Split(Node, Box<(Subtree, Subtree)>),
+}
+
 /// Builds the subtree of `refs` with the two children in parallel ([`rayon::join`]) while
-/// nodes are large. Each call returns its subtree as its own array, with child links
-/// relative to the array's start; the parent appends the two in a fixed order, so the
-/// result is the same for any number of threads.
+/// nodes are large. The parts are joined in a fixed order by [`flatten`], so the result
+/// is the same for any number of threads.
 fn build_parallel(
     refs: &mut [PrimRef],
     extent: Option<Extent>,
     base: usize,
     depth: u32,
-) -> Vec<Node> {
+) -> Subtree {
     let n = refs.len();
     if n < PARALLEL_MIN {
         let mut out = Vec::with_capacity(n);
         build_serial(refs, extent, base, depth, &mut out);
-        return out;
+        return Subtree::Flat(out);
     }
     let extent = extent.unwrap_or_else(|| Extent::of_par(refs));
     match choose_split(refs, &extent, depth) {
-        Split::Leaf => vec![leaf(&extent.bounds, base, n)],
+        Split::Leaf => Subtree::Flat(vec![leaf(&extent.bounds, base, n)]),
         Split::At {
             mid,
             axis,
@@ -577,29 +628,45 @@ fn build_parallel(
         } => {
             let (a, b) = refs.split_at_mut(mid);
             let (ea, eb) = children.unzip();
-            let (left, right) = rayon::join(
+            let pair = rayon::join(
                 || build_parallel(a, ea, base, depth + 1),
                 || build_parallel(b, eb, base + mid, depth + 1),
             );
-            let mut out = Vec::with_capacity(1 + left.len() + right.len());
-            out.push(interior(&extent.bounds, 1 + left.len(), axis));
-            append_shifted(&mut out, &left);
-            append_shifted(&mut out, &right);
-            out
+            Subtree::Split(interior(&extent.bounds, 0, axis), Box::new(pair))
         }
     }
 }
 
-/// Appends a subtree, moving its interior nodes' child links by where it now starts.
-fn append_shifted(out: &mut Vec<Node>, sub: &[Node]) {
-    let shift = out.len() as u32;
-    out.extend(sub.iter().map(|n| {
-        let mut n = *n;
-        if !n.is_leaf() {
-            n.offset += shift;
+/// The number of nodes of a subtree.
+fn count(t: &Subtree) -> usize {
+    match t {
+        Subtree::Flat(v) => v.len(),
+        Subtree::Split(_, pair) => 1 + count(&pair.0) + count(&pair.1),
+    }
+}
+
+/// Appends a subtree in depth-first order, moving its child links by where it lands.
+fn flatten(t: Subtree, out: &mut Vec<Node>) {
+    match t {
+        Subtree::Flat(sub) => {
+            let shift = out.len() as u32;
+            out.extend(sub.iter().map(|n| {
+                let mut n = *n;
+                if !n.is_leaf() {
+                    n.offset += shift;
+                }
+                n
+            }));
         }
-        n
-    }));
+        Subtree::Split(node, pair) => {
+            let me = out.len();
+            out.push(node);
+            let (a, b) = *pair;
+            flatten(a, out);
+            out[me].offset = out.len() as u32;
+            flatten(b, out);
+        }
+    }
 }
 
 impl Bvh {
@@ -630,20 +697,21 @@ impl Bvh {
                     }
                 };
                 PrimRef {
-                    min: [
+                    lo: [
                         round_down(b.min.x),
                         round_down(b.min.y),
                         round_down(b.min.z),
+                        f32::from_bits(i as u32),
                     ],
-                    max: [round_up(b.max.x), round_up(b.max.y), round_up(b.max.z)],
-                    centroid: [cf(c.x), cf(c.y), cf(c.z)],
-                    index: i as u32,
+                    hi: [round_up(b.max.x), round_up(b.max.y), round_up(b.max.z), 0.0],
+                    c: [cf(c.x), cf(c.y), cf(c.z), 0.0],
                 }
             })
             .collect();
-        let mut nodes = build_parallel(&mut refs, None, 0, 0);
-        nodes.shrink_to_fit();
-        let indices = refs.iter().map(|r| r.index).collect();
+        let tree = build_parallel(&mut refs, None, 0, 0);
+        let mut nodes = Vec::with_capacity(count(&tree));
+        flatten(tree, &mut nodes);
+        let indices = refs.iter().map(PrimRef::index).collect();
         Bvh { nodes, indices }
     }
 
@@ -858,6 +926,26 @@ mod tests {
                 let (lo, hi) = round_out(x);
                 proptest::prop_assert_eq!(lo.to_bits(), round_down(x).to_bits(), "{}", x);
                 proptest::prop_assert_eq!(hi.to_bits(), round_up(x).to_bits(), "{}", x);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// The partition's test is the binning's `bin(r) <= split`, for every split
+        /// boundary, on centroids anywhere in the `f32` range and bins of any width: the
+        /// two must agree or the partition would not match the bins' counts.
+        #[test]
+        fn partition_test_is_the_bin_comparison(
+            c in proptest::num::f32::NORMAL | proptest::num::f32::SUBNORMAL | proptest::num::f32::ZERO,
+            lo in proptest::num::f32::NORMAL | proptest::num::f32::ZERO,
+            spread in proptest::num::f32::POSITIVE,
+        ) {
+            let scale = BINS as f64 / f64::from(spread);
+            proptest::prop_assume!(scale.is_finite());
+            let binner = Binner { axis: 1, min: f64::from(lo), scale };
+            let r = PrimRef { lo: [0.0; 4], hi: [0.0; 4], c: [0.0, c, 0.0, 0.0] };
+            for split in 0..BINS - 1 {
+                proptest::prop_assert_eq!(binner.at_most(&r, split), binner.bin(&r) <= split);
             }
         }
     }
