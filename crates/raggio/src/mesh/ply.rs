@@ -6,13 +6,30 @@
 //! element `face` with the list `vertex_indices` (or `vertex_index`). Polygons are
 //! triangulated as fans; faces of fewer than three vertices are counted as degenerate.
 //! Other elements and properties are ignored.
+//!
+//! The header is read by `ply-rs-bw`; the body by decoders of our own, the ascii one
+//! in parallel ([`ascii`], [`binary`]), which accept exactly what the crate's reader
+//! accepts and read the same values. Whatever they would not read the same way (any
+//! malformed input, and a few legal but odd layouts, see [`layout`]) is read again by
+//! the crate's sequential reader, which also words every error: an error names the
+//! same line, whatever the number of threads.
+
+mod ascii;
+mod binary;
+mod layout;
 
 use super::{fan, try_collect, MeshError, MeshReport, TriangleMesh};
 use crate::input::{self, Kind};
 use ply_rs_bw::parser::{Parser, Reader};
-use ply_rs_bw::ply::{BeginList, DefaultElement, PropertyAccess, PropertyAccessResult};
+use ply_rs_bw::ply::{BeginList, DefaultElement, Encoding, PropertyAccess, PropertyAccessResult};
 use std::io::{BufReader, Read};
 use std::path::Path;
+
+/// Files longer than this are read as a stream by the sequential reader instead of
+/// being held in memory whole for the parallel decoders: a file within the triangle
+/// budget can still be long (elements raggio skips), and memory should follow the
+/// triangles, not the file.
+const IN_MEMORY_MAX: u64 = 512 * input::MIB;
 
 /// Reads the PLY file at `path`, of at most [`crate::scene::DEFAULT_TRIANGLES`]
 /// triangles (see [`load_ply_within`]).
@@ -29,7 +46,92 @@ pub fn load_ply_within(
 ) -> Result<(TriangleMesh, MeshReport), MeshError> {
     let mut f = input::open(path, Kind::MESH)
         .map_err(|e| MeshError::new(format!("cannot open {}: {e}", path.display())))?;
-    read_ply_within(&mut f, max_triangles)
+    if f.len_hint() > IN_MEMORY_MAX {
+        return read_sequential(&mut f, max_triangles);
+    }
+    let bytes = f
+        .read_all()
+        .map_err(|e| MeshError::new(format!("invalid PLY: {e}")))?;
+    parse_ply_within(&bytes, max_triangles)
+}
+
+/// What the body decoders read: the vertex arrays (normals and uvs empty when the
+/// mesh has none), the fans' triangles and the number of faces of fewer than three
+/// vertices.
+#[derive(Default, Debug)]
+struct Decoded {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    uvs: Vec<[f32; 2]>,
+    triangles: Vec<[u32; 3]>,
+    short: usize,
+}
+
+/// The PLY file `bytes`, of at most `max_triangles` triangles (see
+/// [`load_ply_within`]): decoded in parallel on the current rayon pool where the
+/// decoders can, else by the sequential reader. The result, error or mesh, is the
+/// sequential reader's, for any number of threads.
+pub fn parse_ply_within(
+    bytes: &[u8],
+    max_triangles: u64,
+) -> Result<(TriangleMesh, MeshReport), MeshError> {
+    parse_in_chunks(bytes, max_triangles, ascii::CHUNK)
+}
+
+/// [`parse_ply_within`] with ascii chunks of about `chunk` bytes (the tests make them
+/// tiny, so that small files cross many chunk boundaries).
+fn parse_in_chunks(
+    bytes: &[u8],
+    max_triangles: u64,
+    chunk: usize,
+) -> Result<(TriangleMesh, MeshReport), MeshError> {
+    match decode(bytes, max_triangles, chunk) {
+        Some(r) => r,
+        None => read_sequential(&mut &bytes[..], max_triangles),
+    }
+}
+
+/// The parallel decoders' reading of `bytes`, `None` where the sequential reader must
+/// read it.
+fn decode(
+    bytes: &[u8],
+    max_triangles: u64,
+    chunk: usize,
+) -> Option<Result<(TriangleMesh, MeshReport), MeshError>> {
+    let mut body = bytes;
+    let header = Parser::<DefaultElement>::new()
+        .read_header(&mut Reader::new(&mut body))
+        .ok()?;
+    for name in ["vertex", "face"] {
+        if header
+            .elements
+            .get(name)
+            .is_some_and(|def| def.count as u64 > max_triangles)
+        {
+            return None;
+        }
+    }
+    let layout = layout::layout(&header)?;
+    let d = match header.encoding {
+        Encoding::Ascii => ascii::decode(body, &layout, chunk)?,
+        Encoding::BinaryLittleEndian => binary::decode(body, &layout, false)?,
+        Encoding::BinaryBigEndian => binary::decode(body, &layout, true)?,
+    };
+    if d.triangles.len() as u64 > max_triangles {
+        return Some(Err(too_many(
+            "triangles (the faces' fans)",
+            format!("more than {max_triangles}"),
+            max_triangles,
+        )));
+    }
+    let normals = layout.normals.then_some(d.normals);
+    let uvs = layout.uv.map(|_| d.uvs);
+    Some(
+        TriangleMesh::new(d.positions, normals, uvs, d.triangles).map(|(mesh, mut report)| {
+            report.degenerate += d.short;
+            (mesh, report)
+        }),
+    )
 }
 
 /// The uv property pairs recognised, in order of preference.
@@ -223,8 +325,22 @@ fn too_many(what: &str, n: impl std::fmt::Display, max: u64) -> MeshError {
     ))
 }
 
-/// [`read_ply`] within a budget of `max_triangles` (see [`load_ply_within`]).
+/// [`read_ply`] within a budget of `max_triangles` (see [`load_ply_within`]): the
+/// source is read whole, then parsed by [`parse_ply_within`].
 pub fn read_ply_within<R: Read>(
+    source: &mut R,
+    max_triangles: u64,
+) -> Result<(TriangleMesh, MeshReport), MeshError> {
+    let mut bytes = Vec::new();
+    source
+        .read_to_end(&mut bytes)
+        .map_err(|e| MeshError::new(format!("invalid PLY: {e}")))?;
+    parse_ply_within(&bytes, max_triangles)
+}
+
+/// The sequential reader, `ply-rs-bw`'s, over a stream: the reference the parallel
+/// decoders agree with, and the reader of every file they leave to it.
+fn read_sequential<R: Read>(
     source: &mut R,
     max_triangles: u64,
 ) -> Result<(TriangleMesh, MeshReport), MeshError> {
@@ -476,5 +592,419 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
             assert!(r.is_err(), "input {i} was accepted");
         }
         assert!(load_ply(Path::new("/nonexistent/x.ply")).is_err());
+    }
+
+    /// A deterministic stream for the generated files (64-bit LCG).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> u64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            self.0 >> 33
+        }
+        fn below(&mut self, n: u64) -> u64 {
+            self.next() % n
+        }
+        fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
+            &v[self.below(v.len() as u64) as usize]
+        }
+    }
+
+    /// The scalar types as the header names them.
+    const TYPES: [&str; 8] = [
+        "char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+    ];
+
+    /// A number for a property of type `ty`, sometimes out of its range or in a form
+    /// its parser refuses.
+    fn number(r: &mut Lcg, ty: &str) -> String {
+        match r.below(20) {
+            0 => r
+                .pick(&[
+                    "-1",
+                    "300",
+                    "1.5",
+                    "+7",
+                    "007",
+                    "1e3",
+                    "-0",
+                    "70000",
+                    "4294967296",
+                ])
+                .to_string(),
+            _ => match ty {
+                "float" | "double" => {
+                    let m = r.below(2_000_000) as f64 / 1000.0 - 1000.0;
+                    match r.below(4) {
+                        0 => format!("{m}"),
+                        1 => format!("{m:e}"),
+                        2 => format!("{}", m as i64),
+                        _ => format!("{m:.7}"),
+                    }
+                }
+                _ => format!("{}", r.below(100)),
+            },
+        }
+    }
+
+    /// A random ascii PLY file: random vertex properties and types, faces of 0–6
+    /// vertices, an element raggio skips, blanks, tabs and CRLF, with a few bytes now
+    /// and then changed to something the grammar may refuse.
+    fn random_ascii(seed: u64) -> Vec<u8> {
+        let mut r = Lcg(seed);
+        let nv = r.below(12) as usize + 3;
+        let nf = r.below(12) as usize;
+        let nj = r.below(3) as usize;
+        let mut props: Vec<(String, &str)> = vec![];
+        let mut names = vec!["x", "y", "z"];
+        if r.below(2) == 0 {
+            names.extend(["nx", "ny", "nz"]);
+        }
+        if r.below(2) == 0 {
+            names.extend(*r.pick(&[["u", "v"], ["s", "t"], ["texture_u", "texture_v"]]));
+        }
+        if r.below(2) == 0 {
+            names.push("red");
+        }
+        for n in names {
+            let ty = if r.below(4) == 0 {
+                *r.pick(&TYPES)
+            } else {
+                "float"
+            };
+            props.push((n.to_string(), ty));
+        }
+        let index_ty = *r.pick(&["int", "uint", "uchar", "ushort", "short", "char"]);
+        let count_ty = *r.pick(&["uchar", "int", "ushort"]);
+        let eol = *r.pick(&["\n", "\n", "\r\n", "\r\n", " \n", "\t\r\n"]);
+        let mut s = format!("ply{eol}format ascii 1.0{eol}comment generated{eol}");
+        s += &format!("element vertex {nv}{eol}");
+        for (n, t) in &props {
+            s += &format!("property {t} {n}{eol}");
+        }
+        let face_first = r.below(4) == 0;
+        let face_header = format!(
+            "element face {nf}{eol}property uchar flags{eol}property list {count_ty} {index_ty} vertex_indices{eol}"
+        );
+        let junk_header = format!("element junk {nj}{eol}property list uchar float w{eol}");
+        let mut body_v = String::new();
+        for _ in 0..nv {
+            let sep = *r.pick(&[" ", " ", "\t", "  "]);
+            let lead = *r.pick(&["", "", " ", "\t"]);
+            let vals: Vec<String> = props.iter().map(|(_, t)| number(&mut r, t)).collect();
+            body_v += &format!("{lead}{}{eol}", vals.join(sep));
+        }
+        let mut body_f = String::new();
+        for _ in 0..nf {
+            let k = r.below(7);
+            let mut v = vec![format!("{}", r.below(3)), format!("{k}")];
+            for _ in 0..k {
+                v.push(if r.below(300) == 0 {
+                    number(&mut r, "int")
+                } else {
+                    format!("{}", r.below(nv as u64))
+                });
+            }
+            body_f += &format!("{}{eol}", v.join(" "));
+        }
+        let mut body_j = String::new();
+        for _ in 0..nj {
+            body_j += &format!("2 0.5 -1e-3{eol}");
+        }
+        if face_first {
+            s += &face_header;
+            s += &format!("element vertex_extra 0{eol}");
+        }
+        if !face_first {
+            s += &face_header;
+        }
+        s += &junk_header;
+        s += &format!("end_header{eol}");
+        // The header declares face before vertex only when face_first; the bodies
+        // follow the header's order (vertex is declared first otherwise).
+        let order: Vec<&String> = if face_first {
+            vec![&body_f, &body_v, &body_j]
+        } else {
+            vec![&body_v, &body_f, &body_j]
+        };
+        if face_first {
+            // Move the vertex element after the faces in the header.
+            let vhead: String = std::iter::once(format!("element vertex {nv}{eol}"))
+                .chain(props.iter().map(|(n, t)| format!("property {t} {n}{eol}")))
+                .collect();
+            s = s.replacen(&vhead, "", 1);
+            s = s.replacen(&format!("element vertex_extra 0{eol}"), &vhead, 1);
+        }
+        for b in order {
+            s += b;
+        }
+        if r.below(3) == 0 {
+            s += "trailing text the reader never reaches\n";
+        }
+        let mut bytes = s.into_bytes();
+        if r.below(4) == 0 {
+            // The last line without its line break.
+            while bytes.last().is_some_and(|b| b"\r\n".contains(b)) {
+                bytes.pop();
+            }
+        }
+        for _ in 0..r.below(3) {
+            if r.below(3) == 0 && !bytes.is_empty() {
+                let at = r.below(bytes.len() as u64) as usize;
+                bytes[at] = *r.pick(b"x-.e+9 \t\r\n\xff");
+            }
+        }
+        bytes
+    }
+
+    /// The parallel decoders and the sequential reader agree on `bytes`: the same mesh
+    /// and report, or the same error (message and line), for chunks of `chunk` bytes on
+    /// pools of one and three threads.
+    fn agree(bytes: &[u8], chunk: usize) {
+        let want = read_sequential(&mut &bytes[..], 1000);
+        // Every layout the generators make is one the decoders take: a file the
+        // sequential reader accepts must not have been left to it.
+        if want.is_ok() {
+            assert!(
+                decode(bytes, 1000, chunk).is_some(),
+                "left to the sequential reader: {}",
+                String::from_utf8_lossy(bytes)
+            );
+        }
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let got = pool.install(|| parse_in_chunks(bytes, 1000, chunk));
+            assert_eq!(
+                got,
+                want,
+                "{threads} threads, chunks of {chunk}: {}",
+                String::from_utf8_lossy(bytes)
+            );
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+
+        /// Random ascii files, valid and broken, in chunks of one byte to a few lines.
+        #[test]
+        fn ascii_decoder_is_the_sequential_reader(seed in proptest::num::u64::ANY, chunk in 1usize..200) {
+            agree(&random_ascii(seed), chunk);
+        }
+
+        /// Random binary files of either byte order, whole or cut short anywhere.
+        #[test]
+        fn binary_decoder_is_the_sequential_reader(seed in proptest::num::u64::ANY) {
+            let b = random_binary(seed);
+            agree(&b, 64);
+            let cut = (seed as usize) % (b.len() + 1);
+            agree(&b[..cut], 64);
+        }
+    }
+
+    /// A scalar of header type `ty` holding `v`, in the byte order `big`.
+    fn put(out: &mut Vec<u8>, ty: &str, v: f64, big: bool) {
+        macro_rules! push {
+            ($x:expr) => {{
+                let x = $x;
+                out.extend_from_slice(&if big {
+                    x.to_be_bytes()
+                } else {
+                    x.to_le_bytes()
+                });
+            }};
+        }
+        match ty {
+            "char" => push!(v as i8),
+            "uchar" => push!(v as u8),
+            "short" => push!(v as i16),
+            "ushort" => push!(v as u16),
+            "int" => push!(v as i32),
+            "uint" => push!(v as u32),
+            "float" => push!(v as f32),
+            _ => push!(v),
+        }
+    }
+
+    /// A random binary PLY file: random vertex types, a vertex list now and then,
+    /// faces of 0–6 vertices with a scalar before the list, a skipped element, and a
+    /// negative index or count now and then.
+    fn random_binary(seed: u64) -> Vec<u8> {
+        let mut r = Lcg(seed);
+        let big = r.below(2) == 0;
+        let nv = r.below(10) as usize + 3;
+        let nf = r.below(10) as usize;
+        let mut names = vec!["x", "y", "z"];
+        if r.below(2) == 0 {
+            names.extend(["nx", "ny", "nz"]);
+        }
+        if r.below(2) == 0 {
+            names.extend(["s", "t"]);
+        }
+        let props: Vec<(&str, &str)> = names
+            .into_iter()
+            .map(|n| {
+                (
+                    n,
+                    if r.below(3) == 0 {
+                        *r.pick(&TYPES)
+                    } else {
+                        "float"
+                    },
+                )
+            })
+            .collect();
+        let vertex_list = r.below(4) == 0;
+        let index_ty = *r.pick(&["int", "uint", "uchar", "ushort", "short", "char"]);
+        let count_ty = *r.pick(&["uchar", "char", "int", "ushort"]);
+        let order = if big { "big" } else { "little" };
+        let mut h = format!("ply\nformat binary_{order}_endian 1.0\nelement vertex {nv}\n");
+        for (n, t) in &props {
+            h += &format!("property {t} {n}\n");
+        }
+        if vertex_list {
+            h += "property list uchar short extra\n";
+        }
+        h += &format!(
+            "element face {nf}\nproperty float quality\nproperty list {count_ty} {index_ty} vertex_indices\n\
+             element junk 2\nproperty double w\nend_header\n"
+        );
+        let mut b = h.into_bytes();
+        for _ in 0..nv {
+            for (_, t) in &props {
+                let v = r.below(2000) as f64 / 16.0 - 60.0;
+                put(&mut b, t, v, big);
+            }
+            if vertex_list {
+                let k = r.below(3);
+                put(&mut b, "uchar", k as f64, big);
+                for _ in 0..k {
+                    put(&mut b, "short", -5.0, big);
+                }
+            }
+        }
+        for _ in 0..nf {
+            put(&mut b, "float", 0.25, big);
+            let k = r.below(7);
+            put(
+                &mut b,
+                count_ty,
+                if r.below(40) == 0 { -1.0 } else { k as f64 },
+                big,
+            );
+            for _ in 0..k {
+                let i = if r.below(40) == 0 {
+                    -2.0
+                } else {
+                    r.below(nv as u64) as f64
+                };
+                put(&mut b, index_ty, i, big);
+            }
+        }
+        for _ in 0..2 {
+            put(&mut b, "double", 1.5, big);
+        }
+        b
+    }
+
+    /// A file of 5000 vertices with one bad number deep in it, under chunks much
+    /// smaller than the file: the error names the bad line, as the sequential reader
+    /// does, and a second bad number further on does not change that.
+    #[test]
+    fn an_error_deep_in_the_file_names_its_line() {
+        let mut s = String::from(
+            "ply\nformat ascii 1.0\nelement vertex 5000\nproperty float x\nproperty float y\n\
+             property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n",
+        );
+        for k in 0..5000 {
+            s += &format!("{k} {} 0.5\n", k % 7);
+        }
+        s += "3 0 1 2\n";
+        let header_lines = 9;
+        let good = s.clone();
+        // Line 9 + 3001 holds vertex 3000; line 9 + 4500 vertex 4499.
+        let s = s.replacen("3000 4 0.5\n", "3000 4 0..5\n", 1).replacen(
+            "4499 5 0.5\n",
+            "4499 x 0.5\n",
+            1,
+        );
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let e = pool
+            .install(|| parse_in_chunks(s.as_bytes(), 10_000, 4096))
+            .unwrap_err();
+        assert_eq!(e.line, Some(header_lines + 3001), "{e}");
+        assert!(e.to_string().contains("0..5"), "{e}");
+        assert_eq!(e, read_sequential(&mut s.as_bytes(), 10_000).unwrap_err());
+        // The good file is decoded by the parallel decoder, not left to the
+        // sequential reader, and agrees with it.
+        let body = &good.as_bytes()[good.find("end_header\n").unwrap() + 11..];
+        let mut header = good.as_bytes();
+        let h = Parser::<DefaultElement>::new()
+            .read_header(&mut Reader::new(&mut header))
+            .unwrap();
+        let layout = layout::layout(&h).unwrap();
+        let d = ascii::decode(body, &layout, 4096).expect("decoded in parallel");
+        assert_eq!(d.positions.len(), 5000);
+        assert_eq!(d.positions[4499], [4499.0, 5.0, 0.5]);
+        assert_eq!(
+            parse_in_chunks(good.as_bytes(), 10_000, 4096),
+            read_sequential(&mut good.as_bytes(), 10_000)
+        );
+    }
+
+    /// CRLF line ends, tabs, blanks around the numbers, comments in the header, a last
+    /// line without its line break, and a float that rounds differently through `f64`:
+    /// all read as the sequential reader reads them.
+    #[test]
+    fn ascii_forms_the_grammar_allows() {
+        let s =
+            "ply\r\nformat ascii 1.0\r\ncomment one\r\nelement vertex 3\r\nproperty float x\r\n\
+                 property double y\r\nproperty int z\r\nelement face 1\r\n\
+                 property list uchar uint vertex_indices\r\nend_header\r\n\
+                 \t2.000000119209289550781250000000001\t2.000000119209289550781250000000001 -3 \r\n1e0 0 0\r\n  +0 1 +0\r\n3 0 1 2";
+        let (m, _) = parse_in_chunks(s.as_bytes(), 10, 1).unwrap();
+        // Just above the midpoint of 2 and the next f32: a float rounds up; a double
+        // rounds to the midpoint first and then to even, as the sequential reader's
+        // `f64` parse and `as f32` do.
+        assert_eq!(m.positions()[0], [2.000_000_2f32, 2.0, -3.0]);
+        assert_eq!(
+            (m, ()),
+            (read_sequential(&mut s.as_bytes(), 10).unwrap().0, ())
+        );
+        // A lone CR inside a line, or a blank line where an element belongs, is the
+        // sequential reader's error.
+        for bad in [s.replace("1e0 0 0", "1e0\r0 0"), s.replace("1e0 0 0", "")] {
+            let e = parse_in_chunks(bad.as_bytes(), 10, 1).unwrap_err();
+            assert_eq!(e, read_sequential(&mut bad.as_bytes(), 10).unwrap_err());
+        }
+    }
+
+    /// The dragon-sized case in miniature: a binary file decodes to what the sequential
+    /// reader gives, in both byte orders.
+    #[test]
+    fn binary_decoder_reads_both_byte_orders() {
+        for big in [false, true] {
+            let b = binary_with(big);
+            let body = &b[b.windows(11).position(|w| w == b"end_header\n").unwrap() + 11..];
+            let mut header = b.as_slice();
+            let h = Parser::<DefaultElement>::new()
+                .read_header(&mut Reader::new(&mut header))
+                .unwrap();
+            let d = binary::decode(body, &layout::layout(&h).unwrap(), big).expect("decoded");
+            assert_eq!(d.triangles, vec![[0, 1, 2]]);
+            assert_eq!(
+                parse_ply_within(&b, 10),
+                read_sequential(&mut b.as_slice(), 10)
+            );
+        }
     }
 }
