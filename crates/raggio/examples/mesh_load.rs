@@ -83,6 +83,27 @@ fn tree_hash(bvh: &Bvh) -> u64 {
     h
 }
 
+/// An FNV-1a hash of a mesh's arrays, to tell whether two loaders read the same mesh.
+fn mesh_hash(m: &TriangleMesh) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |x: u32| {
+        h = (h ^ u64::from(x)).wrapping_mul(0x100_0000_01b3);
+    };
+    for p in m.positions().iter().flatten() {
+        eat(p.to_bits());
+    }
+    for p in m.normals().unwrap_or(&[]).iter().flatten() {
+        eat(p.to_bits());
+    }
+    for p in m.uvs().unwrap_or(&[]).iter().flatten() {
+        eat(p.to_bits());
+    }
+    for &i in m.indices().iter().flatten() {
+        eat(i);
+    }
+    h
+}
+
 /// Writes the mesh as raw little-endian arrays (`vertices.f32`, `indices.u32`) for a
 /// comparison with Embree (as `mesh_rays --dump` does).
 fn dump(mesh: &TriangleMesh, dir: &std::path::Path) {
@@ -129,7 +150,7 @@ fn main() {
         .build()
         .expect("thread pool");
     let mut times = vec![Vec::new(); files.len()];
-    let mut triangles = vec![0; files.len()];
+    let mut triangles = vec![(0, 0); files.len()];
     let mut cpus = vec![Vec::new(); files.len()];
     for _ in 0..rounds {
         for (k, f) in files.iter().enumerate() {
@@ -139,12 +160,12 @@ fn main() {
                     .expect("load")
                     .groups
                     .iter()
-                    .map(|g| g.mesh.triangle_count())
-                    .sum(),
-                _ => raggio::mesh::ply::load_ply(f)
-                    .expect("load")
-                    .0
-                    .triangle_count(),
+                    .map(|g| (g.mesh.triangle_count(), mesh_hash(&g.mesh)))
+                    .fold((0, 0), |a, b| (a.0 + b.0, a.1 ^ b.1)),
+                _ => {
+                    let m = raggio::mesh::ply::load_ply(f).expect("load").0;
+                    (m.triangle_count(), mesh_hash(&m))
+                }
             });
             times[k].push(start.elapsed().as_secs_f64());
             cpus[k].push(process_cpu() - cpu);
@@ -153,9 +174,10 @@ fn main() {
     }
     for (k, f) in files.iter().enumerate() {
         println!(
-            "load {}: {} triangles, median {:.3} s wall ({:.2} s CPU) of {rounds} ({threads} threads), all {:?}",
+            "load {}: {} triangles (mesh hash {:016x}), median {:.3} s wall ({:.2} s CPU) of {rounds} ({threads} threads), all {:?}",
             f.display(),
-            triangles[k],
+            triangles[k].0,
+            triangles[k].1,
             median(times[k].clone()),
             median(cpus[k].clone()),
             times[k]

@@ -121,13 +121,14 @@ impl TriangleMesh {
         uvs: Option<Vec<[f32; 2]>>,
         indices: Vec<[u32; 3]>,
     ) -> Result<(TriangleMesh, MeshReport), MeshError> {
+        use rayon::prelude::*;
         if u32::try_from(positions.len()).is_err() {
             return Err(MeshError::new("more than 2^32 − 1 vertices"));
         }
-        if let Some(i) = positions
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
+        // Each check finds the first fault in order (`position_first`), so the message
+        // is the same for any number of threads.
+        let finite = |p: &[f32]| p.iter().all(|c| c.is_finite());
+        if let Some(i) = positions.par_iter().position_first(|p| !finite(p)) {
             // A file's 1e300 is finite, but infinite once rounded to f32.
             return Err(MeshError::new(format!(
                 "vertex {i}: position is not finite (vertices are 32-bit floats, at most {:e} in magnitude)",
@@ -142,7 +143,7 @@ impl TriangleMesh {
                     positions.len()
                 )));
             }
-            if let Some(i) = n.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            if let Some(i) = n.par_iter().position_first(|p| !finite(p)) {
                 return Err(MeshError::new(format!("vertex {i}: normal is not finite")));
             }
         }
@@ -154,30 +155,38 @@ impl TriangleMesh {
                     positions.len()
                 )));
             }
-            if let Some(i) = t.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            if let Some(i) = t.par_iter().position_first(|p| !finite(p)) {
                 return Err(MeshError::new(format!("vertex {i}: uv is not finite")));
             }
         }
         let n = positions.len();
-        let mut report = MeshReport::default();
-        let mut kept = try_vec(indices.len(), "triangles")?;
-        for (f, tri) in indices.into_iter().enumerate() {
-            if let Some(&bad) = tri.iter().find(|&&i| i as usize >= n) {
-                return Err(MeshError::new(format!(
-                    "triangle {f}: vertex index {bad} out of range (there are {n} vertices)"
-                )));
+        if let Some(f) = indices
+            .par_iter()
+            .position_first(|t| t.iter().any(|&i| i as usize >= n))
+        {
+            let bad = indices[f]
+                .iter()
+                .find(|&&i| i as usize >= n)
+                .copied()
+                .unwrap_or(0);
+            return Err(MeshError::new(format!(
+                "triangle {f}: vertex index {bad} out of range (there are {n} vertices)"
+            )));
+        }
+        let proper = |tri: &[u32; 3]| {
+            if tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] {
+                return false;
             }
             let [a, b, c] = tri.map(|i| widen(positions[i as usize]));
-            if tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] {
-                report.degenerate += 1;
-                continue;
-            }
-            if (b - a).cross(c - a).length_squared() == 0.0 {
-                report.degenerate += 1;
-                continue;
-            }
-            kept.push(tri);
-        }
+            (b - a).cross(c - a).length_squared() != 0.0
+        };
+        let mut kept = try_vec(indices.len(), "triangles")?;
+        // An order-keeping filter: the kept triangles stay in file order.
+        kept.par_extend(indices.par_iter().copied().filter(proper));
+        let report = MeshReport {
+            degenerate: indices.len() - kept.len(),
+        };
+        drop(indices);
         Ok((
             TriangleMesh {
                 positions,

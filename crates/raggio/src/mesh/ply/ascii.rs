@@ -24,35 +24,40 @@ struct Refused;
 
 type Parsed<T> = Result<T, Refused>;
 
-/// One line's numbers: a cursor that checks the grammar as it goes.
+/// The numbers of a chunk's lines: a cursor that checks the grammar as it goes and
+/// stops at each line's end (`\n`, or a `\r` right before it or before the end, the
+/// grammar's line break), so that the lines are not searched for separately.
 struct Tokens<'a> {
-    line: &'a [u8],
+    text: &'a [u8],
     at: usize,
 }
 
 impl<'a> Tokens<'a> {
-    /// The numbers of `line` (without its `\n`): one trailing `\r` is the grammar's line
-    /// break.
-    fn new(line: &'a [u8]) -> Tokens<'a> {
-        let line = line.strip_suffix(b"\r").unwrap_or(line);
-        Tokens { line, at: 0 }
-    }
-
-    /// The next number, `None` at the end of the line.
+    /// The next number of the current line, `None` at its end.
     #[inline]
     fn next(&mut self) -> Parsed<Option<&'a [u8]>> {
-        let l = self.line;
-        while self.at < l.len() && matches!(l[self.at], b' ' | b'\t') {
-            self.at += 1;
+        let t = self.text;
+        let mut i = self.at;
+        while i < t.len() && matches!(t[i], b' ' | b'\t') {
+            i += 1;
         }
-        if self.at == l.len() {
-            return Ok(None);
+        self.at = i;
+        match t.get(i) {
+            None | Some(b'\n') => return Ok(None),
+            Some(b'\r') => {
+                return match t.get(i + 1) {
+                    None | Some(b'\n') => Ok(None),
+                    Some(_) => Err(Refused),
+                }
+            }
+            Some(_) => {}
         }
-        let start = self.at;
-        while self.at < l.len() && !matches!(l[self.at], b' ' | b'\t') {
-            self.at += 1;
+        let start = i;
+        while i < t.len() && !matches!(t[i], b' ' | b'\t' | b'\r' | b'\n') {
+            i += 1;
         }
-        let tok = &l[start..self.at];
+        self.at = i;
+        let tok = &t[start..i];
         if is_number(tok) {
             Ok(Some(tok))
         } else {
@@ -66,11 +71,22 @@ impl<'a> Tokens<'a> {
         self.next()?.ok_or(Refused)
     }
 
-    /// Checks the rest of the line: the grammar reads every number on it, even those
-    /// no property takes.
-    fn finish(mut self) -> Parsed<()> {
+    /// Checks the rest of the line (the grammar reads every number on it, even those no
+    /// property takes) and moves past its line break.
+    fn end_line(&mut self) -> Parsed<()> {
         while self.next()?.is_some() {}
+        if self.text.get(self.at) == Some(&b'\r') {
+            self.at += 1;
+        }
+        if self.text.get(self.at) == Some(&b'\n') {
+            self.at += 1;
+        }
         Ok(())
+    }
+
+    /// Whether the chunk is used up.
+    fn done(&self) -> bool {
+        self.at >= self.text.len()
     }
 }
 
@@ -202,16 +218,15 @@ impl Lines<'_> {
     }
 }
 
-/// Decodes one line of element `e` into `piece`.
+/// Decodes the line at `t` of element `e` into `piece`.
 fn line(
-    text: &[u8],
+    t: &mut Tokens,
     e: usize,
     lines: &Lines,
     poly: &mut Vec<u32>,
     piece: &mut Piece,
 ) -> Parsed<()> {
     let el = &lines.layout.elements[e];
-    let mut t = Tokens::new(text);
     let mut values = [0.0f32; 14];
     poly.clear();
     for p in &el.props {
@@ -237,7 +252,7 @@ fn line(
             }
         }
     }
-    t.finish()?;
+    t.end_line()?;
     match el.kind {
         ElementKind::Vertex => {
             piece.positions.push([values[0], values[1], values[2]]);
@@ -273,20 +288,15 @@ fn decode_chunk(text: &[u8], first: usize, lines: &Lines) -> Parsed<Piece> {
     let mut poly = Vec::new();
     let mut e = 0;
     let mut g = first;
-    let mut rest = text;
-    while !rest.is_empty() {
-        let (l, next) = match rest.iter().position(|&b| b == b'\n') {
-            Some(i) => (&rest[..i], &rest[i + 1..]),
-            None => (rest, &rest[rest.len()..]),
-        };
+    let mut t = Tokens { text, at: 0 };
+    while !t.done() {
         let Some(el) = lines.element(g, e) else {
             // Past the last element: the sequential reader never reads it.
             break;
         };
         e = el;
-        line(l, e, lines, &mut poly, &mut piece)?;
+        line(&mut t, e, lines, &mut poly, &mut piece)?;
         g += 1;
-        rest = next;
     }
     Ok(piece)
 }
