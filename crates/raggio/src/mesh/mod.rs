@@ -160,19 +160,6 @@ impl TriangleMesh {
             }
         }
         let n = positions.len();
-        if let Some(f) = indices
-            .par_iter()
-            .position_first(|t| t.iter().any(|&i| i as usize >= n))
-        {
-            let bad = indices[f]
-                .iter()
-                .find(|&&i| i as usize >= n)
-                .copied()
-                .unwrap_or(0);
-            return Err(MeshError::new(format!(
-                "triangle {f}: vertex index {bad} out of range (there are {n} vertices)"
-            )));
-        }
         let proper = |tri: &[u32; 3]| {
             if tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] {
                 return false;
@@ -180,13 +167,49 @@ impl TriangleMesh {
             let [a, b, c] = tri.map(|i| widen(positions[i as usize]));
             (b - a).cross(c - a).length_squared() != 0.0
         };
-        let mut kept = try_vec(indices.len(), "triangles")?;
-        // An order-keeping filter: the kept triangles stay in file order.
-        kept.par_extend(indices.par_iter().copied().filter(proper));
+        // One pass over the triangles, in chunks whose results are joined in order: the
+        // first chunk with an index out of range names the first such triangle, and
+        // the kept triangles stay in file order.
+        let pieces: Vec<Result<Vec<[u32; 3]>, usize>> = indices
+            .par_chunks(TRIANGLES_PER_TASK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut keep = Vec::with_capacity(chunk.len());
+                for (k, tri) in chunk.iter().enumerate() {
+                    if tri.iter().any(|&i| i as usize >= n) {
+                        return Err(c * TRIANGLES_PER_TASK + k);
+                    }
+                    if proper(tri) {
+                        keep.push(*tri);
+                    }
+                }
+                Ok(keep)
+            })
+            .collect();
+        let mut total = 0;
+        for p in &pieces {
+            match p {
+                Ok(keep) => total += keep.len(),
+                Err(f) => {
+                    let bad = indices[*f]
+                        .iter()
+                        .find(|&&i| i as usize >= n)
+                        .copied()
+                        .unwrap_or(0);
+                    return Err(MeshError::new(format!(
+                        "triangle {f}: vertex index {bad} out of range (there are {n} vertices)"
+                    )));
+                }
+            }
+        }
         let report = MeshReport {
-            degenerate: indices.len() - kept.len(),
+            degenerate: indices.len() - total,
         };
         drop(indices);
+        let mut kept = try_vec(total, "triangles")?;
+        for keep in pieces.into_iter().flatten() {
+            kept.extend_from_slice(&keep);
+        }
         Ok((
             TriangleMesh {
                 positions,
@@ -374,6 +397,9 @@ impl TriangleMesh {
     }
 }
 
+/// Triangles validated per parallel task in [`TriangleMesh::new`].
+const TRIANGLES_PER_TASK: usize = 1 << 14;
+
 /// An empty vector with room for `n` items, or the error that memory ran out for the
 /// `n` `what`s: the big arrays of a mesh are reserved this way, so that a mesh within the
 /// budget but beyond the memory available is an error, not an abort.
@@ -431,6 +457,50 @@ mod tests {
             TriangleMesh::new(p.clone(), None, Some(vec![[f32::INFINITY, 0.0]; 4]), vec![])
                 .is_err()
         );
+    }
+
+    /// Across the parallel tasks' chunks: the first bad triangle in order is the one
+    /// named, and the kept triangles keep their order, on one thread or three.
+    #[test]
+    fn validation_in_parallel_reports_the_first_fault_in_order() {
+        let n = 3 * TRIANGLES_PER_TASK + 17;
+        let positions: Vec<[f32; 3]> = (0..n + 2)
+            .map(|k| [k as f32, (k % 5) as f32, 0.0])
+            .collect();
+        let mut tris: Vec<[u32; 3]> = (0..n as u32).map(|k| [k, k + 1, k + 2]).collect();
+        // Degenerate: a repeated index, and three collinear points (k % 5 steps by 1).
+        tris[5] = [5, 5, 6];
+        let pool = |t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+        };
+        let build = |t, tris: Vec<[u32; 3]>| {
+            pool(t).install(|| TriangleMesh::new(positions.clone(), None, None, tris))
+        };
+        let (one, r1) = build(1, tris.clone()).unwrap();
+        let (three, r3) = build(3, tris.clone()).unwrap();
+        assert_eq!((&one, r1), (&three, r3));
+        assert!(r1.degenerate >= 1);
+        assert!(
+            one.indices().windows(2).all(|w| w[0][0] < w[1][0]),
+            "order kept"
+        );
+        tris[2 * TRIANGLES_PER_TASK + 3][1] = n as u32 + 9;
+        tris[TRIANGLES_PER_TASK + 1][2] = n as u32 + 7;
+        for t in [1, 3] {
+            let e = build(t, tris.clone()).unwrap_err();
+            let f = TRIANGLES_PER_TASK + 1;
+            assert_eq!(
+                e.message,
+                format!(
+                    "triangle {f}: vertex index {} out of range (there are {} vertices)",
+                    n + 7,
+                    n + 2
+                )
+            );
+        }
     }
 
     #[test]
