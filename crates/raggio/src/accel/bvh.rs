@@ -224,7 +224,7 @@ pub struct Bvh {
 /// A primitive as the build sees it: its box (rounded outward to `f32`), its centroid
 /// and its index in the caller's slice, as three 16-byte rows that load straight into
 /// SIMD registers (Wald 2007, "On fast Construction of SAH-based Bounding Volume
-/// Hierarchies", §3: the binning pass is the build's inner loop). The index rides in
+/// Hierarchies": the binning pass is the build's inner loop). The index rides in
 /// the fourth lane of `lo`; box operations carry that lane along and ignore it. 48
 /// bytes.
 #[derive(Clone, Copy, Debug)]

@@ -193,7 +193,10 @@ pub(super) fn decode(body: &[u8], layout: &Layout, big: bool) -> Option<Decoded>
                 }
             }
             (ElementKind::Face, _) => {
-                out.triangles = try_vec(el.count, "triangles").ok()?;
+                // Each face takes at least a byte, so a header that claims more faces
+                // than the file has bytes reserves no more than the file could hold.
+                let room = el.count.min(body.len().saturating_sub(at));
+                out.triangles = try_vec(room, "triangles").ok()?;
                 for _ in 0..el.count {
                     poly.clear();
                     walk(el, body, &mut at, big, |i| poly.push(i))?;
@@ -205,7 +208,8 @@ pub(super) fn decode(body: &[u8], layout: &Layout, big: bool) -> Option<Decoded>
             }
             (ElementKind::Vertex, None) => {
                 // Lists on vertices are ignored, but make the records vary in size.
-                out.positions = try_vec(el.count, "vertices").ok()?;
+                let room = el.count.min(body.len().saturating_sub(at));
+                out.positions = try_vec(room, "vertices").ok()?;
                 for _ in 0..el.count {
                     let start = at;
                     walk(el, body, &mut at, big, |_| {})?;
