@@ -131,6 +131,14 @@ fn std_parse<T: std::str::FromStr>(tok: &[u8]) -> Parsed<T> {
         .map_err(|_| Refused)
 }
 
+/// A float token, parsed by `fast-float2` (Lemire, "Number Parsing at a Gigabyte per
+/// Second", 2021): correctly rounded, so for every token of the grammar it gives the
+/// value std's `FromStr` gives (the sequential reader's), which a test checks.
+#[inline]
+fn float<T: fast_float2::FastFloat>(tok: &[u8]) -> Parsed<T> {
+    fast_float2::parse(tok).map_err(|_| Refused)
+}
+
 /// A token of at most nine plain digits, the common case of an integer, without
 /// `FromStr` (which gives the same value: leading zeros are digits like any other).
 #[inline]
@@ -161,8 +169,8 @@ fn scalar(ty: Scalar, tok: &[u8]) -> Parsed<f32> {
         Scalar::U16 => f32::from(int::<u16>(tok)?),
         Scalar::I32 => int::<i32>(tok)? as f32,
         Scalar::U32 => int::<u32>(tok)? as f32,
-        Scalar::F32 => std_parse::<f32>(tok)?,
-        Scalar::F64 => std_parse::<f64>(tok)? as f32,
+        Scalar::F32 => float::<f32>(tok)?,
+        Scalar::F64 => float::<f64>(tok)? as f32,
     })
 }
 
@@ -378,4 +386,59 @@ pub(super) fn decode(body: &[u8], layout: &Layout, chunk: usize) -> Option<Decod
         out.triangles.extend_from_slice(&p.triangles);
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A grammar token from parts: sign, up to 40 mantissa digits (past what any float
+    /// holds, so that halfway cases need every digit), a fraction, an exponent.
+    fn token(sign: u8, int: &str, frac: &str, exp: Option<i32>) -> String {
+        let mut t = match sign % 3 {
+            0 => String::new(),
+            1 => "-".into(),
+            _ => "+".into(),
+        };
+        t += int;
+        if !frac.is_empty() {
+            t += ".";
+            t += frac;
+        }
+        if let Some(e) = exp {
+            t += &format!("e{e}");
+        }
+        t
+    }
+
+    proptest::proptest! {
+        /// The float parser gives std's value, bit for bit, as `f32` and as `f64`, on
+        /// tokens of the grammar: long mantissas, exponents from underflow to overflow,
+        /// and the decimal expansions of exact halfway points between floats.
+        #[test]
+        fn float_parsing_is_std_parsing(
+            sign in 0u8..3,
+            int in "[0-9]{1,40}",
+            frac in "([0-9]{1,40})?",
+            exp in proptest::option::of(-400i32..400),
+            bits in proptest::num::u32::ANY,
+        ) {
+            let t = token(sign, &int, &frac, exp);
+            proptest::prop_assert!(is_number(t.as_bytes()));
+            let f: f32 = float(t.as_bytes()).ok().unwrap();
+            let d: f64 = float(t.as_bytes()).ok().unwrap();
+            proptest::prop_assert_eq!(f.to_bits(), t.parse::<f32>().unwrap().to_bits(), "{}", t);
+            proptest::prop_assert_eq!(d.to_bits(), t.parse::<f64>().unwrap().to_bits(), "{}", t);
+            // Near the midpoint between an f32 and its successor (exact in f64, printed
+            // as the shortest decimal that reads back as that f64): where rounding is
+            // closest to a tie.
+            let x = f32::from_bits(bits & 0x7f7f_ffff);
+            let mid = (f64::from(x) + f64::from(x.next_up())) / 2.0;
+            let m = format!("{mid:e}");
+            if is_number(m.as_bytes()) {
+                let f: f32 = float(m.as_bytes()).ok().unwrap();
+                proptest::prop_assert_eq!(f.to_bits(), m.parse::<f32>().unwrap().to_bits(), "{}", m);
+            }
+        }
+    }
 }
