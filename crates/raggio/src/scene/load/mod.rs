@@ -234,26 +234,47 @@ mod tests {
     /// Timings are taken one test at a time.
     static CLOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-    /// How long `root` takes to load.
-    fn load_time(root: &Node) -> Duration {
-        let file = Source::new("t", PathBuf::from("."));
-        let t = Instant::now();
-        let loaded = scene(root, &file);
-        let d = t.elapsed();
-        assert!(loaded.is_ok(), "{:?}", loaded.err());
-        d
+    /// The CPU time of the calling thread, where Linux tells it.
+    fn thread_cpu() -> Option<Duration> {
+        let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+        Some(Duration::from_nanos(
+            s.split_whitespace().next()?.parse().ok()?,
+        ))
+    }
+
+    /// How long `root` takes to load, on a pool of one thread so that the parallel
+    /// parts (the accelerator's build) run on the thread whose CPU time is taken: CPU
+    /// time, which other processes' load disturbs far less than wall time, where the
+    /// system tells it, else wall time.
+    /// (The scene is made on that thread too: a `Node` cannot cross threads.)
+    fn load_time(pool: &rayon::ThreadPool, n: usize, shapes: bool) -> Duration {
+        pool.install(|| {
+            let root = scene_of(n, shapes);
+            let file = Source::new("t", PathBuf::from("."));
+            let (cpu, wall) = (thread_cpu(), Instant::now());
+            let loaded = scene(&root, &file);
+            let d = match (cpu, thread_cpu()) {
+                (Some(a), Some(b)) => b.saturating_sub(a),
+                _ => wall.elapsed(),
+            };
+            assert!(loaded.is_ok(), "{:?}", loaded.err());
+            d
+        })
     }
 
     /// 4n names take under 8× as long as n (a lookup linear per name makes it 16×):
     /// the best of five runs of each, taken in turn.
     fn assert_linear(shapes: bool, n: usize) {
-        let (small, large) = (scene_of(n, shapes), scene_of(4 * n, shapes));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a thread");
         let _one_at_a_time = CLOCK.lock().unwrap_or_else(|e| e.into_inner());
         let floor = Duration::from_millis(2);
         let (mut t1, mut t4) = (Duration::MAX, Duration::MAX);
         for _ in 0..5 {
-            t1 = t1.min(load_time(&small).max(floor));
-            t4 = t4.min(load_time(&large).max(floor));
+            t1 = t1.min(load_time(&pool, n, shapes).max(floor));
+            t4 = t4.min(load_time(&pool, 4 * n, shapes).max(floor));
         }
         let ratio = t4.as_secs_f64() / t1.as_secs_f64();
         eprintln!("names (shapes: {shapes}): {t1:?} → {t4:?}, {ratio:.1}×");
