@@ -85,6 +85,10 @@ impl PartialEq for World {
 /// test is about as dear as a box test.
 pub const LINEAR_MAX: usize = 8;
 
+/// The most rays the batch queries ([`World::nearest_many`], [`World::occluded_many`],
+/// [`World::visible_many`]) hold on the stack at once.
+const BATCH: usize = 64;
+
 /// How the nearest-hit search reaches the objects (built by [`World::set_objects`]).
 ///
 /// Spheres and planes, the seed's shapes, are copied into arrays of their own and
@@ -622,16 +626,15 @@ impl World {
         // all in the accelerator).
         debug_assert!(ix.spheres.is_empty());
         let eps = self.epsilon;
-        const CHUNK: usize = 64;
         let cust = WorldCustoms { world: self };
         let mut best = [Best {
             t: t_max,
             object: u32::MAX,
             part: 0,
-        }; CHUNK];
-        let mut init = [(0.0, 0u32); CHUNK];
-        let mut hits = [None; CHUNK];
-        for (rays, out) in rays.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+        }; BATCH];
+        let mut init = [(0.0, 0u32); BATCH];
+        let mut hits = [None; BATCH];
+        for (rays, out) in rays.chunks(BATCH).zip(out.chunks_mut(BATCH)) {
             let n = rays.len();
             for (k, ray) in rays.iter().enumerate() {
                 let b = &mut best[k];
@@ -680,45 +683,59 @@ impl World {
     /// If the three slices' lengths differ.
     pub fn occluded_many(&self, rays: &[Ray], t_max: &[f64], out: &mut [bool]) {
         assert!(rays.len() == t_max.len() && rays.len() == out.len());
-        let ix = &self.index;
-        if ix.bvh_prims.is_empty() {
+        if self.index.bvh_prims.is_empty() {
             for ((o, r), &t) in out.iter_mut().zip(rays).zip(t_max) {
                 *o = self.occluded(r, t);
             }
             return;
         }
-        debug_assert!(ix.spheres.is_empty());
-        let eps = self.epsilon;
-        let cust = WorldCustoms { world: self };
-        // On the stack, a chunk at a time: no allocation per call.
-        const CHUNK: usize = 64;
-        let mut open = [Ray::new(Vec3::ZERO, Vec3::Z); CHUNK];
-        let mut open_t = [0.0; CHUNK];
-        let mut at = [0usize; CHUNK];
-        let mut hit = [false; CHUNK];
         for ((rays, t_max), out) in rays
-            .chunks(CHUNK)
-            .zip(t_max.chunks(CHUNK))
-            .zip(out.chunks_mut(CHUNK))
+            .chunks(BATCH)
+            .zip(t_max.chunks(BATCH))
+            .zip(out.chunks_mut(BATCH))
         {
-            let mut n = 0;
-            for (k, (r, &t)) in rays.iter().zip(t_max).enumerate() {
-                let blocked = ix.planes.iter().any(|(p, _)| p.occludes(r, eps, t))
-                    || ix
-                        .others
-                        .iter()
-                        .any(|&i| self.objects[i as usize].geometry.occludes(r, eps, t));
-                out[k] = blocked;
-                if !blocked {
-                    (open[n], open_t[n], at[n]) = (*r, t, k);
-                    n += 1;
-                }
+            self.occluded_batch(rays, t_max, None, out);
+        }
+    }
+
+    /// [`World::occluded_except`] of each of at most [`BATCH`] rays with its own
+    /// `t_max[k]` and object to skip (`skip[k]`, none when `skip` is `None`), into
+    /// `out[k]`, for a world with an accelerator: the planes (but the one skipped) and
+    /// the shapes tested one by one first, ray by ray, then the rays they leave open
+    /// through the accelerator together. (The accelerator holds every sphere, so the
+    /// sphere loop of `occluded_except` has nothing to test here.)
+    fn occluded_batch(&self, rays: &[Ray], t_max: &[f64], skip: Option<&[u32]>, out: &mut [bool]) {
+        let ix = &self.index;
+        debug_assert!(ix.spheres.is_empty() && rays.len() <= BATCH);
+        let eps = self.epsilon;
+        // On the stack: no allocation per call.
+        let mut open = [Ray::new(Vec3::ZERO, Vec3::Z); BATCH];
+        let mut open_t = [0.0; BATCH];
+        let mut at = [0usize; BATCH];
+        let mut hit = [false; BATCH];
+        let mut n = 0;
+        for (k, (r, &t)) in rays.iter().zip(t_max).enumerate() {
+            let skip = skip.map_or(u32::MAX, |s| s[k]);
+            let lane = RayLanes::from(r);
+            let blocked = ix
+                .planes
+                .iter()
+                .any(|(p, i)| *i != skip && p.lanes::<f64>().hit(&lane, eps, t).0)
+                || ix
+                    .others
+                    .iter()
+                    .any(|&i| self.objects[i as usize].geometry.occludes(r, eps, t));
+            out[k] = blocked;
+            if !blocked {
+                (open[n], open_t[n], at[n]) = (*r, t, k);
+                n += 1;
             }
-            ix.accel
-                .any_many_with(&cust, &open[..n], eps, &open_t[..n], &mut hit[..n]);
-            for (&k, &h) in at[..n].iter().zip(&hit[..n]) {
-                out[k] = h;
-            }
+        }
+        let cust = WorldCustoms { world: self };
+        ix.accel
+            .any_many_with(&cust, &open[..n], eps, &open_t[..n], &mut hit[..n]);
+        for (&k, &h) in at[..n].iter().zip(&hit[..n]) {
+            out[k] = h;
         }
     }
 
@@ -937,46 +954,23 @@ impl World {
             }
             return;
         }
-        // `occluded_except` of each ray, its accelerator part in packets: the planes
-        // (but the one skipped) and the shapes tested one by one first, then the rays
-        // they leave open through the accelerator together (which holds every sphere,
-        // so the sphere loop is empty here).
-        debug_assert!(ix.spheres.is_empty());
-        let eps = self.epsilon;
-        let cust = WorldCustoms { world: self };
-        const CHUNK: usize = 64;
-        let mut open = [Ray::new(Vec3::ZERO, Vec3::Z); CHUNK];
-        let mut open_t = [0.0; CHUNK];
-        let mut at = [0usize; CHUNK];
-        let mut hit = [false; CHUNK];
+        let mut rays = [Ray::new(Vec3::ZERO, Vec3::Z); BATCH];
+        let mut ends = [0.0; BATCH];
+        let mut skips = [u32::MAX; BATCH];
+        let mut blocked = [false; BATCH];
         for ((wi, t_max), visible) in wi
-            .chunks(CHUNK)
-            .zip(t_max.chunks(CHUNK))
-            .zip(visible.chunks_mut(CHUNK))
+            .chunks(BATCH)
+            .zip(t_max.chunks(BATCH))
+            .zip(visible.chunks_mut(BATCH))
         {
-            let mut m = 0;
+            let m = wi.len();
             for (k, (&wi, &t_max)) in wi.iter().zip(t_max).enumerate() {
                 stats.count(RayKind::Shadow);
-                let (ray, t, skip) = self.shadow_ray(surface, object, wi, t_max);
-                let lane = RayLanes::from(&ray);
-                let blocked = ix
-                    .planes
-                    .iter()
-                    .any(|(p, i)| *i != skip && p.lanes::<f64>().hit(&lane, eps, t).0)
-                    || ix
-                        .others
-                        .iter()
-                        .any(|&i| self.objects[i as usize].geometry.occludes(&ray, eps, t));
-                visible[k] = !blocked;
-                if !blocked {
-                    (open[m], open_t[m], at[m]) = (ray, t, k);
-                    m += 1;
-                }
+                (rays[k], ends[k], skips[k]) = self.shadow_ray(surface, object, wi, t_max);
             }
-            ix.accel
-                .any_many_with(&cust, &open[..m], eps, &open_t[..m], &mut hit[..m]);
-            for (&k, &h) in at[..m].iter().zip(&hit[..m]) {
-                visible[k] = !h;
+            self.occluded_batch(&rays[..m], &ends[..m], Some(&skips[..m]), &mut blocked[..m]);
+            for (v, b) in visible.iter_mut().zip(&blocked[..m]) {
+                *v = !b;
             }
         }
     }
