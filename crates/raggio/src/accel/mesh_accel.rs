@@ -24,8 +24,6 @@
 use super::bvh::{round_up, Node, MAX_DEPTH};
 #[cfg(target_arch = "x86_64")]
 use super::tri_avx::{Quad, RayTri4};
-#[cfg(target_arch = "x86_64")]
-use super::tri_avx512::{lane, Oct, RayTri8};
 use super::wide::{fast_limit, RayBox4, WideNode, EMPTY};
 #[cfg(target_arch = "x86_64")]
 use super::wide_avx::{below, setup, RayBox8, Setup};
@@ -70,9 +68,6 @@ thread_local! {
     /// The number of per-ray setups on this thread, one per query of a non-empty tree
     /// (for the tests; per thread, so that tests running alongside do not count).
     pub(crate) static SETUPS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-    /// The calls of the AVX-512 leaf test on this thread, and the hits it found in
-    /// lanes 4–7 (the second quad), for the tests.
-    static OCTS: std::cell::Cell<(usize, usize)> = const { std::cell::Cell::new((0, 0)) };
 }
 
 /// An eight-wide BVH over the triangles of one [`TriangleMesh`], with its own copy of
@@ -111,15 +106,7 @@ pub struct MeshAccel {
     customs: usize,
     /// Whether queries take the AVX2 traversal ([`MeshAccel::set_avx2`]).
     avx2: bool,
-    /// Whether they take it with the AVX-512 leaf test ([`MeshAccel::set_avx512`]);
-    /// only ever with `avx2`.
-    avx512: bool,
 }
-
-/// A tag that gives the AVX2 traversal compiled into the AVX-512 query its own copy of
-/// the inlined box and leaf tests (see [`RayBox8::test`]).
-#[cfg(target_arch = "x86_64")]
-struct Wide<const W8: bool>;
 
 /// The most triangles a quad of a leaf table holds (the four `f64` lanes of an AVX2
 /// register).
@@ -378,7 +365,6 @@ impl MeshAccel {
             len: src.triangles(),
             customs: customs.len(),
             avx2: avx2_available(),
-            avx512: avx2_available() && avx512_available(),
         };
         (accel, c.custom_order)
     }
@@ -709,95 +695,6 @@ impl MeshAccel {
         false
     }
 
-    /// [`MeshAccel::table_avx2`] with the eight-lane AVX-512 test per pair of quads
-    /// (`accel/tri_avx512.rs`): the same hits, bit for bit, in the same order (lane
-    /// `k` of a pair is triangle `k` of its two quads, so lanes are offered in the
-    /// table's order, and with `ANY` the first hit is the four-lane loop's). Worth it
-    /// on tables of more than one quad; `C` and `N` are tags as for `table_avx2`.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl,avx512bw")]
-    #[inline(never)]
-    #[allow(clippy::too_many_arguments)]
-    #[allow(clippy::extra_unused_type_parameters)] // `C` is a tag, see above.
-    fn table_avx512<C, const ANY: bool, const N: usize>(
-        &self,
-        rt: &RayTri,
-        r4: &RayTri4,
-        (g, n, nv): (usize, usize, usize),
-        t_min: f64,
-        t_max: &mut f64,
-        best: &mut Option<Hit>,
-        key0: u32,
-    ) -> bool {
-        const PAIR: usize = 2 * QUAD_LANES;
-        let r8 = RayTri8::new(rt, r4);
-        #[cfg(test)]
-        OCTS.set((OCTS.get().0 + 1, OCTS.get().1));
-        let tab = self.table_span(g);
-        let word = |i: usize| tab[i % TABLE_SPAN];
-        let rows = table_words(n, 0);
-        let row = |a: usize| -> &[u32; 8] {
-            let r = (rows + a * nv).min(TABLE_SPAN - 8);
-            tab[r..r + 8].try_into().expect("eight words")
-        };
-        let [kx, ky, kz] = r4.axes();
-        let r = r4.rows([row(kx), row(ky), row(kz)]);
-        let mut tm = *t_max;
-        let mut key = best.map_or(key0, |h| h.1);
-        let mut hit = None;
-        // The first quad of the pair; the second's words follow its four numbers.
-        let mut quad = 0;
-        let mut left = n;
-        loop {
-            let lanes = left.min(PAIR);
-            let hi = quad + 3 + QUAD_LANES;
-            let corners = |q: usize| [word(q), word(q + 1), word(q + 2)];
-            // Lanes beyond `lanes` read other words of the table: masked off.
-            match r8.test(&r, corners(quad), corners(hi), (1 << lanes) - 1) {
-                Oct::Miss => {}
-                Oct::Scalar => {
-                    return self.table_scalar::<ANY>(rt, (g, n, nv), t_min, t_max, best, key0)
-                }
-                Oct::Pass { mut mask, e, z } => {
-                    while mask != 0 {
-                        let k = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        if let Some(h) = rt.solve(lane(&e, k), lane(&z, k), t_min, tm) {
-                            let id = if k < QUAD_LANES {
-                                word(quad + 3 + k)
-                            } else {
-                                word(hi + 3 + k - QUAD_LANES)
-                            };
-                            if ANY || h.t < tm || id < key {
-                                #[cfg(test)]
-                                if k >= QUAD_LANES {
-                                    OCTS.set((OCTS.get().0, OCTS.get().1 + 1));
-                                }
-                                tm = h.t;
-                                key = id;
-                                hit = Some((h.t, id, [h.b[1], h.b[2]]));
-                                if ANY {
-                                    break;
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-            if left <= PAIR || (ANY && hit.is_some()) {
-                break;
-            }
-            left -= PAIR;
-            quad += 2 * (3 + QUAD_LANES);
-        }
-        if hit.is_some() {
-            *t_max = tm;
-            *best = hit;
-            return true;
-        }
-        false
-    }
-
     /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the
     /// barycentrics of vertices 1 and 2 (`b0 = 1 − b1 − b2`). `t` and the barycentrics
     /// are those of the `f64` watertight test, bit for bit; on a tie (a ray through a
@@ -972,23 +869,7 @@ impl MeshAccel {
     /// nodes; this is for tests and A/B measurements.
     pub fn set_avx2(&mut self, on: bool) -> bool {
         self.avx2 = on && avx2_available();
-        self.avx512 &= self.avx2;
         self.avx2
-    }
-
-    /// Whether queries take the AVX2 traversal with the AVX-512 leaf test
-    /// (`accel/tri_avx512.rs`); on by default when the CPU has AVX-512 F, DQ, BW and
-    /// VL (and AVX2).
-    pub fn uses_avx512(&self) -> bool {
-        self.avx512
-    }
-
-    /// Chooses the AVX-512 leaf test (when the CPU has it, and AVX2 is on; returns
-    /// whether it is now on) or the AVX2 one. Both give the same results bit for bit;
-    /// this is for tests and A/B measurements.
-    pub fn set_avx512(&mut self, on: bool) -> bool {
-        self.avx512 = on && self.avx2 && avx512_available();
-        self.avx512
     }
 
     /// [`MeshAccel::nearest_with`], or with `ANY` [`MeshAccel::any_with`] (then the hit
@@ -1016,13 +897,7 @@ impl MeshAccel {
             // and is faster per core (`bench/README.md`); the accelerator's only
             // `unsafe` (the renderer's is `math/lanes_avx.rs`).
             #[allow(unsafe_code)]
-            return unsafe {
-                if self.avx512 {
-                    self.query_avx2::<C, ANY, true>(cust, ray, t_min, t_max, key0)
-                } else {
-                    self.query_avx2::<C, ANY, false>(cust, ray, t_min, t_max, key0)
-                }
-            };
+            return unsafe { self.query_avx2::<C, ANY>(cust, ray, t_min, t_max, key0) };
         }
         self.query_sse2::<C, ANY>(cust, ray, t_min, t_max, key0)
     }
@@ -1114,7 +989,7 @@ impl MeshAccel {
     /// `RayBox4` went through memory and were reloaded and broadcast here).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
-    fn query_avx2<C: Customs, const ANY: bool, const W8: bool>(
+    fn query_avx2<C: Customs, const ANY: bool>(
         &self,
         cust: &C,
         ray: &Ray,
@@ -1130,11 +1005,10 @@ impl MeshAccel {
             Setup::Slow => return self.query_slow::<C, ANY>(cust, ray, t_min, t_max, key0),
             Setup::Fast(rt, r8) => (rt, r8),
         };
-        match self.traverse_avx2::<C, SMALL_STACK, ANY, W8>(cust, ray, &rt, &r8, t_min, t_max, key0)
-        {
+        match self.traverse_avx2::<C, SMALL_STACK, ANY>(cust, ray, &rt, &r8, t_min, t_max, key0) {
             Ok(hit) => hit,
             Err(Overflow) => {
-                self.query_avx2_deep::<C, ANY, W8>(cust, ray, &rt, &r8, t_min, t_max, key0)
+                self.query_avx2_deep::<C, ANY>(cust, ray, &rt, &r8, t_min, t_max, key0)
             }
         }
     }
@@ -1147,7 +1021,7 @@ impl MeshAccel {
     #[cold]
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
-    fn query_avx2_deep<C: Customs, const ANY: bool, const W8: bool>(
+    fn query_avx2_deep<C: Customs, const ANY: bool>(
         &self,
         cust: &C,
         ray: &Ray,
@@ -1159,19 +1033,16 @@ impl MeshAccel {
     ) -> Option<Hit> {
         #[cfg(test)]
         RESTARTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.traverse_avx2::<C, STACK, ANY, W8>(cust, ray, rt, r8, t_min, t_max, key0)
+        self.traverse_avx2::<C, STACK, ANY>(cust, ray, rt, r8, t_min, t_max, key0)
             .unwrap_or_else(|_| unreachable!("STACK holds any traversal"))
     }
 
-    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries; with
-    /// `w8` (the ray for the AVX-512 leaf test, made only by `query_avx512`), tables
-    /// of more than one quad take [`MeshAccel::table_avx512`]. `W8` is a tag (see
-    /// [`Wide`]): true exactly for the copy inlined into `query_avx512`.
+    /// The traversal with AVX2 box and triangle tests and a stack of `N` entries.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,popcnt")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn traverse_avx2<C: Customs, const N: usize, const ANY: bool, const W8: bool>(
+    fn traverse_avx2<C: Customs, const N: usize, const ANY: bool>(
         &self,
         cust: &C,
         ray: &Ray,
@@ -1190,20 +1061,11 @@ impl MeshAccel {
         let group = |g: (usize, usize, usize), t_max: &mut f64, best: &mut Option<Hit>| {
             if C::SOME && g.2 == 1 {
                 self.table_custom::<C, ANY>(cust, ray, g, t_min, t_max, best, key0)
-            } else if W8 && g.1 > QUAD_LANES {
-                // SAFETY: `W8` is true only when `self.avx512` is set (`query`), so
-                // when `avx512_available()` (run-time CPUID detection of every feature
-                // `table_avx512` enables) said yes. Why `unsafe`: see `docs/bvh.md`,
-                // "AVX-512 traversal".
-                #[allow(unsafe_code)]
-                unsafe {
-                    self.table_avx512::<(C, Wide<W8>), ANY, N>(rt, &r4, g, t_min, t_max, best, key0)
-                }
             } else {
-                self.table_avx2::<(C, Wide<W8>), ANY, N>(rt, &r4, g, t_min, t_max, best, key0)
+                self.table_avx2::<C, ANY, N>(rt, &r4, g, t_min, t_max, best, key0)
             }
         };
-        let test = |n: &MeshNode, t32, _| r8.test::<(C, Wide<W8>), ANY, N>(n, t32);
+        let test = |n: &MeshNode, t32, _| r8.test::<C, ANY, N>(n, t32);
         let rank = |tn: &[f32; WIDTH], e| below(tn, e);
         self.traverse::<N, ANY, true>(fast_limit, t_max, test, rank, fetch, group)
     }
@@ -1389,22 +1251,6 @@ impl MeshAccel {
                 }
             }
         }
-    }
-}
-
-/// Whether this CPU runs [`MeshAccel`]'s AVX-512 leaf test (run-time detection; the
-/// query also needs [`avx2_available`]).
-fn avx512_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        is_x86_feature_detected!("avx512f")
-            && is_x86_feature_detected!("avx512dq")
-            && is_x86_feature_detected!("avx512vl")
-            && is_x86_feature_detected!("avx512bw")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
     }
 }
 
@@ -1779,89 +1625,6 @@ mod tests {
             fast += usize::from(ray.origin.is_finite() && t_min >= 0.0);
         }
         assert!(fast > 50_000);
-    }
-
-    /// The AVX-512 leaf test (where the CPU has it), the AVX2 one and the SSE2
-    /// traversal return the same hits bit for bit (`t`, triangle, barycentrics; `any`
-    /// too), and brute force's: random rays and rays aimed exactly at vertices and edge
-    /// midpoints (edge functions of zero, the scalar fallback) of icospheres, whose
-    /// shared vertices make tables of more than one quad. The AVX-512 test must have
-    /// run and found hits in its second quad's lanes, else it was not exercised.
-    #[test]
-    fn avx512_avx2_and_sse2_traversals_agree_bit_for_bit() {
-        let mut x = 0x853c_49e6_748f_ea9bu64;
-        let mut unit = || {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        let bits = |h: Option<Hit>| h.map(|(t, k, b)| (t.to_bits(), k, b.map(f64::to_bits)));
-        let before = OCTS.get();
-        for level in [2, 4] {
-            let m = icosphere(level).unwrap();
-            let wide = MeshAccel::build(&m);
-            let mut avx2 = wide.clone();
-            avx2.set_avx512(false);
-            let mut sse2 = wide.clone();
-            assert!(!sse2.set_avx2(false) && !sse2.uses_avx512());
-            assert!(!avx2.uses_avx512());
-            assert_eq!(avx2.uses_avx2(), wide.uses_avx2());
-            let pos = m.positions();
-            let p = |i: u32| {
-                let [a, b, c] = pos[i as usize].map(f64::from);
-                Point3::new(a, b, c)
-            };
-            for r in 0..6000 {
-                let o = Point3::new(3.0 * unit(), 3.0 * unit(), 3.0 * unit());
-                let tri = m.indices()
-                    [(unit().abs() * m.triangle_count() as f64) as usize % m.triangle_count()];
-                let aim = match r % 3 {
-                    0 => Point3::new(0.9 * unit(), 0.9 * unit(), 0.9 * unit()),
-                    1 => p(tri[0]),
-                    _ => (p(tri[1]) + p(tri[2])) * 0.5,
-                };
-                let ray = Ray::new(o, aim - o);
-                let t_min = if r % 5 == 0 { 0.5 } else { 0.0 };
-                let t_max = if r % 7 == 0 { 1.5 } else { f64::INFINITY };
-                let want = wide.nearest(&ray, t_min, t_max);
-                assert_eq!(
-                    bits(want),
-                    bits(avx2.nearest(&ray, t_min, t_max)),
-                    "{ray:?}"
-                );
-                assert_eq!(
-                    bits(want),
-                    bits(sse2.nearest(&ray, t_min, t_max)),
-                    "{ray:?}"
-                );
-                let any = wide.any(&ray, t_min, t_max);
-                assert_eq!(any, avx2.any(&ray, t_min, t_max), "{ray:?}");
-                assert_eq!(any, sse2.any(&ray, t_min, t_max), "{ray:?}");
-                assert_eq!(any, want.is_some(), "{ray:?}");
-                if r % 8 == 0 {
-                    let brute = m.intersect_brute(&ray, t_min, t_max).map(|h| h.1.t);
-                    assert_eq!(
-                        brute.map(f64::to_bits),
-                        want.map(|h| h.0.to_bits()),
-                        "{ray:?}"
-                    );
-                }
-            }
-        }
-        let (calls, high) = (OCTS.get().0 - before.0, OCTS.get().1 - before.1);
-        if MeshAccel::default().set_avx2(true) && avx512_available() {
-            assert!(
-                calls > 0 && high > 0,
-                "AVX-512 leaf test: {calls} calls, {high} hits in lanes 4-7"
-            );
-        } else {
-            eprintln!(
-                "NOTE: this CPU lacks AVX-512 F/DQ/BW/VL (or AVX2): the AVX-512 leaf test \
-                 was NOT tested; only the AVX2 and SSE2 paths were compared"
-            );
-            assert_eq!(calls, 0);
-        }
     }
 
     #[test]

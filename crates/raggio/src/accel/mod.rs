@@ -17,8 +17,6 @@ mod tlas;
 #[cfg(target_arch = "x86_64")]
 mod tri_avx;
 #[cfg(target_arch = "x86_64")]
-mod tri_avx512;
-#[cfg(target_arch = "x86_64")]
 mod tri_packet;
 pub mod wide;
 #[cfg(target_arch = "x86_64")]

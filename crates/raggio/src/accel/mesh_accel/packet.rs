@@ -280,7 +280,7 @@ impl MeshAccel {
         let alike = |k: usize| rays.iter().filter(|r| signs(r) == signs(&rays[k])).count();
         if alike(0) < PACKET_MIN as usize && alike(PACKET - 1) < PACKET_MIN as usize {
             for ((o, ray), &(t_max, key)) in out.iter_mut().zip(rays).zip(init) {
-                *o = self.query_avx2::<C, ANY, false>(cust, ray, t_min, t_max, key);
+                *o = self.query_avx2::<C, ANY>(cust, ray, t_min, t_max, key);
             }
             return out;
         }
@@ -356,7 +356,7 @@ impl MeshAccel {
                 out[r] = match &lanes[r] {
                     Some(l) if packed => l.best,
                     // Alone (also after a stack overflow: again from the root).
-                    Some(_) => self.query_avx2::<C, ANY, false>(cust, &rays[r], t_min, t_max, key0),
+                    Some(_) => self.query_avx2::<C, ANY>(cust, &rays[r], t_min, t_max, key0),
                     None => None,
                 };
             }
