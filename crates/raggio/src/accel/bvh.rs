@@ -746,18 +746,6 @@ impl Bvh {
             + self.indices.capacity() * std::mem::size_of::<u32>()
     }
 
-    /// Renumbers the primitives in leaf order, so that a caller that stores its
-    /// primitives in that order reads them sequentially during traversal (the leaves
-    /// of a subtree are adjacent). Returns the old index of each new one: new primitive
-    /// `k` is old `order[k]`; afterwards [`Bvh::indices`] is `0, 1, …`.
-    pub fn renumber_in_leaf_order(&mut self) -> Vec<u32> {
-        let order = self.indices.clone();
-        for (k, i) in self.indices.iter_mut().enumerate() {
-            *i = k as u32;
-        }
-        order
-    }
-
     /// The depth of the deepest leaf (0 for a lone root leaf or an empty hierarchy).
     pub fn depth(&self) -> usize {
         let mut deepest = 0;
