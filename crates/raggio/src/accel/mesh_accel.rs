@@ -763,6 +763,20 @@ impl MeshAccel {
         out: &mut [Option<Hit>],
     ) {
         assert!(rays.len() == init.len() && rays.len() == out.len());
+        self.many::<C, false>(cust, rays, t_min, init, out);
+    }
+
+    /// [`MeshAccel::nearest_many_with`], or with `ANY` some hit of each ray that is
+    /// blocked: whole packets through the AVX2 packet traversal when the CPU has it, the
+    /// rest (and everything without AVX2) one by one.
+    fn many<C: Customs, const ANY: bool>(
+        &self,
+        cust: &C,
+        rays: &[Ray],
+        t_min: f64,
+        init: &[(f64, u32)],
+        out: &mut [Option<Hit>],
+    ) {
         #[cfg(target_arch = "x86_64")]
         let done = if self.avx2 && !self.nodes.is_empty() {
             let whole = rays.len() - rays.len() % packet::PACKET;
@@ -772,7 +786,7 @@ impl MeshAccel {
             // of coherent rays, measured in `bench/README.md`.
             #[allow(unsafe_code)]
             unsafe {
-                self.many_avx2::<C, false>(
+                self.many_avx2::<C, ANY>(
                     cust,
                     &rays[..whole],
                     t_min,
@@ -788,7 +802,7 @@ impl MeshAccel {
         let done = 0;
         for ((o, r), &(t_max, key)) in out[done..].iter_mut().zip(&rays[done..]).zip(&init[done..])
         {
-            *o = self.query::<C, false>(cust, r, t_min, t_max, key);
+            *o = self.query::<C, ANY>(cust, r, t_min, t_max, key);
         }
     }
 
@@ -820,30 +834,7 @@ impl MeshAccel {
             for (i, &t) in init.iter_mut().zip(t_max) {
                 *i = (t, u32::MAX);
             }
-            #[cfg(target_arch = "x86_64")]
-            let done = if self.avx2 && !self.nodes.is_empty() {
-                let whole = n - n % packet::PACKET;
-                // SAFETY: as in `nearest_many_with`: `self.avx2` is set only when the
-                // CPU has every feature `many_avx2` enables.
-                #[allow(unsafe_code)]
-                unsafe {
-                    self.many_avx2::<C, true>(
-                        cust,
-                        &rays[..whole],
-                        t_min,
-                        &init[..whole],
-                        &mut hits[..whole],
-                    )
-                };
-                whole
-            } else {
-                0
-            };
-            #[cfg(not(target_arch = "x86_64"))]
-            let done = 0;
-            for k in done..n {
-                hits[k] = self.query::<C, true>(cust, &rays[k], t_min, t_max[k], u32::MAX);
-            }
+            self.many::<C, true>(cust, rays, t_min, &init[..n], &mut hits[..n]);
             for (o, h) in out.iter_mut().zip(&hits[..n]) {
                 *o = h.is_some();
             }
