@@ -25,7 +25,10 @@ impl GlossySpecular {
     pub fn f(&self, cs: Color, wo: Vec3, wi: Vec3, n: Vec3) -> Color {
         let r_dot_wo = reflect(wi, n).dot(wo);
         if r_dot_wo > 0.0 {
-            cs * (self.ks * r_dot_wo.powf(self.exp))
+            // A cosine of unit vectors, but rounding can put it a few ulps above 1, which
+            // a large exponent (up to 1e30) raises to infinity, and a black `cs` then
+            // turns into NaN (0 · ∞). At most 1, it stays a value in [0, 1].
+            cs * (self.ks * r_dot_wo.min(1.0).powf(self.exp))
         } else {
             Color::BLACK
         }
@@ -93,5 +96,29 @@ mod tests {
         }
         // E[cos α] under density ∝ cos^e α is (e + 1)/(e + 2).
         assert!((mean_cos - 101.0 / 102.0).abs() < 1e-3, "{mean_cos}");
+    }
+
+    /// Where rounding puts the cosine `r·wo` above 1 (`wo` the mirror direction itself,
+    /// of length 1 only to rounding), the largest exponent the scene format allows gives
+    /// `ks·1`, not infinity, and a black `cs` gives black, not NaN (0 · ∞): a random
+    /// scene of issue 13's CI run rendered NaN here.
+    #[test]
+    fn a_cosine_rounded_above_one_stays_finite() {
+        let g = GlossySpecular { ks: 0.5, exp: 1e30 };
+        let mut rng = crate::sampling::Pcg32::new(3, 5);
+        let mut above = 0;
+        for _ in 0..10_000 {
+            let u = |r: &mut crate::sampling::Pcg32| 2.0 * r.next_f64() - 1.0;
+            let wi = Vec3::new(u(&mut rng), u(&mut rng), u(&mut rng).abs() + 0.1).normalize();
+            let n = Vec3::new(u(&mut rng) * 0.3, u(&mut rng) * 0.3, 1.0).normalize();
+            let wo = reflect(wi, n);
+            if reflect(wi, n).dot(wo) <= 1.0 {
+                continue;
+            }
+            above += 1;
+            assert_eq!(g.f(Color::BLACK, wo, wi, n), Color::BLACK);
+            assert_eq!(g.f(Color::WHITE, wo, wi, n), Color::new(0.5, 0.5, 0.5));
+        }
+        assert!(above > 100, "only {above} cosines above 1: the test tests little");
     }
 }
