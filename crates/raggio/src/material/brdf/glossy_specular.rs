@@ -119,6 +119,9 @@ mod tests {
             assert_eq!(g.f(Color::BLACK, wo, wi, n), Color::BLACK);
             assert_eq!(g.f(Color::WHITE, wo, wi, n), Color::new(0.5, 0.5, 0.5));
         }
-        assert!(above > 100, "only {above} cosines above 1: the test tests little");
+        assert!(
+            above > 100,
+            "only {above} cosines above 1: the test tests little"
+        );
     }
 }
