@@ -56,15 +56,20 @@ fn contribution(
     light: &Light,
     sample: Option<LightSample>,
 ) -> Option<Color> {
-    let sample = sample?;
-    let cos = n.dot(sample.wi);
-    if cos <= 0.0 {
-        return None;
-    }
+    let (sample, cos) = facing(n, sample)?;
     if light.casts_shadows() && !tracer.visible(hit, sample.wi, sample.distance) {
         return None;
     }
     Some(f(sample.wi) * sample.irradiance * cos)
+}
+
+/// A light sample in front of the surface, with its `cos θ = n·wi`; `None` for no
+/// sample or one behind the surface (`n·wi ≤ 0`), which contributes nothing.
+#[inline(always)]
+fn facing(n: Vec3, sample: Option<LightSample>) -> Option<(LightSample, f64)> {
+    let sample = sample?;
+    let cos = n.dot(sample.wi);
+    (cos > 0.0).then_some((sample, cos))
 }
 
 /// The most shadow rays of one light that [`sampled_light`] tests in one batch.
@@ -101,13 +106,9 @@ fn sampled_light(
         let mut rays = 0;
         for slot in &mut lit[..m] {
             let u = tracer.light_u(light);
-            let Some(sample) = light.sample_li(p, n, u) else {
+            let Some((sample, cos)) = facing(n, light.sample_li(p, n, u)) else {
                 continue;
             };
-            let cos = n.dot(sample.wi);
-            if cos <= 0.0 {
-                continue;
-            }
             *slot = Some((sample, cos));
             if shadows {
                 (wi[rays], distance[rays]) = (sample.wi, sample.distance);
