@@ -130,10 +130,8 @@ impl<'a> Tracer<'a> {
     /// The radiance arriving along a camera ray.
     #[inline]
     pub fn trace_primary(&mut self, ray: &Ray) -> Color {
-        self.depth = 0;
-        self.secondary_left = MAX_SECONDARY_RAYS;
-        self.stats.count(RayKind::Primary);
-        self.radiance(ray)
+        let nearest = self.world.nearest_t(ray, f64::INFINITY);
+        self.trace_primary_hit(ray, nearest)
     }
 
     /// [`Tracer::trace_primary`] for a camera ray whose nearest hit (`World::nearest_t`'s
