@@ -164,24 +164,25 @@ impl Index {
             let i = i as u32;
             let first = u32::try_from(key).expect("fewer than 2³² triangles in a scene");
             let mut keys = 1;
-            // A mesh tested through its own hierarchy (instanced, or without triangles)
-            // builds it now, on the build's pool: built by the first ray instead, inside
-            // a render's parallel loop, a thread waiting in the build's `join` could
-            // take a task that asks for the same hierarchy again.
+            // A mesh tested through its own hierarchy (instanced, or without triangles,
+            // and then not in the accelerator) builds it now, on the build's pool: built
+            // by the first ray instead, inside a render's parallel loop, a thread waiting
+            // in the build's `join` could take a task that asks for the same hierarchy
+            // again. (A world with a mesh is never `linear`.)
             match &o.geometry {
                 Geometry::Instance(inst) => {
                     if let Geometry::Mesh(m) = &*inst.shape {
                         m.blas();
                     }
                 }
-                Geometry::Mesh(m) if linear || b.is_none() => {
+                Geometry::Mesh(m) if b.is_none() => {
                     m.blas();
                 }
                 _ => {}
             }
             match (&o.geometry, b) {
                 (Geometry::Plane(p), _) => index.planes.push((*p, i)),
-                (Geometry::Mesh(m), Some(_)) if !linear => {
+                (Geometry::Mesh(m), Some(_)) => {
                     parts.push((m.triangles().clone(), first, i));
                     keys = m.triangles().triangle_count().max(1) as u64;
                 }
