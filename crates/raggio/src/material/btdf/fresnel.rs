@@ -24,6 +24,10 @@ pub struct Fresnel {
 /// `η cos θt/cos θi · (t∥² + t⊥²)/2` (the factor converts intensity to power through the
 /// changed beam cross-section and speed). Computed separately from the transmission
 /// coefficients, the two sum to 1, which the tests check.
+///
+/// At grazing incidence, `cos θi = 0` (a ray along a face, as through a box's edge),
+/// the transmitted power is 0, the limit of the formula (every `t` carries a factor
+/// `cos θi`), and the reflectance is 1; the formula itself would give `∞ · 0`, a NaN.
 #[inline]
 pub fn fresnel_dielectric(cos_i: f64, eta: f64) -> Option<Fresnel> {
     let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
@@ -39,7 +43,11 @@ pub fn fresnel_dielectric(cos_i: f64, eta: f64) -> Option<Fresnel> {
     let t_perp = 2.0 * cos_i / perp_d;
     Some(Fresnel {
         reflectance: 0.5 * (r_par * r_par + r_perp * r_perp),
-        transmittance: eta * cos_t / cos_i * 0.5 * (t_par * t_par + t_perp * t_perp),
+        transmittance: if cos_i > 0.0 {
+            eta * cos_t / cos_i * 0.5 * (t_par * t_par + t_perp * t_perp)
+        } else {
+            0.0
+        },
     })
 }
 
@@ -47,6 +55,17 @@ pub fn fresnel_dielectric(cos_i: f64, eta: f64) -> Option<Fresnel> {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// A ray along the surface (cos θi = 0) into a denser medium: all reflected,
+    /// nothing transmitted, and no NaN (a random scene of issue 13's CI run, a ray
+    /// along a glass box's face, rendered NaN here).
+    #[test]
+    fn grazing_incidence_reflects_everything() {
+        for eta in [1.0001, 1.3654132648695196, 1.5, 3.0] {
+            let f = fresnel_dielectric(0.0, eta).unwrap();
+            assert_eq!((f.reflectance, f.transmittance), (1.0, 0.0), "eta {eta}");
+        }
+    }
 
     #[test]
     fn normal_incidence() {
