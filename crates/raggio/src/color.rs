@@ -40,6 +40,12 @@ impl Color {
         self.r.max(self.g).max(self.b)
     }
 
+    /// The mean of the three channels.
+    #[inline]
+    pub fn average(self) -> f64 {
+        (self.r + self.g + self.b) / 3.0
+    }
+
     /// Whether every channel is zero.
     #[inline]
     pub fn is_black(self) -> bool {

@@ -42,6 +42,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod accel;
+pub mod bsdf;
 pub mod camera;
 pub mod color;
 pub mod film;

@@ -5,7 +5,7 @@ use crate::accel::{Customs, MeshAccel, MeshPart, CUSTOM_HIT};
 use crate::color::Color;
 use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
-use crate::light::{AmbientOcclusion, Environment, Light};
+use crate::light::{AmbientOcclusion, Environment, Light, PowerLightSampler};
 use crate::material::Material;
 use crate::math::lanes::{dispatch, Lanes, Mask, WithLanes, MAX_LANES};
 use crate::math::{Aabb, Point3, Vec3};
@@ -46,6 +46,9 @@ pub struct World {
     pub ambient_occlusion: Option<AmbientOcclusion>,
     /// The smallest valid ray parameter (seed §2: ε = 1e-6).
     pub epsilon: f64,
+    /// Chooses one light in proportion to its power; derived from `lights` by
+    /// [`World::reindex`].
+    light_sampler: PowerLightSampler,
 }
 
 impl Default for World {
@@ -60,6 +63,7 @@ impl Default for World {
             environment: None,
             ambient_occlusion: None,
             epsilon: EPSILON,
+            light_sampler: PowerLightSampler::default(),
         }
     }
 }
@@ -430,6 +434,59 @@ impl World {
     pub(crate) fn reindex(&mut self) {
         assert!(self.objects.len() < u32::MAX as usize, "too many objects");
         self.index = Index::build(&self.objects);
+        self.update_lights();
+    }
+
+    /// Rebuilds what is derived from [`World::lights`] (the light sampler); call it after
+    /// changing the lights of a world whose objects are set.
+    pub fn update_lights(&mut self) {
+        self.light_sampler = PowerLightSampler::new(&self.lights, self.bounding_radius());
+    }
+
+    /// The radius of a sphere about the bounded objects' box centre that holds them
+    /// (pbrt-v4's scene bounding sphere), 1 for a world of unbounded objects only.
+    pub fn bounding_radius(&self) -> f64 {
+        let bounds = self
+            .objects
+            .iter()
+            .filter_map(|o| o.geometry.bounds())
+            .reduce(|a, b| a.union(&b));
+        match bounds {
+            Some(b) => {
+                let r = 0.5 * b.diagonal().length();
+                if r.is_finite() && r > 0.0 {
+                    r
+                } else {
+                    1.0
+                }
+            }
+            None => 1.0,
+        }
+    }
+
+    /// The power-proportional light sampler over [`World::lights`].
+    #[inline]
+    pub fn light_sampler(&self) -> &PowerLightSampler {
+        &self.light_sampler
+    }
+
+    /// The radiance the surface of `hit` emits towards the unit direction `wo`
+    /// (pointing away from it): an `emissive` material's, black for the others.
+    #[inline]
+    pub fn emitted(&self, hit: &Hit, wo: Vec3) -> Color {
+        match &self.materials[hit.material] {
+            Material::Emissive(m) => m.emitted(hit, wo),
+            _ => Color::BLACK,
+        }
+    }
+
+    /// The index in [`World::lights`] of the area light whose surface is object
+    /// `object`, if it is one: for multiple importance sampling of a BSDF-sampled ray
+    /// that hits an emitter.
+    #[inline]
+    pub fn light_of_object(&self, object: usize) -> Option<usize> {
+        let _ = object;
+        None
     }
 
     /// Appends one object and rebuilds the index: for adding a few objects to a built

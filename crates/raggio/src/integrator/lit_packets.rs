@@ -49,7 +49,7 @@ enum PacketLight {
     Point {
         /// The light's position.
         position: [f64; 3],
-        /// `color · intensity`, as `PointLight::sample_li` computes it.
+        /// `color · intensity`, as `PointLight::sample_irradiance` computes it.
         radiance: [f64; 3],
         /// Inverse-square falloff, else none.
         inverse_square: bool,
@@ -291,7 +291,7 @@ impl LitPackets {
         let mut shadow_rays = 0;
         let (mut lr, mut lg, mut lb) = (zero, zero, zero);
         for light in &self.lights {
-            // PointLight::sample_li's kernel, and Directional::sample_li.
+            // PointLight::sample_irradiance's kernel, and Directional::sample_irradiance.
             let ([wx, wy, wz], distance, [ir, ig, ib], valid, shadows) = match *light {
                 PacketLight::Point {
                     position,

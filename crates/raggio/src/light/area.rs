@@ -1,6 +1,6 @@
 //! Area lights: emitting rectangles, disks and spheres (RTFGU ch. 18; pbrt-v4 §12.2).
 
-use super::{Illuminate, LightSample};
+use super::{Illuminate, LiSample, LightSample};
 use crate::color::Color;
 use crate::geometry::{Disk, Rectangle, Sphere};
 use crate::math::{Onb, Point3, Vec3};
@@ -42,6 +42,66 @@ impl AreaLight {
 }
 
 impl Illuminate for AreaLight {
+    /// Flat emitters are sampled uniformly by area, with the solid-angle pdf
+    /// `pdf_area · d² / cos θ_light` (pbrt-v4 §6.1.3); the sphere uniformly over the cone
+    /// it subtends (pbrt-v4 §6.2.4), pdf `1 / (2π (1 − cos θ_max))`.
+    fn sample_li(&self, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LiSample> {
+        let (q, nq) = match self.shape {
+            Emitter::Rectangle(r) => (r.sample(u).0, r.normal()),
+            Emitter::Disk(d) => (d.sample(u).0, d.normal),
+            Emitter::Sphere(s) => {
+                let e = sample_sphere_cone(&s, self.radiance(), p, u)?;
+                return Some(LiSample {
+                    radiance: self.radiance(),
+                    wi: e.wi,
+                    distance: e.distance,
+                    pdf: sphere_cone_pdf(&s, p),
+                    delta: false,
+                });
+            }
+        };
+        let _ = n;
+        let to = q - p;
+        let distance = to.length();
+        if !(distance > 0.0) {
+            return None;
+        }
+        let wi = to / distance;
+        let pdf = self.pdf_li(p, wi, q, nq);
+        (pdf > 0.0 && pdf.is_finite()).then_some(LiSample {
+            radiance: self.radiance(),
+            wi,
+            distance,
+            pdf,
+            delta: false,
+        })
+    }
+
+    fn pdf_li(&self, p: Point3, wi: Vec3, q: Point3, nq: Vec3) -> f64 {
+        let area = match self.shape {
+            Emitter::Rectangle(r) => r.area(),
+            Emitter::Disk(d) => d.area(),
+            Emitter::Sphere(s) => return sphere_cone_pdf(&s, p),
+        };
+        // One-sided: seen from behind the emitter has no pdf.
+        let cos_l = -nq.dot(wi);
+        if !(cos_l > 0.0) {
+            return 0.0;
+        }
+        (q - p).length_squared() / (cos_l * area)
+    }
+
+    /// `Φ = π A L` for a one-sided Lambertian emitter of area `A` (pbrt-v4
+    /// `DiffuseAreaLight::Phi`).
+    fn power(&self, _: f64) -> f64 {
+        let area = match self.shape {
+            Emitter::Rectangle(r) => r.area(),
+            Emitter::Disk(d) => d.area(),
+            Emitter::Sphere(s) => 4.0 * PI * s.radius * s.radius,
+        };
+        PI * area * self.radiance().average()
+    }
+
     /// Flat emitters are sampled uniformly by area, and the estimate is
     /// `L · cos θ_light / (d² · pdf_area)` (RTFGU eq. 18.4; pbrt-v4 §4.2.3's change of
     /// variables from area to solid angle). The sphere is sampled uniformly over the
@@ -49,7 +109,7 @@ impl Illuminate for AreaLight {
     /// hidden half, and the estimate is `L / pdf_ω` with `pdf_ω = 1 / (2π (1 − cos θ_max))`.
     /// `u = (½, ½)` is the centre of the emitter (rectangle, disk) or the direction to
     /// the sphere's centre: integrators that do not sample area lights use it.
-    fn sample_li(&self, p: Point3, _n: Vec3, u: [f64; 2]) -> Option<LightSample> {
+    fn sample_irradiance(&self, p: Point3, _n: Vec3, u: [f64; 2]) -> Option<LightSample> {
         let l = self.radiance();
         let (q, nq, pdf_area) = match self.shape {
             Emitter::Rectangle(r) => {
@@ -95,6 +155,19 @@ impl Illuminate for AreaLight {
     fn samples(&self) -> u32 {
         self.samples
     }
+}
+
+/// The solid-angle pdf of [`sample_sphere_cone`] from `p`: `1 / (2π (1 − cos θ_max))`,
+/// 0 inside the sphere.
+fn sphere_cone_pdf(s: &Sphere, p: Point3) -> f64 {
+    let dc2 = (s.center - p).length_squared();
+    let r2 = s.radius * s.radius;
+    if !(dc2 > r2) {
+        return 0.0;
+    }
+    let sin2_max = r2 / dc2;
+    let one_minus_cos_max = sin2_max / (1.0 + (1.0 - sin2_max).max(0.0).sqrt());
+    1.0 / (2.0 * PI * one_minus_cos_max)
 }
 
 /// A direction uniform over the cone from `p` subtended by the sphere. The unit disk
@@ -156,7 +229,7 @@ mod tests {
         for _ in 0..count {
             let u = [rng.next_f64(), rng.next_f64()];
             let e = light
-                .sample_li(p, n, u)
+                .sample_irradiance(p, n, u)
                 .map_or(0.0, |s| s.irradiance.r * s.wi.dot(n).max(0.0));
             sum += e;
             sum2 += e * e;
@@ -235,9 +308,11 @@ mod tests {
             "{m} vs {exact} ± {se}"
         );
         // Inside: nothing.
-        assert!(l.sample_li(s.center, Vec3::Z, [0.3, 0.3]).is_none());
+        assert!(l.sample_irradiance(s.center, Vec3::Z, [0.3, 0.3]).is_none());
         // The centre of the square points at the centre, at the near distance.
-        let c = l.sample_li(Vec3::ZERO, Vec3::Z, [0.5, 0.5]).unwrap();
+        let c = l
+            .sample_irradiance(Vec3::ZERO, Vec3::Z, [0.5, 0.5])
+            .unwrap();
         assert_eq!(c.wi, Vec3::Z);
         assert!((c.distance - (d - r)).abs() < 1e-12);
     }
@@ -249,7 +324,7 @@ mod tests {
         let mut rng = Pcg32::new(1, 2);
         for _ in 0..10_000 {
             let smp = l
-                .sample_li(Vec3::ZERO, Vec3::Z, [rng.next_f64(), rng.next_f64()])
+                .sample_irradiance(Vec3::ZERO, Vec3::Z, [rng.next_f64(), rng.next_f64()])
                 .unwrap();
             let q = smp.wi * smp.distance;
             assert!(((q - s.center).length() - 0.7).abs() < 1e-9);

@@ -1,6 +1,6 @@
 //! The directional light (RTFGU §14.3; pbrt-v4 §12.4; Mitsuba's `directional`).
 
-use super::{Illuminate, LightSample};
+use super::{Illuminate, LiSample, LightSample};
 use crate::color::Color;
 use crate::math::{Point3, Vec3};
 
@@ -19,8 +19,32 @@ pub struct Directional {
 }
 
 impl Illuminate for Directional {
+    /// The delta light's irradiance `E` from its one direction, pdf 1 (pbrt-v4 §12.4).
     #[inline]
-    fn sample_li(&self, _: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
+    fn sample_li(&self, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LiSample> {
+        let s = self.sample_irradiance(p, n, u)?;
+        Some(LiSample {
+            radiance: s.irradiance,
+            wi: s.wi,
+            distance: s.distance,
+            pdf: 1.0,
+            delta: true,
+        })
+    }
+
+    #[inline]
+    fn pdf_li(&self, _: Point3, _: Vec3, _: Point3, _: Vec3) -> f64 {
+        0.0
+    }
+
+    /// `Φ = π r² E` through a disk of the scene's radius (pbrt-v4
+    /// `DistantLight::Phi`).
+    fn power(&self, scene_radius: f64) -> f64 {
+        std::f64::consts::PI * scene_radius * scene_radius * (self.color * self.intensity).average()
+    }
+
+    #[inline]
+    fn sample_irradiance(&self, _: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
         Some(LightSample {
             wi: -self.direction,
             distance: f64::INFINITY,

@@ -1,10 +1,10 @@
 //! The environment light: radiance arriving from infinitely far away in every direction
 //! (RTFGU §18.10; pbrt-v4 §12.5), constant or from a latitude-longitude image.
 
-use super::{Illuminate, LightSample};
+use super::{Illuminate, LiSample, LightSample};
 use crate::color::Color;
 use crate::math::{Onb, Point3, Vec3};
-use crate::sampling::mapping::hemisphere_cosine_power;
+use crate::sampling::mapping::{hemisphere_cosine_power, uniform_sphere};
 use crate::texture::ImageMap;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -41,10 +41,33 @@ impl Environment {
 }
 
 impl Illuminate for Environment {
+    /// A direction uniform over the sphere, pdf `1/4π`.
+    fn sample_li(&self, _p: Point3, _n: Vec3, u: [f64; 2]) -> Option<LiSample> {
+        let wi = uniform_sphere(u);
+        Some(LiSample {
+            radiance: self.radiance(wi),
+            wi,
+            distance: f64::INFINITY,
+            pdf: 1.0 / (4.0 * PI),
+            delta: false,
+        })
+    }
+
+    #[inline]
+    fn pdf_li(&self, _: Point3, _: Vec3, _: Point3, _: Vec3) -> f64 {
+        1.0 / (4.0 * PI)
+    }
+
+    /// `Φ = 4π · π r² · L` for a constant environment (pbrt-v4
+    /// `UniformInfiniteLight::Phi`), with `L` its colour times its intensity.
+    fn power(&self, scene_radius: f64) -> f64 {
+        4.0 * PI * PI * scene_radius * scene_radius * (self.color * self.intensity).average()
+    }
+
     /// A cosine-weighted direction about the shading normal `n` (RTFGU §18.10), pdf
     /// `cos θ / π`, so the estimate is `L / pdf = π L / cos θ`, and a Lambertian
     /// surface's `ρ/π · E cos θ` becomes `ρ L` — one sample per direction, exactly.
-    fn sample_li(&self, _p: Point3, n: Vec3, u: [f64; 2]) -> Option<LightSample> {
+    fn sample_irradiance(&self, _p: Point3, n: Vec3, u: [f64; 2]) -> Option<LightSample> {
         let local = hemisphere_cosine_power(u, 1.0);
         if !(local.z > 0.0) {
             return None;
@@ -110,7 +133,7 @@ mod tests {
         let mut rng = crate::sampling::Pcg32::new(3, 4);
         for _ in 0..1000 {
             let s = env
-                .sample_li(Vec3::ZERO, n, [rng.next_f64(), rng.next_f64()])
+                .sample_irradiance(Vec3::ZERO, n, [rng.next_f64(), rng.next_f64()])
                 .unwrap();
             let cos = s.wi.dot(n);
             assert!(cos > 0.0);

@@ -1,6 +1,6 @@
 //! The point light (RTFGU ch. 14; pbrt-v4 §12.1).
 
-use super::{Illuminate, LightSample};
+use super::{Illuminate, LiSample, LightSample};
 use crate::color::Color;
 use crate::math::lanes::Lanes;
 use crate::math::{Point3, Vec3};
@@ -30,11 +30,11 @@ pub struct PointLight {
 }
 
 impl PointLight {
-    /// [`Illuminate::sample_li`] at the points `p` of a packet's lanes, for lights at
+    /// [`Illuminate::sample_irradiance`] at the points `p` of a packet's lanes, for lights at
     /// `position` (a lane each) radiating `radiance = color · intensity`: the direction
     /// `wi` to the light, its distance and the irradiance `E` at normal incidence, and
     /// the lanes where the light reaches the point (`distance > 0`). The scalar
-    /// `sample_li` is this kernel in one lane, so the lit packets give its bits.
+    /// `sample_irradiance` is this kernel in one lane, so the lit packets give its bits.
     #[inline(always)]
     pub fn sample_lanes<V: Lanes>(
         position: [V; 3],
@@ -60,8 +60,33 @@ impl PointLight {
 }
 
 impl Illuminate for PointLight {
+    /// The delta light's `Li = I / d²` (or `I` without falloff) from the one direction
+    /// towards it, pdf 1 (pbrt-v4 §12.1).
     #[inline]
-    fn sample_li(&self, p: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
+    fn sample_li(&self, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LiSample> {
+        let s = self.sample_irradiance(p, n, u)?;
+        Some(LiSample {
+            radiance: s.irradiance,
+            wi: s.wi,
+            distance: s.distance,
+            pdf: 1.0,
+            delta: true,
+        })
+    }
+
+    #[inline]
+    fn pdf_li(&self, _: Point3, _: Vec3, _: Point3, _: Vec3) -> f64 {
+        0.0
+    }
+
+    /// `Φ = 4π I` (pbrt-v4 `PointLight::Phi`); without falloff the book's light has no
+    /// physical power, and the same `4π I` ranks it.
+    fn power(&self, _: f64) -> f64 {
+        4.0 * std::f64::consts::PI * (self.color * self.intensity).average()
+    }
+
+    #[inline]
+    fn sample_irradiance(&self, p: Point3, _: Vec3, _: [f64; 2]) -> Option<LightSample> {
         let radiance = self.color * self.intensity;
         let (wi, distance, e, valid) = PointLight::sample_lanes::<f64>(
             [self.position.x, self.position.y, self.position.z],
@@ -96,7 +121,7 @@ mod tests {
             falloff: Falloff::InverseSquare,
             shadows: true,
         };
-        let s = l.sample_li(Vec3::ZERO, Vec3::Y, [0.5; 2]).unwrap();
+        let s = l.sample_irradiance(Vec3::ZERO, Vec3::Y, [0.5; 2]).unwrap();
         assert_eq!(s.wi, Vec3::Y);
         assert_eq!(s.distance, 4.0);
         assert_eq!(s.irradiance, Color::new(2.0, 2.0, 2.0));
@@ -105,11 +130,11 @@ mod tests {
             ..l
         };
         assert_eq!(
-            flat.sample_li(Vec3::ZERO, Vec3::Y, [0.5; 2])
+            flat.sample_irradiance(Vec3::ZERO, Vec3::Y, [0.5; 2])
                 .unwrap()
                 .irradiance,
             Color::splat(32.0)
         );
-        assert_eq!(l.sample_li(l.position, Vec3::Y, [0.5; 2]), None);
+        assert_eq!(l.sample_irradiance(l.position, Vec3::Y, [0.5; 2]), None);
     }
 }

@@ -31,8 +31,8 @@ pub fn direct_lighting(
         // hoisted into every shading point of a scene lit by point lights alone (a
         // tenth of the lit seed scene's instructions were such invariants).
         let sample = match light {
-            Light::Point(l) => l.sample_li(p, n, [0.5; 2]),
-            Light::Directional(l) => l.sample_li(p, n, [0.5; 2]),
+            Light::Point(l) => l.sample_irradiance(p, n, [0.5; 2]),
+            Light::Directional(l) => l.sample_irradiance(p, n, [0.5; 2]),
             _ => {
                 sampled_light(hit, n, tracer, &mut f, light, &mut radiance);
                 continue;
@@ -106,7 +106,7 @@ fn sampled_light(
         let mut rays = 0;
         for slot in &mut lit[..m] {
             let u = tracer.light_u(light);
-            let Some((sample, cos)) = facing(n, light.sample_li(p, n, u)) else {
+            let Some((sample, cos)) = facing(n, light.sample_irradiance(p, n, u)) else {
                 continue;
             };
             *slot = Some((sample, cos));

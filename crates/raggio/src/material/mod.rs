@@ -24,10 +24,13 @@ pub use phong::Phong;
 pub use reflective::Reflective;
 pub use transparent::Transparent;
 
+use crate::bsdf::{Bsdf, BxdfKind, LambertianBxdf};
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
+use crate::math::Vec3;
 use crate::ray::Ray;
+use crate::texture::Evaluate;
 
 /// A material shades a hit: the outgoing radiance towards the ray's origin.
 pub trait Shade {
@@ -117,6 +120,22 @@ impl Material {
             Material::Transparent(_) => "transparent",
             Material::Dielectric(_) => "dielectric",
             Material::Emissive(_) => "emissive",
+        }
+    }
+
+    /// The BSDF of this material at `hit`, seen from the unit direction `wo` (pointing
+    /// away from the surface, towards the viewer), for the integrators that work with
+    /// BSDFs and pdfs (pbrt-v4 ch. 9): `None` for materials that reflect nothing
+    /// (`flat`, `emissive`). Two-sided materials put the frame's normal on the side of
+    /// `wo`; those that transmit keep the outward normal.
+    pub fn bsdf(&self, hit: &Hit, wo: Vec3) -> Option<Bsdf> {
+        match self {
+            Material::Matte(m) => {
+                let n = hit.facing_normal(-wo);
+                let r = m.color.eval(&hit.surface) * m.kd;
+                Some(Bsdf::new(n, BxdfKind::Lambertian(LambertianBxdf { r })))
+            }
+            _ => None,
         }
     }
 
