@@ -42,6 +42,49 @@ seed scenes use, with raggio's defaults, and builds the equivalent Mitsuba scene
   directional light                    `directional` direction, irradiance =
                                          colour·intensity
 
+Physically based transport (issue 14; the names are Mitsuba 3's, so most map 1:1):
+
+  [integrator] type = "path"           `path`, max_depth = raggio's + 1, rr_depth =
+    max_depth (bounces), rr_depth        raggio's + 1 (**), hide_emitters false
+  [integrator] type = "direct"         `direct`, emitter_samples and bsdf_samples as given
+    emitter_samples, bsdf_samples
+  area_lighting / whitted / raycast    `direct`, emitter_samples 1, bsdf_samples 0 (only
+    with matte materials only            with matte: no secondary rays to follow)
+  matte kd·cd                          `diffuse` reflectance = kd·cd (in `twosided` with
+                                         two_sided, as raggio's matte is two-sided)
+  dielectric (the book's) ior, ior_out `dielectric` int_ior = ior, ext_ior = ior_out (only
+                                         without the phong part: kd = ks = 0, and white
+                                         cf_in/cf_out: no absorption)
+  conductor / roughconductor /         the Mitsuba plugin of the same name with the same
+    roughdielectric / plastic            keys (material, eta, k, alpha, alpha_u, alpha_v,
+                                         int_ior, ext_ior, specular_reflectance, …);
+                                         distribution "ggx", sample_visible true
+  object `emission = [r, g, b]`        an `area` emitter on the shape, radiance = the
+                                         emission (one-sided, along the outward normal:
+                                         raggio's front side), the object's own BSDF kept
+  spot light position, look_at or      `spot`, to_world = look_at(position, target),
+    direction, cutoff_angle,             intensity = colour·intensity (W/sr), cutoff_angle,
+    beam_width                           beam_width (degrees, Mitsuba's defaults: 20 and
+                                         3/4 of the cutoff) (***)
+  environment, no image                `constant` radiance = colour·intensity
+  environment `image` (.hdr, .exr)     `envmap` filename, scale = intensity (grey `color`
+                                         only), to_world = rotate 180° about +y (****)
+
+(**) raggio's `max_depth` counts bounces (scattering events after the camera ray's
+    first hit): 1 is direct light only, 0 only what the camera sees emitting. Mitsuba's
+    counts path vertices including the first hit's emitted radiance: 1 is only visible
+    emitters, 2 direct light. So Mitsuba's = raggio's + 1 (pbrt-v4's `maxdepth` counts
+    as raggio's: pbrt 5 = raggio 5 = Mitsuba 6); −1 (unbounded) stays −1. Russian
+    roulette is unbiased, so rr_depth only changes the noise; it is shifted the same way.
+(***) Mitsuba 3's `spot` (src/emitters/spot.cpp) falls off *linearly in the angle*
+    between beam_width and cutoff_angle; pbrt-v4's `spot` uses a smoothstep in cos θ.
+    They agree inside beam_width and outside cutoff_angle only: compare spots with
+    beam_width = cutoff_angle, or expect a difference in the transition ring.
+(****) raggio reads a lat-long map at u = ½ + atan2(x, −z)/2π, v = ½ + asin(y)/π (top
+    row up); Mitsuba's `envmap` at u = atan2(x, −z)/2π, v = acos(y)/π of its local
+    frame: the same rows, the columns half a turn apart, which a rotation by 180° about
+    +y (x → −x, z → −z) undoes.
+
 (*) Mitsuba's orthographic sensor (src/sensors/orthographic.cpp with
     `orthographic_projection` in include/mitsuba/render/sensor.h) maps the film to
     x ∈ [-1, 1], y ∈ [-1/aspect, 1/aspect] of camera space, aspect = width/height,
@@ -118,12 +161,28 @@ def _round_half_away(x: float) -> int:
     return int(math.floor(x + 0.5)) if x >= 0 else -int(math.floor(-x + 0.5))
 
 
-@dataclass
+@dataclass(eq=False)
 class Material:
-    kind: str  # "flat" | "matte"
+    kind: str  # "flat" | "matte" | "dielectric" | one of PB_MATERIALS
     color: list
     ka: float = 0.0
     kd: float = 1.0
+    params: dict = field(default_factory=dict)  # the Mitsuba plugin's keys (PB_MATERIALS)
+
+
+# The materials of issue 14, named and parameterised as Mitsuba 3's plugins: the keys
+# each may have (passed to Mitsuba as they are, colours as rgb).
+PB_MATERIALS = {
+    "conductor": {"material", "eta", "k", "specular_reflectance"},
+    "roughconductor": {"material", "eta", "k", "specular_reflectance", "alpha", "alpha_u",
+                       "alpha_v", "distribution"},
+    "roughdielectric": {"int_ior", "ext_ior", "alpha", "alpha_u", "alpha_v", "distribution",
+                        "specular_reflectance", "specular_transmittance"},
+    "plastic": {"diffuse_reflectance", "int_ior", "ext_ior", "nonlinear",
+                "specular_reflectance"},
+}
+COLOUR_KEYS = {"eta", "k", "specular_reflectance", "specular_transmittance",
+               "diffuse_reflectance"}
 
 
 @dataclass
@@ -147,6 +206,10 @@ class Scene:
     distance: float | None = None  # the view-plane distance d
     zoom: float = 1.0  # and zoom
     integrator: str = "raycast"
+    max_depth: int = 5  # raggio's: bounces (see the module docstring, (**))
+    rr_depth: int = 5
+    emitter_samples: int = 1  # `direct`
+    bsdf_samples: int = 1
 
     def fov_x(self) -> float:
         """The pinhole's horizontal field of view in degrees (raggio's `fov`, or the
@@ -192,7 +255,7 @@ class Scene:
             else:
                 pts.append(o["point"])
         for l in self.lights:
-            if l["type"] == "point":
+            if l["type"] in ("point", "spot"):
                 pts.append(l["position"])
             elif l["type"] == "area":
                 pts += _corners(l)
@@ -237,6 +300,26 @@ def _material(m: dict) -> Material:
         return Material(
             "matte", _vec(m["color"]), float(m.get("ka", 0.0)), float(m.get("kd", 1.0))
         )
+    if kind == "dielectric":
+        # The book's: a phong part (kd, ks default 0 as for `transparent`) and Fresnel
+        # glass. Only the pure glass has a Mitsuba equivalent.
+        if float(m.get("kd", 0.0)) > 0 or float(m.get("ks", 0.0)) > 0:
+            raise Unsupported("a dielectric with a phong part (kd or ks > 0)")
+        for key in ("cf_in", "cf_out"):
+            if any(c != 1.0 for c in _vec(m.get(key), [1.0, 1.0, 1.0])):
+                raise Unsupported(f"a dielectric with {key} (absorption) not white")
+        return Material("dielectric", [1.0, 1.0, 1.0], params={
+            "int_ior": float(m.get("ior", 1.5)), "ext_ior": float(m.get("ior_out", 1.0))})
+    if kind in PB_MATERIALS:
+        extra = set(m) - PB_MATERIALS[kind] - {"type"}
+        if extra:
+            raise Unsupported(f"{kind} keys {sorted(extra)}")
+        if m.get("distribution", "ggx") != "ggx":
+            raise Unsupported(f"{kind} distribution {m['distribution']!r} (only ggx)")
+        params = {k: v for k, v in m.items() if k not in ("type", "distribution")}
+        if kind.startswith("rough") and not {"alpha", "alpha_u", "alpha_v"} & set(params):
+            params["alpha"] = 0.1  # raggio's default, and Mitsuba's
+        return Material(kind, [1.0, 1.0, 1.0], params=params)
     raise Unsupported(f"material type {kind!r}")
 
 
@@ -340,6 +423,11 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
         camera=camera,
         integrator=doc.get("integrator", {}).get("type", "raycast"),
     )
+    integ = doc.get("integrator", {})
+    sc.max_depth = int(integ.get("max_depth", 5))
+    sc.rr_depth = int(integ.get("rr_depth", 5))
+    sc.emitter_samples = int(integ.get("emitter_samples", 1))
+    sc.bsdf_samples = int(integ.get("bsdf_samples", 1))
     if camera == "pinhole":
         if "fov" in cam:
             sc.fov = float(cam["fov"])
@@ -372,6 +460,24 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
                     shadows=bool(l.get("shadows", True)),
                 )
             )
+        elif t == "spot":
+            pos = _vec(l["position"])
+            if "look_at" in l:
+                target = _vec(l["look_at"])
+            else:
+                target = [p + d for p, d in zip(pos, _norm(_vec(l["direction"])))]
+            cutoff = float(l.get("cutoff_angle", 20.0))
+            sc.lights.append(dict(type="spot", position=pos, target=target,
+                                  intensity=[c * k for c in color], cutoff_angle=cutoff,
+                                  beam_width=float(l.get("beam_width", 0.75 * cutoff)),
+                                  shadows=True))
+        elif t == "environment":
+            img = l.get("image")
+            if img is not None:
+                f = Path(img)
+                img = str((f if f.is_absolute() or base is None else Path(base) / f).resolve())
+            sc.lights.append(dict(type="environment", image=img, color=color, scale=k,
+                                  radiance=[c * k for c in color], shadows=True))
         else:
             raise Unsupported(f"light type {t!r}")
     for o in doc["objects"]:
@@ -385,9 +491,10 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
         elif t == "rectangle":
             obj = dict(type="rectangle", p0=_vec(o["p0"]), a=_vec(o["a"]), b=_vec(o["b"]))
         elif t == "mesh":
-            extra = set(o) - {"type", "file", "material"}
+            extra = set(o) - {"type", "file", "material", "emission"}
             if extra:
-                raise Unsupported(f"mesh keys {sorted(extra)} (only file and material)")
+                raise Unsupported(f"mesh keys {sorted(extra)} (only file, material and "
+                                  "emission)")
             f = Path(o["file"])
             f = f if f.is_absolute() or base is None else Path(base) / f
             fmt = f.suffix.lower().lstrip(".")
@@ -399,6 +506,8 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
         else:
             raise Unsupported(f"object type {t!r}")
         obj["material"] = mat
+        if "emission" in o:
+            obj["emission"] = _vec(o["emission"])
         sc.objects.append(obj)
         if mat not in sc.materials:
             sc.materials.append(mat)
@@ -406,14 +515,22 @@ def parse(doc: dict, base: Path | None = None) -> Scene:
 
 
 def mode(sc: Scene) -> str:
-    """"flat" when every material is flat (compared as Mitsuba's albedo AOV), "lit" when
-    every material is matte (compared with Mitsuba's direct-lighting integrator)."""
+    """"flat" when every material is flat (compared as Mitsuba's albedo AOV); "path" and
+    "direct" for raggio's physically based integrators of those names (Mitsuba's `path`
+    and `direct`); "lit" when every material is matte under one of the book's tracers
+    (Mitsuba's `direct` with emitter samples only)."""
     kinds = {m.kind for m in sc.materials}
     if kinds == {"flat"}:
         return "flat"
+    if "flat" in kinds:
+        raise Unsupported("flat and other materials in one scene (no single Mitsuba "
+                          "integrator)")
+    if sc.integrator in ("path", "direct"):
+        return sc.integrator
     if kinds == {"matte"}:
         return "lit"
-    raise Unsupported("flat and matte materials in one scene (no single Mitsuba integrator)")
+    raise Unsupported(f"materials {sorted(kinds - {'matte'})} under {sc.integrator!r} (the "
+                      "book's tracers are compared with matte materials only)")
 
 
 # ---------------------------------------------------------------------------------------
@@ -455,13 +572,14 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
     T = mi.ScalarTransform4f
     notes: list[str] = []
     m = mode(sc)
-    if any(abs(c) > 0 for c in sc.background):
+    has_env = any(l["type"] == "environment" for l in sc.lights)
+    if any(abs(c) > 0 for c in sc.background) and not has_env:
         raise Unsupported(f"background {sc.background} (Mitsuba's misses are black here)")
-    if m == "lit" and any(c > 0 for c in sc.ambient) and any(x.ka > 0 for x in sc.materials):
+    if m != "flat" and any(c > 0 for c in sc.ambient) and any(x.ka > 0 for x in sc.materials):
         raise Unsupported("ambient light with ka > 0 has no Mitsuba equivalent "
                           "(use --strip-ambient, or a scene without ambient light)")
     for l in sc.lights:
-        if m == "lit" and not l["shadows"]:
+        if m != "flat" and not l["shadows"]:
             raise Unsupported("a light with shadows = false (Mitsuba always tests visibility)")
         if l["type"] == "area" and m == "lit" and sc.integrator == "raycast":
             raise Unsupported("an area light under `raycast` (raggio lights from its centre)")
@@ -502,6 +620,14 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
     }
     if m == "flat":
         d["integrator"] = {"type": "aov", "aovs": "albedo:albedo"}
+    elif m == "path":
+        # Module docstring (**): Mitsuba counts vertices, raggio bounces.
+        shift = (lambda n: n + 1 if n >= 0 else -1)
+        d["integrator"] = {"type": "path", "max_depth": shift(sc.max_depth),
+                           "rr_depth": shift(sc.rr_depth), "hide_emitters": False}
+    elif m == "direct":
+        d["integrator"] = {"type": "direct", "emitter_samples": sc.emitter_samples,
+                           "bsdf_samples": sc.bsdf_samples}
     else:
         # One emitter sample per camera sample: Mitsuba picks one light at random and
         # divides by the chance, raggio samples every light (`samples` times an area
@@ -512,6 +638,22 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
         d["integrator"] = {"type": "direct", "emitter_samples": 1, "bsdf_samples": 0}
 
     def bsdf(mat: Material) -> dict:
+        if mat.kind == "dielectric":
+            return {"type": "dielectric", **mat.params}
+        if mat.kind in PB_MATERIALS:
+            b = {"type": mat.kind}
+            for key, v in mat.params.items():
+                if key in COLOUR_KEYS and isinstance(v, list):
+                    b[key] = {"type": "rgb", "value": [float(x) for x in v]}
+                elif isinstance(v, (int, float)) and not isinstance(v, bool):
+                    b[key] = float(v)
+                else:
+                    b[key] = v
+            if mat.kind.startswith("rough"):
+                # Visible-normal sampling (Heitz 2018), as raggio's; only the noise
+                # depends on it.
+                b.update(distribution="ggx", sample_visible=True)
+            return b
         k = 1.0 if mat.kind == "flat" else mat.kd
         rgb = [k * c for c in mat.color]
         if max(rgb) > 1.0:
@@ -523,6 +665,15 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
     # Mitsuba intersects it in float32 in the rectangle's own frame and the error grows
     # with its size (1000 × this gave shadow acne over half the plane).
     plane_half = extent
+
+    def emitter(o: dict) -> dict:
+        # `emission`: radiance from the front (outward-normal) side, Mitsuba's area
+        # emitter's one side; the object keeps its BSDF.
+        if "emission" not in o:
+            return {}
+        return {"emitter": {"type": "area",
+                            "radiance": {"type": "rgb", "value": o["emission"]}}}
+
     for i, o in enumerate(sc.objects):
         key = f"obj{i:03d}_{o['type']}"
         if o["type"] == "sphere":
@@ -539,7 +690,8 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
             to_world = T().look_at(origin=p, target=[a + b for a, b in zip(p, n)],
                                    up=_perpendicular(n)) @ T().scale([plane_half, plane_half, 1.0])
             d[key] = {"type": "rectangle", "to_world": to_world, "bsdf": bsdf(o["material"])}
-    if m == "lit":
+        d[key].update(emitter(o))
+    if m != "flat":
         for i, l in enumerate(sc.lights):
             key = f"light{i:03d}_{l['type']}"
             if l["type"] == "point":
@@ -554,12 +706,83 @@ def to_mitsuba(sc: Scene, mi, *, two_sided: bool = False) -> tuple[dict, list[st
                                       "radiance": {"type": "rgb", "value": l["radiance"]}},
                           "bsdf": {"type": "diffuse",
                                    "reflectance": {"type": "rgb", "value": [0.0, 0.0, 0.0]}}}
+            elif l["type"] == "spot":
+                # Module docstring (***): the falloff differs between beam_width and
+                # cutoff_angle.
+                axis = _norm([t - p for t, p in zip(l["target"], l["position"])])
+                d[key] = {"type": "spot", "to_world": T().look_at(
+                              origin=l["position"], target=l["target"],
+                              up=_perpendicular(axis)),
+                          "intensity": {"type": "rgb", "value": l["intensity"]},
+                          "cutoff_angle": l["cutoff_angle"], "beam_width": l["beam_width"]}
+                if l["beam_width"] < l["cutoff_angle"]:
+                    notes.append("spot light with beam_width < cutoff_angle: Mitsuba's "
+                                 "falloff is linear in the angle, raggio's pbrt-v4's "
+                                 "smoothstep (they differ in the transition ring)")
+            elif l["type"] == "environment":
+                if l["image"] is None:
+                    d[key] = {"type": "constant",
+                              "radiance": {"type": "rgb", "value": l["radiance"]}}
+                else:
+                    c = l["color"]
+                    if max(c) != min(c):
+                        raise Unsupported("an environment image with a coloured `color` "
+                                          "(Mitsuba's envmap has a scalar scale only)")
+                    # Module docstring (****): half a turn about +y lines up the columns;
+                    # the texels are resampled to Mitsuba's grid.
+                    d[key] = {"type": "envmap", "bitmap": envmap_bitmap(mi, l["image"]),
+                              "scale": l["scale"] * c[0],
+                              "to_world": T().rotate([0.0, 1.0, 0.0], 180.0)}
             else:
                 d[key] = {"type": "directional", "direction": l["direction"],
                           "irradiance": {"type": "rgb", "value": l["irradiance"]}}
     elif sc.lights:
         notes.append("flat materials ignore the scene's lights (on both sides)")
     return d, notes
+
+
+def raggio_lookup(tex, u, v):
+    """raggio's `ImageMap::lookup` (crates/raggio/src/texture/image.rs) on an (H, W, 3)
+    array, top row first: bilinear between texel centres, u wrapping round, v (0 at the
+    bottom) clamped, so that the half texel next to each pole is constant."""
+    import numpy as np
+
+    h, w, _ = tex.shape
+    x = np.mod(u, 1.0) * w - 0.5
+    y = (1.0 - np.clip(v, 0.0, 1.0)) * h - 0.5
+    x0, y0 = np.floor(x), np.floor(y)
+    fx, fy = (x - x0)[..., None], (y - y0)[..., None]
+    xa, xb = np.mod(x0, w).astype(int), np.mod(x0 + 1, w).astype(int)
+    ya, yb = np.clip(y0, 0, h - 1).astype(int), np.clip(y0 + 1, 0, h - 1).astype(int)
+    top = tex[ya, xa] * (1 - fx) + tex[ya, xb] * fx
+    bottom = tex[yb, xa] * (1 - fx) + tex[yb, xb] * fx
+    return top * (1 - fy) + bottom * fy
+
+
+def envmap_bitmap(mi, path: str):
+    """The environment image as a bitmap whose lookup in Mitsuba's `envmap` is raggio's.
+
+    Both interpolate bilinearly, u wrapping round, between grid points that lie, in
+    Mitsuba 3.9.1's `envmap` (measured with `Emitter.eval`: a single lit texel), at
+    u = (i + ½)/W, as raggio's, but at v = j/(H − 1), pole to pole, where raggio's lie at
+    texel centres (j + ½)/H and are constant in the half texel next to each pole. Half a
+    texel matters (a sun moves by 90°/H). So Mitsuba gets the columns as they are and
+    2H + 1 rows at v = j/2H: that grid holds every line where raggio's function bends,
+    and raggio's function is linear between them, so Mitsuba's bilinear interpolation of
+    it is raggio's lookup exactly."""
+    import numpy as np
+
+    if Path(path).suffix.lower() not in (".hdr", ".exr"):
+        raise Unsupported(f"environment image {Path(path).name} (only .hdr and .exr)")
+    b = mi.Bitmap(path).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32,
+                                srgb_gamma=False)
+    tex = np.array(b, dtype=np.float64)
+    h, w, _ = tex.shape
+    u = ((np.arange(w) + 0.5) / w)[None, :]
+    v_mitsuba = (np.arange(2 * h + 1) / (2 * h))[:, None]  # 0 at the top (+y)
+    out = raggio_lookup(np.maximum(tex, 0.0), u + 0 * v_mitsuba, 1.0 - v_mitsuba + 0 * u)
+    return mi.Bitmap(np.ascontiguousarray(out, dtype=np.float32),
+                     pixel_format=mi.Bitmap.PixelFormat.RGB)
 
 
 def _parallelogram(T, o: dict):
