@@ -77,7 +77,8 @@ Physically based transport (issue 14; the names are Mitsuba 3's, so most map 1:1
     as raggio's: pbrt 5 = raggio 5 = Mitsuba 6); −1 (unbounded) stays −1. Russian
     roulette is unbiased, so rr_depth only changes the noise; it is shifted the same way.
 (***) Mitsuba 3's `spot` (src/emitters/spot.cpp) falls off *linearly in the angle*
-    between beam_width and cutoff_angle; pbrt-v4's `spot` uses a smoothstep in cos θ.
+    between beam_width and cutoff_angle (measured on 3.9.1: 0.8 at 12° for beam 10°,
+    cutoff 20°); pbrt-v4's `spot` uses a smoothstep in cos θ (0.94 there).
     They agree inside beam_width and outside cutoff_angle only: compare spots with
     beam_width = cutoff_angle, or expect a difference in the transition ring.
 (****) raggio reads a lat-long map at u = ½ + atan2(x, −z)/2π, v = ½ + asin(y)/π (top

@@ -22,8 +22,8 @@ use support::{command, exec, repo, tmp};
 mod support;
 
 /// The issue-14 features this build has (`needs` in CASES.tsv): "path", "emission",
-/// "conductor", "roughconductor", "roughdielectric", "plastic", "hdr". Add each as it
-/// merges; a case runs when all it needs is here.
+/// "spot", "conductor", "roughconductor", "roughdielectric", "plastic", "hdr". Add each
+/// as it merges; a case runs when all it needs is here.
 const MERGED: &[&str] = &[];
 
 /// Familywise significance level per image (Šidák), and the share of pixels that must
