@@ -12,8 +12,10 @@
 //! `f · |cos θi| / pdf` is the throughput for every lobe), while `eval` and `pdf` give 0
 //! for directions that a delta lobe reaches only with probability zero.
 
+mod book;
 mod lambertian;
 
+pub use book::{DeltaLobe, GlossyLobe, Interface, PhongBxdf, SpecularBxdf};
 pub use lambertian::LambertianBxdf;
 
 use crate::color::Color;
@@ -125,6 +127,11 @@ pub trait Bxdf {
 pub enum BxdfKind {
     /// Lambertian diffuse reflection.
     Lambertian(LambertianBxdf),
+    /// The book's `phong` and `glossy_reflector`: diffuse plus Phong lobes.
+    Phong(PhongBxdf),
+    /// The book's `reflective`, `transparent` and `dielectric`: delta lobes plus a
+    /// Phong part.
+    Specular(SpecularBxdf),
 }
 
 impl Bxdf for BxdfKind {
@@ -132,6 +139,8 @@ impl Bxdf for BxdfKind {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
         match self {
             BxdfKind::Lambertian(b) => b.eval(wo, wi),
+            BxdfKind::Phong(b) => b.eval(wo, wi),
+            BxdfKind::Specular(b) => b.eval(wo, wi),
         }
     }
 
@@ -139,6 +148,8 @@ impl Bxdf for BxdfKind {
     fn sample(&self, wo: Vec3, uc: f64, u: [f64; 2]) -> Option<BsdfSample> {
         match self {
             BxdfKind::Lambertian(b) => b.sample(wo, uc, u),
+            BxdfKind::Phong(b) => b.sample(wo, uc, u),
+            BxdfKind::Specular(b) => b.sample(wo, uc, u),
         }
     }
 
@@ -146,6 +157,8 @@ impl Bxdf for BxdfKind {
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f64 {
         match self {
             BxdfKind::Lambertian(b) => b.pdf(wo, wi),
+            BxdfKind::Phong(b) => b.pdf(wo, wi),
+            BxdfKind::Specular(b) => b.pdf(wo, wi),
         }
     }
 
@@ -153,6 +166,8 @@ impl Bxdf for BxdfKind {
     fn flags(&self) -> BsdfFlags {
         match self {
             BxdfKind::Lambertian(b) => b.flags(),
+            BxdfKind::Phong(b) => b.flags(),
+            BxdfKind::Specular(b) => b.flags(),
         }
     }
 }

@@ -24,7 +24,7 @@ pub use phong::Phong;
 pub use reflective::Reflective;
 pub use transparent::Transparent;
 
-use crate::bsdf::{Bsdf, BxdfKind, LambertianBxdf};
+use crate::bsdf::{Bsdf, BxdfKind, GlossyLobe, Interface, LambertianBxdf, SpecularBxdf};
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
@@ -135,7 +135,41 @@ impl Material {
                 let r = m.color.eval(&hit.surface) * m.kd;
                 Some(Bsdf::new(n, BxdfKind::Lambertian(LambertianBxdf { r })))
             }
-            _ => None,
+            Material::Phong(m) => {
+                let bxdf = m.bxdf(hit, GlossyLobe::NONE);
+                Some(Bsdf::new(hit.facing_normal(-wo), BxdfKind::Phong(bxdf)))
+            }
+            Material::GlossyReflector(m) => {
+                let reflection = if m.kr > 0.0 {
+                    GlossyLobe::normalised(m.kr, m.cr.eval(&hit.surface), m.exp_r)
+                } else {
+                    GlossyLobe::NONE
+                };
+                let bxdf = m.phong.bxdf(hit, reflection);
+                Some(Bsdf::new(hit.facing_normal(-wo), BxdfKind::Phong(bxdf)))
+            }
+            Material::Reflective(m) => {
+                let interface = Interface::Mirror {
+                    r: m.cr.eval(&hit.surface) * m.kr,
+                };
+                Some(specular(hit.facing_normal(-wo), &m.phong, hit, interface))
+            }
+            Material::Transparent(m) => {
+                let interface = Interface::Fixed {
+                    r: m.cr.eval(&hit.surface) * m.kr,
+                    kt: m.kt,
+                    ior: m.ior,
+                };
+                Some(specular(hit.normal(), &m.phong, hit, interface))
+            }
+            Material::Dielectric(m) => {
+                let interface = Interface::Fresnel {
+                    ior: m.ior,
+                    ior_out: m.ior_out,
+                };
+                Some(specular(hit.normal(), &m.phong, hit, interface))
+            }
+            Material::Flat(_) | Material::Emissive(_) => None,
         }
     }
 
@@ -148,6 +182,16 @@ impl Material {
             _ => None,
         }
     }
+}
+
+/// The BSDF of the book's specular materials: `interface` and the Phong part, about
+/// the normal `n`.
+fn specular(n: Vec3, phong: &Phong, hit: &Hit, interface: Interface) -> Bsdf {
+    let bxdf = SpecularBxdf {
+        phong: phong.bxdf(hit, GlossyLobe::NONE),
+        interface,
+    };
+    Bsdf::new(n, BxdfKind::Specular(bxdf))
 }
 
 #[cfg(test)]

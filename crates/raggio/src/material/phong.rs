@@ -3,6 +3,7 @@
 use super::brdf::{GlossySpecular, Lambertian};
 use super::direct::direct_lighting;
 use super::Shade;
+use crate::bsdf::{GlossyLobe, PhongBxdf};
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
@@ -54,6 +55,29 @@ impl Phong {
             exp: self.exp,
         };
         ambient + direct_lighting(hit, n, tracer, |wi| diffuse + specular.f(cs, wo, wi, n))
+    }
+}
+
+impl Phong {
+    /// The BSDF of the Phong part at `hit` (see [`crate::bsdf::PhongBxdf`]), with
+    /// `extra` as its second glossy lobe (the glossy reflector's).
+    pub fn bxdf(&self, hit: &Hit, extra: GlossyLobe) -> PhongBxdf {
+        let highlight = if self.ks > 0.0 {
+            GlossyLobe {
+                cs: self.cs.eval(&hit.surface),
+                lobe: GlossySpecular {
+                    ks: self.ks,
+                    exp: self.exp,
+                },
+            }
+        } else {
+            GlossyLobe::NONE
+        };
+        PhongBxdf {
+            cd: self.color.eval(&hit.surface),
+            diffuse: Lambertian { kd: self.kd },
+            lobes: [highlight, extra],
+        }
     }
 }
 
