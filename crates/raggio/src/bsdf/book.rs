@@ -130,6 +130,31 @@ impl PhongBxdf {
     }
 }
 
+impl PhongBxdf {
+    /// `f(wo, wi)` for world directions about the unit normal `n` (facing the viewer),
+    /// as the book's direct lighting evaluates it: the same lobes as [`Bxdf::eval`], in
+    /// the same order, without the change of frame (whose rounding would move the
+    /// book's images by an ulp) and without the side tests (the direct-lighting loop
+    /// passes only `wi` above `n`, and the book shades a `wo` that a shading normal
+    /// leaves just below it all the same).
+    #[inline]
+    pub fn eval_about(&self, n: Vec3, wo: Vec3, wi: Vec3) -> Color {
+        let mut f = self.diffuse.f(self.cd);
+        for lobe in &self.lobes {
+            if lobe.lobe.ks > 0.0 {
+                f += lobe.lobe.f(lobe.cs, wo, wi, n);
+            }
+        }
+        f
+    }
+
+    /// Whether any glossy lobe reflects: without one `f` is the constant `kd·cd/π`.
+    #[inline]
+    pub fn is_diffuse(&self) -> bool {
+        self.lobes.iter().all(|l| !(l.lobe.ks > 0.0))
+    }
+}
+
 impl Bxdf for PhongBxdf {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
         if !(wo.z > 0.0 && wi.z > 0.0) {
@@ -205,7 +230,7 @@ impl Bxdf for PhongBxdf {
 /// What the delta lobes of a [`SpecularBxdf`] do.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Interface {
-    /// `reflective`: a perfect mirror of weight `kr · cr` (RTFGU §24.2), one-sided.
+    /// `reflective`: a perfect mirror of weight `kr · cr` (RTFGU §24.2).
     Mirror {
         /// `kr · cr`.
         r: Color,
@@ -269,7 +294,7 @@ fn flip(w: Vec3) -> Vec3 {
     Vec3::new(w.x, w.y, -w.z)
 }
 
-impl SpecularBxdf {
+impl Interface {
     /// The mirror and the transmitted lobe seen from `wo` (local; on either side of a
     /// transmitting interface): the weights the book's tracers apply to the rays they
     /// trace. `None` for a lobe that carries nothing (no transmission under total
@@ -282,14 +307,10 @@ impl SpecularBxdf {
                 eta: 1.0,
             })
         };
-        match self.interface {
-            Interface::Mirror { r } => {
-                if wo.z > 0.0 {
-                    (mirror(r), None)
-                } else {
-                    (None, None)
-                }
-            }
+        match *self {
+            // On either side: a shading normal (smooth meshes) may leave a grazing `wo`
+            // just below the frame, and the book's mirror reflects it all the same.
+            Interface::Mirror { r } => (mirror(r), None),
             Interface::Fixed { r, kt, ior } => {
                 let (n, eta) = oriented(wo, Vec3::Z, ior, 1.0);
                 match refract(wo, n, eta) {
@@ -320,6 +341,30 @@ impl SpecularBxdf {
                 }
             }
         }
+    }
+
+    /// [`Interface::deltas`] for the world direction `wo` at a surface whose frame has
+    /// the normal `n` (as [`super::Bsdf`]'s), the lobes' directions in the world: the
+    /// secondary rays of the book's tracers.
+    pub fn deltas_at(&self, n: Vec3, wo: Vec3) -> (Option<DeltaLobe>, Option<DeltaLobe>) {
+        let frame = Onb::from_w(n);
+        let local = Vec3::new(frame.u.dot(wo), frame.v.dot(wo), frame.w.dot(wo));
+        let world = |l: Option<DeltaLobe>| {
+            l.map(|l| DeltaLobe {
+                wi: frame.to_world(l.wi),
+                ..l
+            })
+        };
+        let (m, t) = self.deltas(local);
+        (world(m), world(t))
+    }
+}
+
+impl SpecularBxdf {
+    /// The delta lobes seen from `wo` (local): [`Interface::deltas`].
+    #[inline]
+    pub fn deltas(&self, wo: Vec3) -> (Option<DeltaLobe>, Option<DeltaLobe>) {
+        self.interface.deltas(wo)
     }
 
     /// `wo` and `wi` taken to the side of the Phong part (`+z`), or `None` when `wi` is

@@ -2,10 +2,9 @@
 //! (RTFGU ch. 28).
 
 use super::beer_lambert::beer_lambert;
-use super::brdf::reflect;
-use super::btdf::{fresnel_dielectric, oriented, refract};
 use super::phong::{view, Phong};
 use super::Shade;
+use crate::bsdf::Interface;
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
@@ -43,28 +42,30 @@ impl Shade for Dielectric {
             return radiance;
         }
         let outward = hit.normal();
-        let (n, eta) = oriented(wo, outward, self.ior, self.ior_out);
         // The reflected ray stays in wo's medium; the transmitted one crosses.
-        let (cf_here, cf_there) = if n == outward {
+        let (cf_here, cf_there) = if outward.dot(wo) >= 0.0 {
             (self.cf_out, self.cf_in)
         } else {
             (self.cf_in, self.cf_out)
         };
-        let wr = reflect(wo, n);
-        let reflected = Ray::new(offset_ray_origin(&hit.surface, wr), wr);
-        let cos_i = n.dot(wo);
-        match refract(wo, n, eta).zip(fresnel_dielectric(cos_i, eta)) {
-            None => {
-                let (li, d) = tracer.trace_secondary_with_distance(&reflected);
-                radiance += beer_lambert(cf_here, d) * li;
-            }
-            Some((wt, fresnel)) => {
-                let (li, d) = tracer.trace_secondary_with_distance(&reflected);
-                radiance += beer_lambert(cf_here, d) * li * fresnel.reflectance;
-                let transmitted = Ray::new(offset_ray_origin(&hit.surface, wt), wt);
-                let (li, d) = tracer.trace_secondary_with_distance(&transmitted);
-                radiance += beer_lambert(cf_there, d) * li * (fresnel.transmittance / (eta * eta));
-            }
+        // The BSDF's delta lobes, in its frame about the outward normal: Fresnel's
+        // `F` and `(1 − F)/η²`. The media's Beer–Lambert attenuation is not the
+        // boundary's: it is applied along each traced ray, by its length.
+        let interface = Interface::Fresnel {
+            ior: self.ior,
+            ior_out: self.ior_out,
+        };
+        let (mirror, transmitted) = interface.deltas_at(outward, wo);
+        let Some(mirror) = mirror else {
+            return radiance;
+        };
+        let reflected = Ray::new(offset_ray_origin(&hit.surface, mirror.wi), mirror.wi);
+        let (li, d) = tracer.trace_secondary_with_distance(&reflected);
+        radiance += beer_lambert(cf_here, d) * li * mirror.weight;
+        if let Some(t) = transmitted {
+            let transmitted = Ray::new(offset_ray_origin(&hit.surface, t.wi), t.wi);
+            let (li, d) = tracer.trace_secondary_with_distance(&transmitted);
+            radiance += beer_lambert(cf_there, d) * li * t.weight;
         }
         radiance
     }

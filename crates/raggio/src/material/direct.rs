@@ -1,11 +1,19 @@
 //! The direct-lighting loop every lit material shares (RTFGU §14.5, eq. 14.10):
-//! `Σ_lights f(wo, wi) · E · cos θ · V`.
+//! `Σ_lights f(wo, wi) · Li · cos θ / pdf · V`, over the lights' [`Illuminate::sample_li`]
+//! (pbrt-v4 §13.2's estimator of one light sample, with the book's one shadow sample per
+//! delta light and `samples` per area light).
+//!
+//! For a delta light `pdf = 1` and `Li` is the book's irradiance `E` (`I/d²`, or `E` of a
+//! directional light), so the term is the book's `f · E · cos θ`, computed in the same
+//! order. The environment keeps the book's sampling, a cosine-weighted direction about
+//! the normal with the estimate `π L / cos θ` ([`Illuminate::sample_irradiance`]): its
+//! `sample_li` draws from the whole sphere, which would change every image it lights.
 
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
-use crate::light::{Illuminate, Light, LightSample};
-use crate::math::Vec3;
+use crate::light::{Illuminate, LiSample, Light, LightSample};
+use crate::math::{Point3, Vec3};
 
 /// The radiance reflected towards the viewer from the direct lights: for each light, the
 /// average over its shadow samples `wi` (one for delta lights, which ignore the sample,
@@ -31,8 +39,8 @@ pub fn direct_lighting(
         // hoisted into every shading point of a scene lit by point lights alone (a
         // tenth of the lit seed scene's instructions were such invariants).
         let sample = match light {
-            Light::Point(l) => l.sample_irradiance(p, n, [0.5; 2]),
-            Light::Directional(l) => l.sample_irradiance(p, n, [0.5; 2]),
+            Light::Point(l) => l.sample_li(p, n, [0.5; 2]).map(estimate),
+            Light::Directional(l) => l.sample_li(p, n, [0.5; 2]).map(estimate),
             _ => {
                 sampled_light(hit, n, tracer, &mut f, light, &mut radiance);
                 continue;
@@ -45,8 +53,30 @@ pub fn direct_lighting(
     radiance
 }
 
-/// One light sample's `f · E · cos θ`, or `None` when the light is behind the surface
-/// or a shadow ray finds it blocked.
+/// A light sample as the direction, the distance and the estimate `Li / pdf` of the
+/// irradiance at normal incidence (`Li` itself for a delta light, whose pdf is 1: a
+/// division by 1 is exact).
+#[inline(always)]
+fn estimate(s: LiSample) -> LightSample {
+    LightSample {
+        wi: s.wi,
+        distance: s.distance,
+        irradiance: s.radiance / s.pdf,
+    }
+}
+
+/// One sample of `light` at `p`: [`Illuminate::sample_li`] as an [`estimate`], except
+/// for the environment, which keeps the book's cosine-weighted sampling about `n`.
+#[inline(always)]
+fn incident(light: &Light, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LightSample> {
+    match light {
+        Light::Environment(l) => l.sample_irradiance(p, n, u),
+        _ => light.sample_li(p, n, u).map(estimate),
+    }
+}
+
+/// One light sample's `f · (Li / pdf) · cos θ`, or `None` when the light is behind the
+/// surface or a shadow ray finds it blocked.
 #[inline(always)]
 fn contribution(
     hit: &Hit,
@@ -106,7 +136,7 @@ fn sampled_light(
         let mut rays = 0;
         for slot in &mut lit[..m] {
             let u = tracer.light_u(light);
-            let Some((sample, cos)) = facing(n, light.sample_irradiance(p, n, u)) else {
+            let Some((sample, cos)) = facing(n, incident(light, p, n, u)) else {
                 continue;
             };
             *slot = Some((sample, cos));

@@ -45,16 +45,13 @@ impl Phong {
         } else {
             Color::BLACK
         };
-        let diffuse = Lambertian { kd: self.kd }.f(cd);
-        if self.ks == 0.0 {
+        // The BSDF's f (`Material::bsdf`), evaluated about `n` in world space.
+        let bxdf = self.bxdf_with(cd, hit, GlossyLobe::NONE);
+        if bxdf.is_diffuse() {
+            let diffuse = bxdf.diffuse.f(cd);
             return ambient + direct_lighting(hit, n, tracer, |_| diffuse);
         }
-        let cs = self.cs.eval(&hit.surface);
-        let specular = GlossySpecular {
-            ks: self.ks,
-            exp: self.exp,
-        };
-        ambient + direct_lighting(hit, n, tracer, |wi| diffuse + specular.f(cs, wo, wi, n))
+        ambient + direct_lighting(hit, n, tracer, |wi| bxdf.eval_about(n, wo, wi))
     }
 }
 
@@ -62,6 +59,11 @@ impl Phong {
     /// The BSDF of the Phong part at `hit` (see [`crate::bsdf::PhongBxdf`]), with
     /// `extra` as its second glossy lobe (the glossy reflector's).
     pub fn bxdf(&self, hit: &Hit, extra: GlossyLobe) -> PhongBxdf {
+        self.bxdf_with(self.color.eval(&hit.surface), hit, extra)
+    }
+
+    /// [`Phong::bxdf`] with the diffuse colour `cd` evaluated already.
+    fn bxdf_with(&self, cd: Color, hit: &Hit, extra: GlossyLobe) -> PhongBxdf {
         let highlight = if self.ks > 0.0 {
             GlossyLobe {
                 cs: self.cs.eval(&hit.surface),
@@ -74,7 +76,7 @@ impl Phong {
             GlossyLobe::NONE
         };
         PhongBxdf {
-            cd: self.color.eval(&hit.surface),
+            cd,
             diffuse: Lambertian { kd: self.kd },
             lobes: [highlight, extra],
         }

@@ -1,8 +1,8 @@
 //! The reflective material: Phong plus a perfect mirror (RTFGU ch. 24).
 
-use super::brdf::PerfectSpecular;
 use super::phong::{view, Phong};
 use super::Shade;
+use crate::bsdf::Interface;
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
@@ -11,7 +11,7 @@ use crate::texture::{Evaluate, Texture};
 use crate::world::offset_ray_origin;
 
 /// `L = Phong + kr·cr·Li(r)`, with `r = −wo + 2(n·wo)n` the mirror direction
-/// (RTFGU eq. 24.4). `Li(r)` is traced one bounce deeper, so it is black under ray
+/// (RTFGU eq. 24.4): the delta lobe of its BSDF ([`crate::bsdf::Interface::Mirror`]). `Li(r)` is traced one bounce deeper, so it is black under ray
 /// casting (no secondary rays) and recursive under Whitted tracing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reflective {
@@ -28,10 +28,13 @@ impl Shade for Reflective {
         let (wo, n) = view(hit, ray);
         let mut radiance = self.phong.direct(hit, wo, n, tracer);
         if self.kr > 0.0 {
-            let cr = self.cr.eval(&hit.surface);
-            let (wi, scale) = PerfectSpecular { kr: self.kr }.sample(cr, wo, n);
-            let reflected = Ray::new(offset_ray_origin(&hit.surface, wi), wi);
-            radiance += scale * tracer.trace_secondary(&reflected);
+            // The BSDF's delta lobe (`Material::bsdf`'s frame about `n`): direction and
+            // weight `kr · cr`.
+            let r = self.cr.eval(&hit.surface) * self.kr;
+            if let (Some(m), _) = (Interface::Mirror { r }).deltas_at(n, wo) {
+                let reflected = Ray::new(offset_ray_origin(&hit.surface, m.wi), m.wi);
+                radiance += m.weight * tracer.trace_secondary(&reflected);
+            }
         }
         radiance
     }

@@ -1,9 +1,8 @@
 //! The transparent material: Phong, a mirror and perfect transmission (RTFGU ch. 27).
 
-use super::brdf::reflect;
-use super::btdf::PerfectTransmitter;
 use super::phong::{view, Phong};
 use super::Shade;
+use crate::bsdf::Interface;
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
@@ -41,22 +40,28 @@ impl Shade for Transparent {
         if tracer.depth >= tracer.integrator.max_depth() {
             return radiance;
         }
-        let wr = reflect(wo, n);
-        let reflected = Ray::new(offset_ray_origin(&hit.surface, wr), wr);
-        let transmitter = PerfectTransmitter {
+        // The BSDF's delta lobes, in its frame about the outward normal.
+        let interface = Interface::Fixed {
+            r: Color::BLACK,
             kt: self.kt,
             ior: self.ior,
         };
-        match transmitter.sample(wo, hit.normal()) {
+        let (mirror, transmitted) = interface.deltas_at(hit.normal(), wo);
+        let Some(mirror) = mirror else {
+            return radiance;
+        };
+        let reflected = Ray::new(offset_ray_origin(&hit.surface, mirror.wi), mirror.wi);
+        match transmitted {
+            // Total internal reflection: the mirror's weight is 1.
             None => radiance += tracer.trace_secondary(&reflected),
-            Some((wt, scale)) => {
+            Some(t) => {
                 if self.kr > 0.0 {
                     let cr = self.cr.eval(&hit.surface);
                     radiance += cr * self.kr * tracer.trace_secondary(&reflected);
                 }
-                if scale > 0.0 {
-                    let transmitted = Ray::new(offset_ray_origin(&hit.surface, wt), wt);
-                    radiance += tracer.trace_secondary(&transmitted) * scale;
+                if t.weight.r > 0.0 {
+                    let transmitted = Ray::new(offset_ray_origin(&hit.surface, t.wi), t.wi);
+                    radiance += tracer.trace_secondary(&transmitted) * t.weight;
                 }
             }
         }
