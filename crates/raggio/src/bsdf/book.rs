@@ -247,7 +247,7 @@ pub enum Interface {
         ior: f64,
     },
     /// `dielectric`: Fresnel reflection `F` and transmission `(1 − F)/η²` (RTFGU
-    /// ch. 28; pbrt-v4 §9.3's `DielectricBxDF` with η = 1 allowed).
+    /// ch. 28; pbrt-v4 §9.5's `DielectricBxDF` with roughness 0).
     Fresnel {
         /// The index of refraction inside.
         ior: f64,

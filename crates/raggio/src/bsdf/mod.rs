@@ -87,7 +87,9 @@ pub struct BsdfSample {
     pub wi: Vec3,
     /// The BSDF value `f(wo, wi)` (for a delta lobe: its weight divided by `|cos θi|`).
     pub f: Color,
-    /// The pdf of `wi` in solid angle (1 for a delta lobe, which `flags` says).
+    /// The pdf of `wi` in solid angle (1 for a delta lobe, which `flags` says; for a
+    /// delta lobe chosen among several, the chance of choosing it, as pbrt-v4's
+    /// `DielectricBxDF::Sample_f` returns).
     pub pdf: f64,
     /// The lobe that was sampled.
     pub flags: BsdfFlags,

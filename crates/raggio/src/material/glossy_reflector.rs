@@ -18,6 +18,12 @@ use crate::world::offset_ray_origin;
 /// lobe-weighted average of the incoming radiance, scaled by `kr·cr`, like a mirror
 /// whose image is blurred. A large exponent gives the mirror; averaging many pixel
 /// samples smooths the blur's noise.
+///
+/// Its BSDF ([`crate::material::Material::bsdf`]) is the Phong part plus the reflection
+/// lobe normalised, `kr·cr·(e+2)/(2π)·cos^e α` ([`crate::bsdf::GlossyLobe::normalised`]),
+/// whose throughput is `kr·cr` at normal incidence as the book's estimate is. The
+/// tracer here keeps the book's own estimate and its folding of samples that fall
+/// below the surface, so its images stay the book's; a path tracer uses the BSDF.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GlossyReflector {
     /// The direct part.

@@ -17,6 +17,11 @@ use crate::texture::{Evaluate, Texture};
 /// between the normal and the direction to the light. With `kd = 1` this is Mitsuba 3's
 /// `diffuse` BSDF with `reflectance = cd` (ρ/π · E cos θ); `ka` scales the world's
 /// ambient radiance `La`, which is black unless the scene has an `ambient` light.
+///
+/// Its BSDF is [`crate::bsdf::LambertianBxdf`] with `R = kd·cd`. The ambient term has
+/// no BSDF meaning (it is the book's stand-in for indirect light) and stays here.
+/// Shading keeps `cd · (kd/π)`, the book's rounding, which the SIMD packets of matte
+/// surfaces (`integrator/lit_packets.rs`) reproduce bit for bit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Matte {
     /// The diffuse colour `cd`.

@@ -18,6 +18,9 @@ use crate::world::offset_ray_origin;
 ///
 /// The coefficients are the book's, fixed; [`super::Dielectric`] computes them from the
 /// Fresnel equations instead. Shadow rays treat the surface as opaque, as in the book.
+/// The two rays are the delta lobes of its BSDF ([`crate::bsdf::Interface::Fixed`]); the
+/// fixed `kr + kt` need not be 1, so the BSDF conserves energy only when the scene
+/// makes it so.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transparent {
     /// The direct part (highlights).

@@ -370,3 +370,49 @@ fn glossy_sampling_passes_chi2() {
         );
     }
 }
+
+/// The delta lobes' weights against the book's formulas: the fixed `kt/η²` with the
+/// mirror taking everything under total internal reflection (RTFGU §27.4), Fresnel's
+/// 4 % at normal incidence on glass, and the world directions of `deltas_at` against
+/// the world-space mirror and Snell directions.
+#[test]
+fn delta_lobes_have_the_books_weights_and_directions() {
+    let fixed = Interface::Fixed {
+        r: Color::WHITE * 0.1,
+        kt: 0.8,
+        ior: 1.5,
+    };
+    let (m, t) = fixed.deltas(Vec3::Z);
+    assert_eq!(m.unwrap().weight, Color::WHITE * 0.1);
+    let t = t.unwrap();
+    assert_eq!((t.wi, t.eta), (-Vec3::Z, 1.5));
+    assert!((t.weight.g - 0.8 / 2.25).abs() < 1e-15);
+    // From inside at 60° to the normal: beyond the critical angle asin(1/1.5) ≈ 41.8°.
+    let (m, t) = fixed.deltas(dir(120.0));
+    assert_eq!((m.unwrap().weight, t), (Color::WHITE, None));
+    // Leaving the glass at normal incidence the radiance gains η² = 2.25.
+    let (_, t) = fixed.deltas(-Vec3::Z);
+    assert!((t.unwrap().weight.r - 0.8 * 2.25).abs() < 1e-14);
+
+    let glass = Interface::Fresnel {
+        ior: 1.5,
+        ior_out: 1.0,
+    };
+    let (m, t) = glass.deltas(Vec3::Z);
+    assert!((m.unwrap().weight.r - 0.04).abs() < 1e-15);
+    assert!((t.unwrap().weight.b - 0.96 / 2.25).abs() < 1e-15);
+
+    let mut rng = Pcg32::new(31, 32);
+    for _ in 0..1000 {
+        let n = random_dir(&mut rng);
+        let wo = random_dir(&mut rng);
+        let (m, t) = glass.deltas_at(n, wo);
+        let (nf, eta) = oriented(wo, n, 1.5, 1.0);
+        assert!((m.unwrap().wi - reflect(wo, nf)).length() < 1e-14);
+        match (t, refract(wo, nf, eta)) {
+            (Some(t), Some(w)) => assert!((t.wi - w).length() < 1e-14),
+            (None, None) => {}
+            (t, w) => panic!("{t:?} vs {w:?}"),
+        }
+    }
+}

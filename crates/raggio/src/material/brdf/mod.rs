@@ -3,11 +3,9 @@
 
 mod glossy_specular;
 mod lambertian;
-mod perfect_specular;
 
 pub use glossy_specular::GlossySpecular;
 pub use lambertian::Lambertian;
-pub use perfect_specular::PerfectSpecular;
 
 use crate::math::Vec3;
 

@@ -1,10 +1,8 @@
 //! Transmission (RTFGU ch. 27–28): Snell's law and the Fresnel equations.
 
 mod fresnel;
-mod perfect_transmitter;
 
 pub use fresnel::{fresnel_dielectric, Fresnel};
-pub use perfect_transmitter::PerfectTransmitter;
 
 use crate::math::Vec3;
 
