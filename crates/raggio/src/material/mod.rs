@@ -210,6 +210,110 @@ mod tests {
         assert_eq!(names.len(), 8);
     }
 
+    /// The BSDF the path tracer gets is what the book's shading evaluates: for every
+    /// material its `f` at random directions equals the Phong part's world-space
+    /// `eval_about` (the book's direct lighting) to rounding, the delta lobes are on the
+    /// BSDF, and `flat` and `emissive` have none.
+    #[test]
+    fn every_material_has_the_bsdf_its_shading_uses() {
+        use crate::bsdf::{BsdfFlags, Bxdf};
+        use crate::hit::SurfacePoint;
+        use crate::texture::Texture;
+        let n = Vec3::new(0.3, -0.2, 0.9).normalize();
+        let hit = Hit {
+            t: 1.0,
+            surface: SurfacePoint::new(Vec3::ZERO, n, Vec3::ZERO, [0.0; 2], Vec3::ZERO),
+            object: 0,
+            material: 0,
+        };
+        let phong = Phong {
+            color: Color::new(0.8, 0.5, 0.2).into(),
+            ka: 0.1,
+            kd: 0.6,
+            ks: 0.3,
+            exp: 15.0,
+            cs: Color::new(1.0, 0.9, 0.9).into(),
+        };
+        let cr: Texture = Color::new(0.9, 0.8, 0.7).into();
+        let materials = [
+            Material::Phong(phong.clone()),
+            Material::Reflective(Reflective {
+                phong: phong.clone(),
+                kr: 0.5,
+                cr: cr.clone(),
+            }),
+            Material::GlossyReflector(GlossyReflector {
+                phong: phong.clone(),
+                kr: 0.5,
+                cr: cr.clone(),
+                exp_r: 40.0,
+            }),
+            Material::Transparent(Transparent {
+                phong: phong.clone(),
+                kr: 0.1,
+                cr,
+                kt: 0.8,
+                ior: 1.5,
+            }),
+            Material::Dielectric(Dielectric {
+                phong: phong.clone(),
+                ior: 1.5,
+                ior_out: 1.0,
+                cf_in: Color::WHITE,
+                cf_out: Color::WHITE,
+            }),
+        ];
+        let mut rng = crate::sampling::Pcg32::new(41, 42);
+        for m in &materials {
+            let mut checked = 0;
+            for _ in 0..2000 {
+                let d = |r: &mut crate::sampling::Pcg32| {
+                    crate::sampling::mapping::uniform_sphere([r.next_f64(), r.next_f64()])
+                };
+                let (wo, wi) = (d(&mut rng), d(&mut rng));
+                let bsdf = m.bsdf(&hit, wo).unwrap();
+                let facing = hit.facing_normal(-wo);
+                if !(facing.dot(wi) > 0.0) {
+                    continue;
+                }
+                let book = match m {
+                    Material::GlossyReflector(g) => {
+                        let reflection = crate::bsdf::GlossyLobe::normalised(
+                            g.kr,
+                            Color::new(0.9, 0.8, 0.7),
+                            g.exp_r,
+                        );
+                        g.phong.bxdf(&hit, reflection)
+                    }
+                    _ => phong.bxdf(&hit, crate::bsdf::GlossyLobe::NONE),
+                }
+                .eval_about(facing, wo, wi);
+                let f = bsdf.eval(wo, wi);
+                let err = (f.r - book.r).abs() + (f.g - book.g).abs() + (f.b - book.b).abs();
+                assert!(err < 1e-12, "{}: {f:?} vs {book:?}", m.name());
+                checked += 1;
+            }
+            assert!(checked > 500, "{}", m.name());
+            let delta = !matches!(m, Material::Phong(_) | Material::GlossyReflector(_));
+            assert_eq!(bsdf_flags(m, &hit).is_specular(), delta, "{}", m.name());
+            if matches!(m, Material::Transparent(_) | Material::Dielectric(_)) {
+                assert!(bsdf_flags(m, &hit).contains(BsdfFlags::TRANSMISSION));
+            }
+        }
+        let flat = Material::Flat(Flat {
+            color: Color::WHITE.into(),
+        });
+        let emissive = Material::Emissive(Emissive {
+            color: Color::WHITE.into(),
+            intensity: 1.0,
+        });
+        assert!(flat.bsdf(&hit, n).is_none() && emissive.bsdf(&hit, n).is_none());
+
+        fn bsdf_flags(m: &Material, hit: &Hit) -> BsdfFlags {
+            m.bsdf(hit, hit.normal()).unwrap().bxdf.flags()
+        }
+    }
+
     #[test]
     fn uses_uv_sees_a_uv_image_in_any_texture_slot() {
         use crate::texture::mapping::Mapping;
