@@ -3,6 +3,7 @@
 use super::brdf::{GlossySpecular, Lambertian};
 use super::direct::direct_lighting;
 use super::Shade;
+use crate::bsdf::{GlossyLobe, PhongBxdf};
 use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
@@ -44,16 +45,41 @@ impl Phong {
         } else {
             Color::BLACK
         };
-        let diffuse = Lambertian { kd: self.kd }.f(cd);
-        if self.ks == 0.0 {
+        // The BSDF's f (`Material::bsdf`), evaluated about `n` in world space.
+        let bxdf = self.bxdf_with(cd, hit, GlossyLobe::NONE);
+        if bxdf.is_diffuse() {
+            let diffuse = bxdf.diffuse.f(cd);
             return ambient + direct_lighting(hit, n, tracer, |_| diffuse);
         }
-        let cs = self.cs.eval(&hit.surface);
-        let specular = GlossySpecular {
-            ks: self.ks,
-            exp: self.exp,
+        ambient + direct_lighting(hit, n, tracer, |wi| bxdf.eval_about(n, wo, wi))
+    }
+}
+
+impl Phong {
+    /// The BSDF of the Phong part at `hit` (see [`crate::bsdf::PhongBxdf`]), with
+    /// `extra` as its second glossy lobe (the glossy reflector's).
+    pub fn bxdf(&self, hit: &Hit, extra: GlossyLobe) -> PhongBxdf {
+        self.bxdf_with(self.color.eval(&hit.surface), hit, extra)
+    }
+
+    /// [`Phong::bxdf`] with the diffuse colour `cd` evaluated already.
+    fn bxdf_with(&self, cd: Color, hit: &Hit, extra: GlossyLobe) -> PhongBxdf {
+        let highlight = if self.ks > 0.0 {
+            GlossyLobe {
+                cs: self.cs.eval(&hit.surface),
+                lobe: GlossySpecular {
+                    ks: self.ks,
+                    exp: self.exp,
+                },
+            }
+        } else {
+            GlossyLobe::NONE
         };
-        ambient + direct_lighting(hit, n, tracer, |wi| diffuse + specular.f(cs, wo, wi, n))
+        PhongBxdf {
+            cd,
+            diffuse: Lambertian { kd: self.kd },
+            lobes: [highlight, extra],
+        }
     }
 }
 
