@@ -12,9 +12,21 @@
 //! `f · |cos θi| / pdf` is the throughput for every lobe), while `eval` and `pdf` give 0
 //! for directions that a delta lobe reaches only with probability zero.
 
+mod conductor;
 mod lambertian;
+pub mod microfacet;
+mod plastic;
+mod roughconductor;
+mod roughdielectric;
+#[cfg(test)]
+mod validate;
 
+pub use conductor::{fresnel_conductor, ComplexIor, ConductorBxdf, METALS};
 pub use lambertian::LambertianBxdf;
+pub use microfacet::TrowbridgeReitz;
+pub use plastic::{fresnel_diffuse_reflectance, PlasticBxdf};
+pub use roughconductor::RoughConductorBxdf;
+pub use roughdielectric::{fresnel_either_side, RoughDielectricBxdf, TransportMode};
 
 use crate::color::Color;
 use crate::math::{Onb, Vec3};
@@ -125,6 +137,14 @@ pub trait Bxdf {
 pub enum BxdfKind {
     /// Lambertian diffuse reflection.
     Lambertian(LambertianBxdf),
+    /// A smooth conductor (Mitsuba's `conductor`).
+    Conductor(ConductorBxdf),
+    /// A GGX rough conductor (Mitsuba's `roughconductor`).
+    RoughConductor(RoughConductorBxdf),
+    /// A GGX rough dielectric interface (Mitsuba's `roughdielectric`).
+    RoughDielectric(RoughDielectricBxdf),
+    /// A smooth dielectric coating over a diffuse base (Mitsuba's `plastic`).
+    Plastic(PlasticBxdf),
 }
 
 impl Bxdf for BxdfKind {
@@ -132,6 +152,10 @@ impl Bxdf for BxdfKind {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Color {
         match self {
             BxdfKind::Lambertian(b) => b.eval(wo, wi),
+            BxdfKind::Conductor(b) => b.eval(wo, wi),
+            BxdfKind::RoughConductor(b) => b.eval(wo, wi),
+            BxdfKind::RoughDielectric(b) => b.eval(wo, wi),
+            BxdfKind::Plastic(b) => b.eval(wo, wi),
         }
     }
 
@@ -139,6 +163,10 @@ impl Bxdf for BxdfKind {
     fn sample(&self, wo: Vec3, uc: f64, u: [f64; 2]) -> Option<BsdfSample> {
         match self {
             BxdfKind::Lambertian(b) => b.sample(wo, uc, u),
+            BxdfKind::Conductor(b) => b.sample(wo, uc, u),
+            BxdfKind::RoughConductor(b) => b.sample(wo, uc, u),
+            BxdfKind::RoughDielectric(b) => b.sample(wo, uc, u),
+            BxdfKind::Plastic(b) => b.sample(wo, uc, u),
         }
     }
 
@@ -146,6 +174,10 @@ impl Bxdf for BxdfKind {
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f64 {
         match self {
             BxdfKind::Lambertian(b) => b.pdf(wo, wi),
+            BxdfKind::Conductor(b) => b.pdf(wo, wi),
+            BxdfKind::RoughConductor(b) => b.pdf(wo, wi),
+            BxdfKind::RoughDielectric(b) => b.pdf(wo, wi),
+            BxdfKind::Plastic(b) => b.pdf(wo, wi),
         }
     }
 
@@ -153,6 +185,10 @@ impl Bxdf for BxdfKind {
     fn flags(&self) -> BsdfFlags {
         match self {
             BxdfKind::Lambertian(b) => b.flags(),
+            BxdfKind::Conductor(b) => b.flags(),
+            BxdfKind::RoughConductor(b) => b.flags(),
+            BxdfKind::RoughDielectric(b) => b.flags(),
+            BxdfKind::Plastic(b) => b.flags(),
         }
     }
 }

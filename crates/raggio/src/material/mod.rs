@@ -2,7 +2,9 @@
 
 mod beer_lambert;
 pub mod brdf;
+mod bsdf_shade;
 pub mod btdf;
+mod conductor;
 mod dielectric;
 mod direct;
 mod emissive;
@@ -10,10 +12,13 @@ mod flat;
 mod glossy_reflector;
 mod matte;
 mod phong;
+mod plastic;
 mod reflective;
+mod roughdielectric;
 mod transparent;
 
 pub use beer_lambert::beer_lambert;
+pub use conductor::{Conductor, RoughConductor};
 pub use dielectric::Dielectric;
 pub use direct::direct_lighting;
 pub use emissive::Emissive;
@@ -21,7 +26,9 @@ pub use flat::Flat;
 pub use glossy_reflector::GlossyReflector;
 pub use matte::Matte;
 pub use phong::Phong;
+pub use plastic::Plastic;
 pub use reflective::Reflective;
+pub use roughdielectric::RoughDielectric;
 pub use transparent::Transparent;
 
 use crate::bsdf::{Bsdf, BxdfKind, LambertianBxdf};
@@ -58,6 +65,14 @@ pub enum Material {
     Dielectric(Dielectric),
     /// Light emitted from the front side (RTFGU §18.3).
     Emissive(Emissive),
+    /// A smooth metal (Mitsuba 3's `conductor`).
+    Conductor(Conductor),
+    /// A GGX rough metal (Mitsuba 3's `roughconductor`).
+    RoughConductor(RoughConductor),
+    /// GGX rough glass (Mitsuba 3's `roughdielectric`).
+    RoughDielectric(RoughDielectric),
+    /// A diffuse base under a smooth coating (Mitsuba 3's `plastic`).
+    Plastic(Plastic),
 }
 
 impl Shade for Material {
@@ -74,6 +89,10 @@ impl Shade for Material {
             Material::Transparent(m) => m.shade(hit, ray, tracer),
             Material::Dielectric(m) => m.shade(hit, ray, tracer),
             Material::Emissive(m) => m.shade(hit, ray, tracer),
+            Material::Conductor(m) => m.shade(hit, ray, tracer),
+            Material::RoughConductor(m) => m.shade(hit, ray, tracer),
+            Material::RoughDielectric(m) => m.shade(hit, ray, tracer),
+            Material::Plastic(m) => m.shade(hit, ray, tracer),
         }
     }
 }
@@ -94,6 +113,10 @@ impl Material {
             Material::Transparent(m) => phong(&m.phong) || m.cr.uses_uv(),
             Material::Dielectric(m) => phong(&m.phong),
             Material::Emissive(m) => m.color.uses_uv(),
+            Material::Conductor(_) | Material::RoughConductor(_) | Material::RoughDielectric(_) => {
+                false
+            }
+            Material::Plastic(m) => m.diffuse_reflectance.uses_uv(),
         }
     }
 
@@ -107,6 +130,10 @@ impl Material {
         "transparent",
         "dielectric",
         "emissive",
+        "conductor",
+        "roughconductor",
+        "roughdielectric",
+        "plastic",
     ];
 
     /// This material's `type` name in scene files.
@@ -120,6 +147,10 @@ impl Material {
             Material::Transparent(_) => "transparent",
             Material::Dielectric(_) => "dielectric",
             Material::Emissive(_) => "emissive",
+            Material::Conductor(_) => "conductor",
+            Material::RoughConductor(_) => "roughconductor",
+            Material::RoughDielectric(_) => "roughdielectric",
+            Material::Plastic(_) => "plastic",
         }
     }
 
@@ -127,7 +158,9 @@ impl Material {
     /// away from the surface, towards the viewer), for the integrators that work with
     /// BSDFs and pdfs (pbrt-v4 ch. 9): `None` for materials that reflect nothing
     /// (`flat`, `emissive`). Two-sided materials put the frame's normal on the side of
-    /// `wo`; those that transmit keep the outward normal.
+    /// `wo`; those that transmit keep the outward normal, and so do the one-sided
+    /// materials of Mitsuba 3 (`conductor`, `roughconductor`, `plastic`), which are
+    /// black from behind as there.
     pub fn bsdf(&self, hit: &Hit, wo: Vec3) -> Option<Bsdf> {
         match self {
             Material::Matte(m) => {
@@ -135,6 +168,10 @@ impl Material {
                 let r = m.color.eval(&hit.surface) * m.kd;
                 Some(Bsdf::new(n, BxdfKind::Lambertian(LambertianBxdf { r })))
             }
+            Material::Conductor(m) => Some(m.bsdf(hit)),
+            Material::RoughConductor(m) => Some(m.bsdf(hit)),
+            Material::RoughDielectric(m) => Some(m.bsdf(hit)),
+            Material::Plastic(m) => Some(m.bsdf(hit)),
             _ => None,
         }
     }
@@ -163,7 +200,7 @@ mod tests {
         assert!(Material::NAMES.contains(&m.name()));
         let mut names = Material::NAMES.to_vec();
         names.dedup();
-        assert_eq!(names.len(), 8);
+        assert_eq!(names.len(), 12);
     }
 
     #[test]

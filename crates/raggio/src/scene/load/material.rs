@@ -2,12 +2,14 @@
 
 use super::texture::texture;
 use super::{type_of, Result};
+use crate::bsdf::{ComplexIor, METALS};
 use crate::color::Color;
 use crate::material::btdf::{IOR_MAX, IOR_MIN};
 use crate::material::{
-    Dielectric, Emissive, Flat, GlossyReflector, Material, Matte, Phong, Reflective, Transparent,
+    Conductor, Dielectric, Emissive, Flat, GlossyReflector, Material, Matte, Phong, Plastic,
+    Reflective, RoughConductor, RoughDielectric, Transparent,
 };
-use crate::scene::node::Node;
+use crate::scene::node::{Node, Value};
 use crate::scene::reader::Fields;
 use crate::scene::Source;
 use crate::texture::Texture;
@@ -80,6 +82,96 @@ pub(super) fn material(file: &Source, path: &str, node: &Node) -> Result<Materia
                 ior_out: ior(&f, "ior_out", 1.0)?,
                 cf_in: filter(&f, "cf_in")?,
                 cf_out: filter(&f, "cf_out")?,
+            })
+        }
+        "conductor" => {
+            let f = Fields::new(
+                file,
+                path,
+                node,
+                &["type", "material", "eta", "k", "specular_reflectance"],
+            )?;
+            Material::Conductor(Conductor {
+                ior: complex_ior(&f)?,
+                specular_reflectance: spectrum(&f, "specular_reflectance")?.unwrap_or(Color::WHITE),
+            })
+        }
+        "roughconductor" => {
+            let f = Fields::new(
+                file,
+                path,
+                node,
+                &[
+                    "type",
+                    "material",
+                    "eta",
+                    "k",
+                    "specular_reflectance",
+                    "distribution",
+                    "alpha",
+                    "alpha_u",
+                    "alpha_v",
+                ],
+            )?;
+            f.choice("distribution", &["ggx"])?;
+            let (alpha_u, alpha_v) = alphas(&f)?;
+            Material::RoughConductor(RoughConductor {
+                ior: complex_ior(&f)?,
+                specular_reflectance: spectrum(&f, "specular_reflectance")?.unwrap_or(Color::WHITE),
+                alpha_u,
+                alpha_v,
+            })
+        }
+        "roughdielectric" => {
+            let f = Fields::new(
+                file,
+                path,
+                node,
+                &[
+                    "type",
+                    "int_ior",
+                    "ext_ior",
+                    "distribution",
+                    "alpha",
+                    "alpha_u",
+                    "alpha_v",
+                    "specular_reflectance",
+                    "specular_transmittance",
+                ],
+            )?;
+            f.choice("distribution", &["ggx"])?;
+            let (alpha_u, alpha_v) = alphas(&f)?;
+            Material::RoughDielectric(RoughDielectric {
+                int_ior: named_ior(&f, "int_ior", 1.5046)?,
+                ext_ior: named_ior(&f, "ext_ior", 1.000277)?,
+                alpha_u,
+                alpha_v,
+                specular_reflectance: spectrum(&f, "specular_reflectance")?.unwrap_or(Color::WHITE),
+                specular_transmittance: spectrum(&f, "specular_transmittance")?
+                    .unwrap_or(Color::WHITE),
+            })
+        }
+        "plastic" => {
+            let f = Fields::new(
+                file,
+                path,
+                node,
+                &[
+                    "type",
+                    "diffuse_reflectance",
+                    "specular_reflectance",
+                    "int_ior",
+                    "ext_ior",
+                    "nonlinear",
+                ],
+            )?;
+            Material::Plastic(Plastic {
+                diffuse_reflectance: texture(&f, "diffuse_reflectance")?
+                    .unwrap_or_else(|| Color::splat(0.5).into()),
+                specular_reflectance: spectrum(&f, "specular_reflectance")?.unwrap_or(Color::WHITE),
+                int_ior: named_ior(&f, "int_ior", 1.49)?,
+                ext_ior: named_ior(&f, "ext_ior", 1.000277)?,
+                nonlinear: f.bool("nonlinear")?.unwrap_or(false),
             })
         }
         _ => {
@@ -160,4 +252,114 @@ fn ior(f: &Fields<'_>, key: &str, default: f64) -> Result<f64> {
         )),
         (v, _) => Ok(v.unwrap_or(default)),
     }
+}
+
+/// Mitsuba 3's table of named indices of refraction (`include/mitsuba/render/ior.h`,
+/// `ior_data`: Hecht, *Optics*, 4th ed., at about 589 nm), for `int_ior` and `ext_ior`.
+pub const NAMED_IORS: &[(&str, f64)] = &[
+    ("vacuum", 1.0),
+    ("helium", 1.000036),
+    ("hydrogen", 1.000132),
+    ("air", 1.000277),
+    ("carbon dioxide", 1.00045),
+    ("water", 1.3330),
+    ("acetone", 1.36),
+    ("ethanol", 1.361),
+    ("carbon tetrachloride", 1.461),
+    ("glycerol", 1.4729),
+    ("benzene", 1.501),
+    ("silicone oil", 1.52045),
+    ("bromine", 1.661),
+    ("water ice", 1.31),
+    ("fused quartz", 1.458),
+    ("pyrex", 1.470),
+    ("acrylic glass", 1.49),
+    ("polypropylene", 1.49),
+    ("bk7", 1.5046),
+    ("sodium chloride", 1.544),
+    ("amber", 1.55),
+    ("pet", 1.5750),
+    ("diamond", 2.419),
+];
+
+/// An index of refraction given as a number (checked by [`ior`]) or by a name of
+/// [`NAMED_IORS`] (case-insensitive, as Mitsuba's `lookup_ior`).
+fn named_ior(f: &Fields<'_>, key: &str, default: f64) -> Result<f64> {
+    match f.get(key) {
+        Some(node) if matches!(node.value, Value::Str(_)) => {
+            let name = f.str(key)?.unwrap_or_default().to_lowercase();
+            match NAMED_IORS.iter().find(|(n, _)| *n == name) {
+                Some(&(_, v)) => Ok(v),
+                None => {
+                    let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
+                    // `choice` words the error (with a near-miss suggestion).
+                    f.choice(key, &names)?;
+                    Ok(default)
+                }
+            }
+        }
+        _ => ior(f, key, default),
+    }
+}
+
+/// A spectrum-like parameter: one number for all channels or `[r, g, b]`, each `≥ 0`.
+fn spectrum(f: &Fields<'_>, key: &str) -> Result<Option<Color>> {
+    match f.get(key) {
+        Some(node) if matches!(node.value, Value::Integer(_) | Value::Float(_)) => {
+            Ok(f.non_negative(key)?.map(Color::splat))
+        }
+        _ => f.color(key),
+    }
+}
+
+/// A conductor's complex index: `material` (a name of [`METALS`], Mitsuba's default
+/// `"none"`, a perfect mirror) or both `eta` and `k`.
+fn complex_ior(f: &Fields<'_>) -> Result<ComplexIor> {
+    let names: Vec<&str> = METALS.iter().map(|(n, _, _)| *n).collect();
+    let material = f.choice("material", &names)?;
+    let (eta, k) = (spectrum(f, "eta")?, spectrum(f, "k")?);
+    match (material, eta, k) {
+        (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+            let key = if eta.is_some() { "eta" } else { "k" };
+            Err(f.error(
+                key,
+                f.get(key).expect("present"),
+                "give either `material` or `eta` and `k`, not both",
+            ))
+        }
+        (None, Some(eta), Some(k)) => Ok(ComplexIor { eta, k }),
+        (None, Some(_), None) => Err(f.missing("k")),
+        (None, None, Some(_)) => Err(f.missing("eta")),
+        (Some(name), None, None) => Ok(ComplexIor::named(name).unwrap_or(ComplexIor::NONE)),
+        (None, None, None) => Ok(ComplexIor::NONE),
+    }
+}
+
+/// The smallest GGX roughness used: Mitsuba's `MicrofacetDistribution` clamps α to
+/// 10⁻⁴ too, below which `D` overflows the float range it is computed in.
+const ALPHA_MIN: f64 = 1e-4;
+
+/// GGX roughness: `alpha` (both axes) or `alpha_u` and `alpha_v`, default 0.1, each
+/// `≥ 0` and clamped to [`ALPHA_MIN`].
+fn alphas(f: &Fields<'_>) -> Result<(f64, f64)> {
+    let a = f.non_negative("alpha")?;
+    let (u, v) = (f.non_negative("alpha_u")?, f.non_negative("alpha_v")?);
+    let (au, av) = match (a, u, v) {
+        (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+            let key = if u.is_some() { "alpha_u" } else { "alpha_v" };
+            return Err(f.error(
+                key,
+                f.get(key).expect("present"),
+                "give either `alpha` or `alpha_u` and `alpha_v`, not both",
+            ));
+        }
+        (None, Some(u), Some(v)) => (u, v),
+        (None, Some(_), None) => return Err(f.missing("alpha_v")),
+        (None, None, Some(_)) => return Err(f.missing("alpha_u")),
+        (a, None, None) => {
+            let a = a.unwrap_or(0.1);
+            (a, a)
+        }
+    };
+    Ok((au.max(ALPHA_MIN), av.max(ALPHA_MIN)))
 }
