@@ -218,7 +218,8 @@ fn draw(b: &BxdfKind, wo: Vec3, n: usize, seed: u64) -> Vec<Option<BsdfSample>> 
 
 /// White furnace: the albedo `∫ f |cos θi| dω` estimated by the lobe's own sampling
 /// (`f |cos| / pdf`, delta lobes included) is 1 for lossless lobes and at most 1 for
-/// all (each channel), within 5 standard errors (a false alarm has probability below
+/// all (each channel), within 5 standard errors (and the lobe's stated tolerance:
+/// plastic's fitted `Fdr` puts its albedo 0.1 % above 1 at η = 1.5) (a false alarm has probability below
 /// 10⁻⁶ per estimate); and the non-delta part agrees with an independent estimate by
 /// uniform sphere sampling, `4π f |cos θi|`, within 5 combined standard errors.
 #[test]
@@ -239,7 +240,7 @@ fn white_furnace() {
                     .collect();
                 let (albedo, se) = mean_se(&all);
                 assert!(
-                    albedo <= 1.0 + 5.0 * se + 1e-12,
+                    albedo <= 1.0 + 5.0 * se + e.tolerance + 1e-12,
                     "{} wo={wo:?} ch {ch}: albedo {albedo} ± {se} > 1",
                     case.name
                 );
@@ -276,6 +277,32 @@ fn white_furnace() {
             }
         }
     }
+}
+
+/// The energy loss of single scattering, analytically: GGX with α = 1 has `D = 1/π`,
+/// so a perfect rough conductor seen at normal incidence has albedo
+/// `∫ G1(wi)/(4π) dω = ∫₀¹ c/(1 + c) dc = 1 − ln 2` (`G1 = 2c/(1 + c)`). 400 000
+/// samples; 5 standard errors.
+#[test]
+fn rough_conductor_loses_the_energy_of_multiple_scattering() {
+    let b = BxdfKind::RoughConductor(RoughConductorBxdf {
+        distribution: ggx(1.0, 1.0),
+        ior: ComplexIor {
+            eta: Color::BLACK,
+            k: Color::BLACK,
+        },
+        specular_reflectance: Color::WHITE,
+    });
+    let w: Vec<f64> = draw(&b, Vec3::Z, 400_000, 21)
+        .iter()
+        .map(|s| s.map_or(0.0, |s| s.weight(s.wi.z).r))
+        .collect();
+    let (albedo, se) = mean_se(&w);
+    let want = 1.0 - 2f64.ln();
+    assert!(
+        (albedo - want).abs() < 5.0 * se,
+        "{albedo} ± {se} vs {want}"
+    );
 }
 
 /// The lossless lobes reach 1 exactly where they can: Lambertian with R = 1 and the
