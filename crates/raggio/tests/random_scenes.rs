@@ -230,6 +230,18 @@ fn material() -> BoxedStrategy<String> {
         }),
         (colour(), non_negative())
             .prop_map(|(c, i)| format!("{{ type = \"emissive\", color = {c}, intensity = {} }}", t(i))),
+        // Mitsuba 3's materials (issue 14).
+        (colour(), colour(), colour())
+            .prop_map(|(e, k, s)| format!("{{ type = \"conductor\", eta = {e}, k = {k}, specular_reflectance = {s} }}")),
+        (non_negative(), non_negative(), colour()).prop_map(|(u, v, s)| {
+            format!("{{ type = \"roughconductor\", material = \"Au\", alpha_u = {}, alpha_v = {}, specular_reflectance = {s} }}", t(u), t(v))
+        }),
+        (ior(), ior(), non_negative(), colour()).prop_map(|(n, m, a, s)| {
+            format!("{{ type = \"roughdielectric\", int_ior = {}, ext_ior = {}, alpha = {}, specular_transmittance = {s} }}", t(n), t(m), t(a))
+        }),
+        (texture(), ior(), any::<bool>()).prop_map(|(d, n, nl)| {
+            format!("{{ type = \"plastic\", diffuse_reflectance = {d}, int_ior = {}, nonlinear = {nl} }}", t(n))
+        }),
     ]
     .boxed()
 }

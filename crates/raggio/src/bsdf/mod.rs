@@ -24,7 +24,7 @@ mod validate;
 pub use conductor::{fresnel_conductor, ComplexIor, ConductorBxdf, METALS};
 pub use lambertian::LambertianBxdf;
 pub use microfacet::TrowbridgeReitz;
-pub use plastic::{fresnel_diffuse_reflectance, PlasticBxdf};
+pub use plastic::{fresnel_diffuse_reflectance, internal_diffuse_reflectance, PlasticBxdf};
 pub use roughconductor::RoughConductorBxdf;
 pub use roughdielectric::{fresnel_either_side, RoughDielectricBxdf, TransportMode};
 

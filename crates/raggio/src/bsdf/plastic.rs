@@ -25,12 +25,27 @@ pub fn fresnel_diffuse_reflectance(eta: f64) -> f64 {
     }
 }
 
+/// `Fdr(1/η)`, the diffuse reflectance of the coating seen from inside: Mitsuba's
+/// fit for `η ≤ 2`, where Egan and Hilgeman's polynomial is within 0.6 %; beyond, where
+/// that fit leaves `[0, 1]` (from `η ≈ 4` on it exceeds 1, and the diffuse lobe would
+/// turn negative), the reciprocity of hemispherical transmittance,
+/// `1 − Fdr(1/η) = (1 − Fdr(η)) / η²`, with d'Eon and Irving's `Fdr(η)` (0.2 % to
+/// η = 10). Mitsuba uses the first form everywhere.
+pub fn internal_diffuse_reflectance(eta: f64) -> f64 {
+    if eta <= 2.0 {
+        fresnel_diffuse_reflectance(1.0 / eta)
+    } else {
+        1.0 - (1.0 - fresnel_diffuse_reflectance(eta)) / (eta * eta)
+    }
+}
+
 /// Mitsuba's `plastic`, one-sided (black from below, as Mitsuba's: the material turns
 /// the normal to the viewer). With `Fi = F(cos θo)`, `Fo = F(cos θi)` the coating's
 /// Fresnel reflectance at the two directions and `η = int_ior / ext_ior`:
 /// - a delta reflection of weight `sr · Fi` in the mirror direction;
 /// - a diffuse lobe `f = ρ' / π · (1 − Fi)(1 − Fo) / η²`, with
-///   `ρ' = ρ / (1 − Fdr(1/η))` (linear) or `ρ / (1 − ρ Fdr(1/η))` (`nonlinear`): the
+///   `ρ' = ρ / (1 − Fdr(1/η))` (linear) or `ρ / (1 − ρ Fdr(1/η))` (`nonlinear`;
+///   `Fdr(1/η)` by [`internal_diffuse_reflectance`]): the
 ///   geometric series of the light reflected back to the base by the coating from
 ///   inside. With `ρ = 1` the two lobes sum to an albedo of 1 up to the fit of `Fdr`,
 ///   since `∫ (1 − F(cos θ)) cos θ / π dω = 1 − Fdr(η) = η² (1 − Fdr(1/η))`.
@@ -81,7 +96,7 @@ impl PlasticBxdf {
     /// The diffuse lobe's value for the two Fresnel terms.
     #[inline]
     fn diffuse(&self, fi: f64, fo: f64) -> Color {
-        let fdr_int = fresnel_diffuse_reflectance(1.0 / self.eta);
+        let fdr_int = internal_diffuse_reflectance(self.eta);
         let rho = self.diffuse_reflectance;
         let base = if self.nonlinear {
             Color::new(
@@ -150,5 +165,27 @@ impl Bxdf for PlasticBxdf {
     #[inline]
     fn flags(&self) -> BsdfFlags {
         BsdfFlags::SPECULAR | BsdfFlags::DIFFUSE | BsdfFlags::REFLECTION
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Fdr(1/η)` stays a reflectance for every index the loader accepts, and is
+    /// continuous to 1 % where its two forms meet.
+    #[test]
+    fn internal_diffuse_reflectance_is_a_reflectance() {
+        let mut eta = 1e-3;
+        while eta <= 1e3 {
+            let f = internal_diffuse_reflectance(eta);
+            assert!((0.0..1.0).contains(&f), "η {eta}: {f}");
+            eta *= 1.01;
+        }
+        let (below, above) = (
+            internal_diffuse_reflectance(2.0),
+            internal_diffuse_reflectance(2.0 + 1e-12),
+        );
+        assert!((below - above).abs() < 0.01 * below, "{below} {above}");
     }
 }

@@ -181,6 +181,9 @@ fn cases() -> Vec<Case> {
         (Color::WHITE, Color::WHITE, 1.49, true),
         (Color::new(0.2, 0.5, 0.8), Color::splat(0.5), 1.9, true),
         (Color::new(0.7, 0.1, 0.1), Color::WHITE, 1.3, false),
+        // Beyond η = 2, where `Fdr(1/η)` comes from reciprocity.
+        (Color::WHITE, Color::WHITE, 2.419, false),
+        (Color::WHITE, Color::WHITE, 6.0, true),
     ] {
         add(
             format!("plastic ρ={rho:?} sr={sr:?} η={eta} nonlinear={nonlinear}"),
