@@ -13,10 +13,22 @@
 //! for directions that a delta lobe reaches only with probability zero.
 
 mod book;
+mod conductor;
 mod lambertian;
+pub mod microfacet;
+mod plastic;
+mod roughconductor;
+mod roughdielectric;
+#[cfg(test)]
+mod validate;
 
 pub use book::{DeltaLobe, GlossyLobe, Interface, PhongBxdf, SpecularBxdf};
+pub use conductor::{fresnel_conductor, ComplexIor, ConductorBxdf, METALS};
 pub use lambertian::LambertianBxdf;
+pub use microfacet::TrowbridgeReitz;
+pub use plastic::{fresnel_diffuse_reflectance, internal_diffuse_reflectance, PlasticBxdf};
+pub use roughconductor::RoughConductorBxdf;
+pub use roughdielectric::{fresnel_either_side, RoughDielectricBxdf, TransportMode};
 
 use crate::color::Color;
 use crate::math::{Onb, Vec3};
@@ -134,6 +146,14 @@ pub enum BxdfKind {
     /// The book's `reflective`, `transparent` and `dielectric`: delta lobes plus a
     /// Phong part.
     Specular(SpecularBxdf),
+    /// A smooth conductor (Mitsuba's `conductor`).
+    Conductor(ConductorBxdf),
+    /// A GGX rough conductor (Mitsuba's `roughconductor`).
+    RoughConductor(RoughConductorBxdf),
+    /// A GGX rough dielectric interface (Mitsuba's `roughdielectric`).
+    RoughDielectric(RoughDielectricBxdf),
+    /// A smooth dielectric coating over a diffuse base (Mitsuba's `plastic`).
+    Plastic(PlasticBxdf),
 }
 
 impl Bxdf for BxdfKind {
@@ -143,6 +163,10 @@ impl Bxdf for BxdfKind {
             BxdfKind::Lambertian(b) => b.eval(wo, wi),
             BxdfKind::Phong(b) => b.eval(wo, wi),
             BxdfKind::Specular(b) => b.eval(wo, wi),
+            BxdfKind::Conductor(b) => b.eval(wo, wi),
+            BxdfKind::RoughConductor(b) => b.eval(wo, wi),
+            BxdfKind::RoughDielectric(b) => b.eval(wo, wi),
+            BxdfKind::Plastic(b) => b.eval(wo, wi),
         }
     }
 
@@ -152,6 +176,10 @@ impl Bxdf for BxdfKind {
             BxdfKind::Lambertian(b) => b.sample(wo, uc, u),
             BxdfKind::Phong(b) => b.sample(wo, uc, u),
             BxdfKind::Specular(b) => b.sample(wo, uc, u),
+            BxdfKind::Conductor(b) => b.sample(wo, uc, u),
+            BxdfKind::RoughConductor(b) => b.sample(wo, uc, u),
+            BxdfKind::RoughDielectric(b) => b.sample(wo, uc, u),
+            BxdfKind::Plastic(b) => b.sample(wo, uc, u),
         }
     }
 
@@ -161,6 +189,10 @@ impl Bxdf for BxdfKind {
             BxdfKind::Lambertian(b) => b.pdf(wo, wi),
             BxdfKind::Phong(b) => b.pdf(wo, wi),
             BxdfKind::Specular(b) => b.pdf(wo, wi),
+            BxdfKind::Conductor(b) => b.pdf(wo, wi),
+            BxdfKind::RoughConductor(b) => b.pdf(wo, wi),
+            BxdfKind::RoughDielectric(b) => b.pdf(wo, wi),
+            BxdfKind::Plastic(b) => b.pdf(wo, wi),
         }
     }
 
@@ -170,6 +202,10 @@ impl Bxdf for BxdfKind {
             BxdfKind::Lambertian(b) => b.flags(),
             BxdfKind::Phong(b) => b.flags(),
             BxdfKind::Specular(b) => b.flags(),
+            BxdfKind::Conductor(b) => b.flags(),
+            BxdfKind::RoughConductor(b) => b.flags(),
+            BxdfKind::RoughDielectric(b) => b.flags(),
+            BxdfKind::Plastic(b) => b.flags(),
         }
     }
 }
