@@ -5,7 +5,7 @@ use crate::accel::{Customs, MeshAccel, MeshPart, CUSTOM_HIT};
 use crate::color::Color;
 use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
-use crate::light::{AmbientOcclusion, Environment, Light, PowerLightSampler};
+use crate::light::{AmbientOcclusion, Emitter, Environment, Light, PowerLightSampler};
 use crate::material::Material;
 use crate::math::lanes::{dispatch, Lanes, Mask, WithLanes, MAX_LANES};
 use crate::math::{Aabb, Point3, Vec3};
@@ -49,6 +49,10 @@ pub struct World {
     /// Chooses one light in proportion to its power; derived from `lights` by
     /// [`World::reindex`].
     light_sampler: PowerLightSampler,
+    /// Entry `i` is the index in `lights` of object `i`'s light (`u32::MAX` for none):
+    /// its `emission` or the area light it is the surface of; derived from `lights` by
+    /// [`World::update_lights`].
+    object_lights: Vec<u32>,
 }
 
 impl Default for World {
@@ -64,6 +68,7 @@ impl Default for World {
             ambient_occlusion: None,
             epsilon: EPSILON,
             light_sampler: PowerLightSampler::default(),
+            object_lights: Vec::new(),
         }
     }
 }
@@ -441,6 +446,30 @@ impl World {
     /// changing the lights of a world whose objects are set.
     pub fn update_lights(&mut self) {
         self.light_sampler = PowerLightSampler::new(&self.lights, self.bounding_radius());
+        let mut map = vec![u32::MAX; self.objects.len()];
+        for (i, light) in self.lights.iter().enumerate() {
+            let object = match light {
+                Light::Shape(l) => Some(l.object),
+                // An area light's visible surface is the emissive object of its shape
+                // that the loader adds with it.
+                Light::Area(a) => self.objects.iter().position(|o| {
+                    matches!(self.materials.get(o.material), Some(Material::Emissive(_)))
+                        && match (&o.geometry, &a.shape) {
+                            (Geometry::Rectangle(g), Emitter::Rectangle(e)) => **g == *e,
+                            (Geometry::Disk(g), Emitter::Disk(e)) => **g == *e,
+                            (Geometry::Sphere(g), Emitter::Sphere(e)) => g == e,
+                            _ => false,
+                        }
+                }),
+                _ => None,
+            };
+            if let Some(slot) = object.and_then(|o| map.get_mut(o)) {
+                if *slot == u32::MAX {
+                    *slot = i as u32;
+                }
+            }
+        }
+        self.object_lights = map;
     }
 
     /// The radius of a sphere about the bounded objects' box centre that holds them
@@ -471,13 +500,41 @@ impl World {
     }
 
     /// The radiance the surface of `hit` emits towards the unit direction `wo`
-    /// (pointing away from it): an `emissive` material's, black for the others.
+    /// (pointing away from it): an `emissive` material's, plus the object's `emission`
+    /// on its front side (where the outward geometric normal points).
     #[inline]
     pub fn emitted(&self, hit: &Hit, wo: Vec3) -> Color {
-        match &self.materials[hit.material] {
+        let material = match &self.materials[hit.material] {
             Material::Emissive(m) => m.emitted(hit, wo),
             _ => Color::BLACK,
+        };
+        material + self.object_emission(hit, wo)
+    }
+
+    /// The radiance of the `emission` of the object of `hit` towards `wo`: its
+    /// radiance on the front side, black behind and for objects without `emission`.
+    #[inline]
+    pub fn object_emission(&self, hit: &Hit, wo: Vec3) -> Color {
+        match self.light_of_object(hit.object).map(|i| &self.lights[i]) {
+            Some(Light::Shape(l)) if hit.geometric_normal().dot(wo) > 0.0 => l.radiance,
+            _ => Color::BLACK,
         }
+    }
+
+    /// Whether object `object` has `emission`.
+    #[inline]
+    pub fn has_emission(&self, object: usize) -> bool {
+        matches!(
+            self.light_of_object(object).map(|i| &self.lights[i]),
+            Some(Light::Shape(_))
+        )
+    }
+
+    /// Whether any object has `emission` (the packet paths, which shade materials
+    /// only, then do not apply).
+    #[inline]
+    pub fn has_object_emission(&self) -> bool {
+        self.lights.iter().any(|l| matches!(l, Light::Shape(_)))
     }
 
     /// The index in [`World::lights`] of the area light whose surface is object
@@ -485,8 +542,10 @@ impl World {
     /// that hits an emitter.
     #[inline]
     pub fn light_of_object(&self, object: usize) -> Option<usize> {
-        let _ = object;
-        None
+        match self.object_lights.get(object) {
+            Some(&i) if i != u32::MAX => Some(i as usize),
+            _ => None,
+        }
     }
 
     /// Appends one object and rebuilds the index: for adding a few objects to a built

@@ -272,11 +272,18 @@ impl<'a> Tracer<'a> {
             return (world.miss(ray), f64::INFINITY);
         };
         let material = &world.materials[world.objects()[object].material];
+        let emits = world.has_emission(object);
         // An unlit material needs no hit point: the seed computes it only for shading.
-        if let Some(color) = material.unlit() {
+        if let Some(color) = material.unlit().filter(|_| !emits) {
             return (color, t);
         }
         let hit = world.hit_at(ray, t, object, part);
-        (material.shade(&hit, ray, self), t)
+        let shaded = material.shade(&hit, ray, self);
+        // An object's `emission` is seen on its front side, on top of its material's
+        // reflection (an area light's emissive surface shades itself).
+        if emits {
+            return (shaded + world.object_emission(&hit, -ray.direction), t);
+        }
+        (shaded, t)
     }
 }

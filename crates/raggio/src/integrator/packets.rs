@@ -26,7 +26,8 @@ impl Packets {
     /// ([`Integrator::shades_first_hits_directly`]); then the flat path first (it does
     /// less).
     pub(super) fn new(world: &World, integrator: Integrator) -> Option<Packets> {
-        if !integrator.shades_first_hits_directly() {
+        // The packets shade materials only, not an object's `emission`.
+        if !integrator.shades_first_hits_directly() || world.has_object_emission() {
             return None;
         }
         FlatColors::new(world)

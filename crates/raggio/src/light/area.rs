@@ -159,7 +159,7 @@ impl Illuminate for AreaLight {
 
 /// The solid-angle pdf of [`sample_sphere_cone`] from `p`: `1 / (2π (1 − cos θ_max))`,
 /// 0 inside the sphere.
-fn sphere_cone_pdf(s: &Sphere, p: Point3) -> f64 {
+pub(super) fn sphere_cone_pdf(s: &Sphere, p: Point3) -> f64 {
     let dc2 = (s.center - p).length_squared();
     let r2 = s.radius * s.radius;
     if !(dc2 > r2) {
@@ -174,7 +174,12 @@ fn sphere_cone_pdf(s: &Sphere, p: Point3) -> f64 {
 /// (concentric map) is taken onto the cap with `cos θ = 1 − r² (1 − cos θ_max)`, which
 /// preserves area (uniform `r²` ↔ uniform `cos θ`), so the centre of the square maps to
 /// the axis.
-fn sample_sphere_cone(s: &Sphere, l: Color, p: Point3, u: [f64; 2]) -> Option<LightSample> {
+pub(super) fn sample_sphere_cone(
+    s: &Sphere,
+    l: Color,
+    p: Point3,
+    u: [f64; 2],
+) -> Option<LightSample> {
     let axis = s.center - p;
     let dc2 = axis.length_squared();
     let r2 = s.radius * s.radius;

@@ -9,6 +9,8 @@ mod directional;
 mod environment;
 mod point;
 mod sampler;
+mod shape;
+mod spot;
 
 pub use ambient_occlusion::AmbientOcclusion;
 pub use area::{AreaLight, Emitter};
@@ -16,6 +18,8 @@ pub use directional::Directional;
 pub use environment::Environment;
 pub use point::{Falloff, PointLight};
 pub use sampler::PowerLightSampler;
+pub use shape::{AreaSurface, Patch, ShapeLight, ShapeSampler};
+pub use spot::SpotLight;
 
 use crate::color::Color;
 use crate::math::{Point3, Vec3};
@@ -103,6 +107,10 @@ pub enum Light {
     Area(AreaLight),
     /// Light from every direction at infinity.
     Environment(Environment),
+    /// An object with `emission`: its surface emits.
+    Shape(ShapeLight),
+    /// A spot light.
+    Spot(SpotLight),
 }
 
 impl Illuminate for Light {
@@ -113,6 +121,8 @@ impl Illuminate for Light {
             Light::Directional(l) => l.sample_li(p, n, u),
             Light::Area(l) => l.sample_li(p, n, u),
             Light::Environment(l) => l.sample_li(p, n, u),
+            Light::Shape(l) => l.sample_li(p, n, u),
+            Light::Spot(l) => l.sample_li(p, n, u),
         }
     }
 
@@ -123,6 +133,8 @@ impl Illuminate for Light {
             Light::Directional(l) => l.pdf_li(p, wi, q, nq),
             Light::Area(l) => l.pdf_li(p, wi, q, nq),
             Light::Environment(l) => l.pdf_li(p, wi, q, nq),
+            Light::Shape(l) => l.pdf_li(p, wi, q, nq),
+            Light::Spot(l) => l.pdf_li(p, wi, q, nq),
         }
     }
 
@@ -132,6 +144,8 @@ impl Illuminate for Light {
             Light::Directional(l) => l.power(scene_radius),
             Light::Area(l) => l.power(scene_radius),
             Light::Environment(l) => l.power(scene_radius),
+            Light::Shape(l) => l.power(scene_radius),
+            Light::Spot(l) => l.power(scene_radius),
         }
     }
 
@@ -142,6 +156,8 @@ impl Illuminate for Light {
             Light::Directional(l) => l.sample_irradiance(p, n, u),
             Light::Area(l) => l.sample_irradiance(p, n, u),
             Light::Environment(l) => l.sample_irradiance(p, n, u),
+            Light::Shape(l) => l.sample_irradiance(p, n, u),
+            Light::Spot(l) => l.sample_irradiance(p, n, u),
         }
     }
 
@@ -152,24 +168,28 @@ impl Illuminate for Light {
             Light::Directional(l) => l.casts_shadows(),
             Light::Area(l) => l.casts_shadows(),
             Light::Environment(l) => l.casts_shadows(),
+            Light::Shape(l) => l.casts_shadows(),
+            Light::Spot(l) => l.casts_shadows(),
         }
     }
 
     #[inline]
     fn is_delta(&self) -> bool {
         match self {
-            Light::Point(_) | Light::Directional(_) => true,
+            Light::Point(_) | Light::Directional(_) | Light::Spot(_) => true,
             Light::Area(l) => l.is_delta(),
             Light::Environment(l) => l.is_delta(),
+            Light::Shape(l) => l.is_delta(),
         }
     }
 
     #[inline]
     fn samples(&self) -> u32 {
         match self {
-            Light::Point(_) | Light::Directional(_) => 1,
+            Light::Point(_) | Light::Directional(_) | Light::Spot(_) => 1,
             Light::Area(l) => l.samples(),
             Light::Environment(l) => l.samples(),
+            Light::Shape(l) => l.samples(),
         }
     }
 }

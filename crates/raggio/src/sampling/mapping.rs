@@ -51,10 +51,46 @@ pub fn uniform_sphere(u: [f64; 2]) -> Vec3 {
     Vec3::new(r * phi.cos(), r * phi.sin(), z)
 }
 
+/// Barycentric coordinates `(b0, b1, b2)` uniform over a triangle's area, from
+/// `u ∈ [0, 1)²`: pbrt-v4's `SampleUniformTriangle` (§A.5.4; Heitz, "A Low-Distortion
+/// Map Between Triangle and Square", 2019), which keeps strata compact.
+#[inline]
+pub fn sample_uniform_triangle(u: [f64; 2]) -> [f64; 3] {
+    let (b0, b1) = if u[0] < u[1] {
+        let b0 = u[0] / 2.0;
+        (b0, u[1] - b0)
+    } else {
+        let b1 = u[1] / 2.0;
+        (u[0] - b1, b1)
+    };
+    [b0, b1, 1.0 - b0 - b1]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sampling::Pcg32;
+
+    #[test]
+    fn uniform_triangle_samples_are_uniform_in_the_triangle() {
+        // Barycentrics in the simplex, and the mean of each is 1/3 (the centroid), with
+        // the uniform density's variance 1/18 per coordinate: 5 standard errors.
+        let mut rng = Pcg32::new(8, 1);
+        let n = 100_000;
+        let mut sum = [0.0; 3];
+        for _ in 0..n {
+            let b = sample_uniform_triangle([rng.next_f64(), rng.next_f64()]);
+            assert!(b.iter().all(|&x| (0.0..=1.0).contains(&x)));
+            assert!((b[0] + b[1] + b[2] - 1.0).abs() < 1e-15);
+            for k in 0..3 {
+                sum[k] += b[k];
+            }
+        }
+        let se = (1.0 / 18.0 / f64::from(n)).sqrt();
+        for s in sum {
+            assert!((s / f64::from(n) - 1.0 / 3.0).abs() < 5.0 * se, "{s}");
+        }
+    }
 
     #[test]
     fn concentric_disk_stays_in_the_disk_and_keeps_the_centre() {

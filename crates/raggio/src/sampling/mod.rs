@@ -1,5 +1,6 @@
 //! Sample patterns inside a pixel (RTFGU ch. 4–5) and the random numbers behind them.
 
+pub mod distribution;
 mod hammersley;
 mod jittered;
 pub mod mapping;

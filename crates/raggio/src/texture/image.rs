@@ -47,6 +47,7 @@ impl ImageMap {
         match ext.as_str() {
             "exr" => Self::load_exr(path, max_texels),
             "png" => Self::load_png(path, max_texels),
+            "hdr" => Self::load_hdr(path, max_texels),
             _ => Err(LoadError::Format),
         }
         .map_err(|e| ImageError {
@@ -67,7 +68,7 @@ impl ImageMap {
                 "{shown}: texel ({x}, {y}) is {value}: texels must be finite numbers"
             ),
             LoadError::Empty => format!("{shown}: empty image"),
-            LoadError::Format => format!("{shown}: unknown image format (use .png or .exr)"),
+            LoadError::Format => format!("{shown}: unknown image format (use .png, .exr or .hdr)"),
         }})
     }
 
@@ -105,6 +106,35 @@ impl ImageMap {
             // conversion.
             other => fill(&mut texels, other.to_rgb32f().as_raw(), 3, srgb_to_linear),
         }
+        ImageMap::from_texels(width, height, texels).ok_or(LoadError::Empty)
+    }
+
+    /// A Radiance RGBE (`.hdr`) file through `image`'s decoder, whose texels are linear
+    /// radiance (the RGBE mantissas times 2^(E − 136), Ward's "Real Pixels", Graphics
+    /// Gems II): used as they are, like an EXR's.
+    fn load_hdr(path: &Path, max_texels: u64) -> Result<ImageMap, LoadError> {
+        use image::codecs::hdr::HdrDecoder;
+        use image::ImageDecoder;
+        let file = std::io::BufReader::new(input::open(path, Kind::IMAGE)?);
+        // The header alone is read here, so the size is checked before any texel is.
+        let decoder = HdrDecoder::new(file).map_err(LoadError::decode)?;
+        let (width, height) = decoder.dimensions();
+        check_size(width, height, max_texels)?;
+        let bytes = usize::try_from(decoder.total_bytes())
+            .map_err(|_| LoadError::Memory { width, height })?;
+        let mut raw: Vec<u8> = Vec::new();
+        raw.try_reserve_exact(bytes)
+            .map_err(|_| LoadError::Memory { width, height })?;
+        raw.resize(bytes, 0);
+        decoder.read_image(&mut raw).map_err(LoadError::decode)?;
+        let mut texels = reserve(width, height)?;
+        // The decoder's buffer is Rgb32F, in native byte order.
+        let f = |b: &[u8]| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]);
+        texels.extend(
+            raw.chunks_exact(12)
+                .map(|t| [f(&t[0..4]), f(&t[4..8]), f(&t[8..12])]),
+        );
+        radiance_texels(&mut texels, width)?;
         ImageMap::from_texels(width, height, texels).ok_or(LoadError::Empty)
     }
 
@@ -337,6 +367,45 @@ mod tests {
         let img = ImageMap::load(&png).unwrap();
         assert!((img.texel(1, 0).r - 0.25).abs() < 0.01 && img.texel(1, 0).g == 1.0);
         assert!(ImageMap::load(&dir.join("missing.png")).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn radiance_hdr_files_load_with_their_texel_values() {
+        // A 3 × 2 RGBE file written byte by byte (flat scanlines, as for widths below
+        // 8): each texel is (r, g, b, e) with value m · 2^(e − 136) (Ward, "Real
+        // Pixels"), so (128, 64, 32, 129) is (1, ½, ¼) and (192, 96, 48, 130) is
+        // (3, 1.5, 0.75); e = 0 is black.
+        let dir = std::env::temp_dir().join(format!("raggio-hdr-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 3\n".to_vec();
+        let texels: [[u8; 4]; 6] = [
+            [128, 64, 32, 129],
+            [192, 96, 48, 130],
+            [0, 0, 0, 0],
+            [128, 128, 128, 137],
+            [255, 0, 1, 128],
+            [128, 0, 0, 120],
+        ];
+        for t in texels {
+            bytes.extend_from_slice(&t);
+        }
+        let path = dir.join("t.hdr");
+        std::fs::write(&path, &bytes).unwrap();
+        let img = ImageMap::load(&path).unwrap();
+        assert_eq!((img.width(), img.height()), (3, 2));
+        assert_eq!(img.texel(0, 0), Color::new(1.0, 0.5, 0.25));
+        assert_eq!(img.texel(1, 0), Color::new(3.0, 1.5, 0.75));
+        assert_eq!(img.texel(2, 0), Color::BLACK);
+        assert_eq!(img.texel(0, 1), Color::splat(256.0));
+        assert_eq!(img.texel(1, 1), Color::new(255.0 / 256.0, 0.0, 1.0 / 256.0));
+        assert_eq!(img.texel(2, 1), Color::new(1.0 / 512.0, 0.0, 0.0));
+        // Over the texel budget: refused from the header.
+        let e = ImageMap::load_within(&path, 5).unwrap_err();
+        assert!(e.over_budget, "{}", e.message);
+        // A truncated file is an error, not a panic.
+        std::fs::write(&path, &bytes[..bytes.len() - 3]).unwrap();
+        assert!(ImageMap::load(&path).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

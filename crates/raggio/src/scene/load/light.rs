@@ -1,5 +1,5 @@
-//! `[[lights]]`: ambient, point, directional, area and environment lights, and the
-//! ambient occluder.
+//! `[[lights]]`: ambient, point, spot, directional, area and environment lights, and
+//! the ambient occluder.
 
 use super::object::{disk, rectangle};
 use super::texture::image_map;
@@ -8,6 +8,7 @@ use crate::color::Color;
 use crate::geometry::{Geometry, Sphere};
 use crate::light::{
     AmbientOcclusion, AreaLight, Directional, Emitter, Environment, Falloff, Light, PointLight,
+    SpotLight,
 };
 use crate::material::{Emissive, Material};
 use crate::scene::node::Node;
@@ -26,6 +27,7 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
         &[
             "ambient",
             "point",
+            "spot",
             "directional",
             "area",
             "environment",
@@ -40,6 +42,17 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
             "intensity",
             "position",
             "falloff",
+            "shadows",
+        ],
+        "spot" => &[
+            "type",
+            "color",
+            "intensity",
+            "position",
+            "look_at",
+            "direction",
+            "cutoff_angle",
+            "beam_width",
             "shadows",
         ],
         "area" => &["type", "color", "intensity", "shape", "samples"],
@@ -71,6 +84,9 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
             },
             shadows,
         })),
+        "spot" => world
+            .lights
+            .push(Light::Spot(spot(&f, node, color, intensity, shadows)?)),
         "area" => {
             let shape_node = f.get("shape").ok_or_else(|| f.missing("shape"))?;
             let shape = emitter(file, &join(path, "shape"), shape_node)?;
@@ -110,12 +126,7 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
                     Some(img)
                 }
             };
-            let env = Environment {
-                color,
-                intensity,
-                image,
-                samples,
-            };
+            let env = Environment::new(color, intensity, image, samples);
             world.environment = Some(env.clone());
             world.lights.push(Light::Environment(env));
         }
@@ -153,6 +164,59 @@ pub(super) fn light(file: &Source, path: &str, node: &Node, world: &mut World) -
         })),
     }
     Ok(())
+}
+
+/// A `spot` light, with Mitsuba 3's parameters (`src/emitters/spot.cpp`): the axis
+/// from `position` towards `look_at`, or along `direction`; `cutoff_angle` (degrees,
+/// default 20) and `beam_width` (default ¾ of the cutoff).
+fn spot(f: &Fields, node: &Node, color: Color, intensity: f64, shadows: bool) -> Result<SpotLight> {
+    let position = f.required("position", f.vec3("position")?)?;
+    let direction = match (f.vec3("look_at")?, f.direction("direction")?) {
+        (Some(_), Some(_)) => {
+            return Err(f.error(
+                "direction",
+                f.get("direction").unwrap_or(node),
+                "give either `look_at` or `direction`, not both",
+            ))
+        }
+        (Some(target), None) => match (target - position).try_normalize() {
+            Some(d) => d,
+            None => {
+                return Err(f.error(
+                    "look_at",
+                    f.get("look_at").unwrap_or(node),
+                    "must differ from `position`",
+                ))
+            }
+        },
+        (None, Some(d)) => d.normalize(),
+        (None, None) => return Err(f.missing("look_at")),
+    };
+    let cutoff = f.positive("cutoff_angle")?.unwrap_or(20.0);
+    if cutoff > 180.0 {
+        return Err(f.error(
+            "cutoff_angle",
+            f.get("cutoff_angle").unwrap_or(node),
+            format!("must be at most 180 degrees, found {cutoff}"),
+        ));
+    }
+    let beam = f.non_negative("beam_width")?.unwrap_or(cutoff * 0.75);
+    if beam > cutoff {
+        return Err(f.error(
+            "beam_width",
+            f.get("beam_width").unwrap_or(node),
+            format!("must not exceed `cutoff_angle` ({cutoff}), found {beam}"),
+        ));
+    }
+    Ok(SpotLight {
+        position,
+        direction,
+        color,
+        intensity,
+        cutoff: cutoff.to_radians(),
+        beam_width: beam.to_radians(),
+        shadows,
+    })
 }
 
 /// An area light's `shape` table.

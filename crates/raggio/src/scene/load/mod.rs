@@ -95,6 +95,7 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         shapes: &shapes,
         materials: &mut world.materials,
         out: &mut world.objects,
+        lights: &mut world.lights,
     };
     for (i, o) in array_of_tables(&top, "objects", objects)?
         .iter()

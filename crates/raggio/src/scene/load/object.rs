@@ -4,10 +4,12 @@
 use super::mesh::{self, MeshCache};
 use super::names::Names;
 use super::{material::material, transform::transform, type_of, Result};
+use crate::color::Color;
 use crate::geometry::{
     AaBox, Annulus, Cone, Cylinder, Disk, Geometry, Instance, Plane, Rectangle, Sphere, Torus,
     Triangle,
 };
+use crate::light::{Light, ShapeLight, ShapeSampler};
 use crate::material::{Material, Matte};
 use crate::math::Transform;
 use crate::scene::node::{Node, Value};
@@ -89,12 +91,49 @@ pub(super) struct Ctx<'a> {
     pub(super) shapes: &'a Shapes<'a>,
     pub(super) materials: &'a mut Vec<Material>,
     pub(super) out: &'a mut Vec<Object>,
+    /// Where the lights of objects with `emission` go.
+    pub(super) lights: &'a mut Vec<Light>,
 }
 
 /// Reads one `[[objects]]` entry, appending it to `ctx.out` (a compound appends all its
 /// members, flattened).
 pub(super) fn object(ctx: &mut Ctx, path: &str, node: &Node) -> Result<()> {
-    object_in(ctx, path, node, None, None)
+    object_in(ctx, path, node, None, None, None)
+}
+
+/// The object's `emission`, or the enclosing group's; `None` for none or black.
+fn emission_of(f: &Fields, inherited: Option<Color>) -> Result<Option<Color>> {
+    Ok(f.color("emission")?
+        .or(inherited)
+        .filter(|c| c.r > 0.0 || c.g > 0.0 || c.b > 0.0))
+}
+
+/// Appends the object, and its light when it has `emission` (pbrt-v4 §12.2.1: a
+/// diffuse area light over the shape; Mitsuba 3's `area` emitter on a shape).
+fn push(
+    ctx: &mut Ctx,
+    f: &Fields,
+    node: &Node,
+    geometry: Geometry,
+    material: usize,
+    emission: Option<Color>,
+) -> Result<()> {
+    if let Some(radiance) = emission {
+        let Some(sampler) = ShapeSampler::new(&geometry) else {
+            return Err(f.error(
+                "emission",
+                f.get("emission").unwrap_or(node),
+                "an infinite plane cannot emit (it would have infinite power): use a rectangle or a disk",
+            ));
+        };
+        ctx.lights.push(Light::Shape(ShapeLight {
+            object: ctx.out.len(),
+            radiance,
+            sampler,
+        }));
+    }
+    ctx.out.push(Object { geometry, material });
+    Ok(())
 }
 
 /// `parent` is the transform of the enclosing groups, applied after the object's own;
@@ -105,6 +144,7 @@ fn object_in(
     node: &Node,
     parent: Option<&Transform>,
     inherited: Option<usize>,
+    inherited_emission: Option<Color>,
 ) -> Result<()> {
     let file = ctx.file;
     let is_named = matches!(&node.value, Value::Table(e) if e.iter().any(|(k, _, _)| k == "shape"));
@@ -113,7 +153,7 @@ fn object_in(
             file,
             path,
             node,
-            &["shape", "name", "material", "transform"],
+            &["shape", "name", "material", "transform", "emission"],
         )?;
         f.str("name")?;
         let name = f.required("shape", f.str("shape")?)?;
@@ -132,8 +172,8 @@ fn object_in(
             None => (*shared).clone(),
         };
         let material = material_of(ctx, &f, path, node, inherited)?;
-        ctx.out.push(Object { geometry, material });
-        return Ok(());
+        let emission = emission_of(&f, inherited_emission)?;
+        return push(ctx, &f, node, geometry, material, emission);
     }
     let mut kinds = SHAPES.to_vec();
     kinds.push("compound");
@@ -143,8 +183,16 @@ fn object_in(
             file,
             path,
             node,
-            &["type", "name", "material", "transform", "objects"],
+            &[
+                "type",
+                "name",
+                "material",
+                "transform",
+                "objects",
+                "emission",
+            ],
         )?;
+        let emission = f.color("emission")?.or(inherited_emission);
         f.str("name")?;
         let t = compose(transform(file, &f)?, parent);
         let default = match f.get("material") {
@@ -163,22 +211,29 @@ fn object_in(
             ));
         };
         for (i, m) in items.iter().enumerate() {
-            object_in(ctx, &format!("{path}.objects[{i}]"), m, t.as_ref(), default)?;
+            object_in(
+                ctx,
+                &format!("{path}.objects[{i}]"),
+                m,
+                t.as_ref(),
+                default,
+                emission,
+            )?;
         }
         return Ok(());
     }
     let mut allowed = keys(&kind).to_vec();
-    allowed.extend(["name", "material", "transform"]);
+    allowed.extend(["name", "material", "transform", "emission"]);
     let f = Fields::new(file, path, node, &allowed)?;
     f.str("name")?;
+    let emission = emission_of(&f, inherited_emission)?;
     if kind == "mesh" {
-        return mesh_object(ctx, &f, path, node, parent, inherited);
+        return mesh_object(ctx, &f, path, node, parent, inherited, emission);
     }
     let g = shape(&f, &kind, node)?;
     let geometry = place(g, compose(transform(file, &f)?, parent));
     let material = material_of(ctx, &f, path, node, inherited)?;
-    ctx.out.push(Object { geometry, material });
-    Ok(())
+    push(ctx, &f, node, geometry, material, emission)
 }
 
 /// A mesh object: one object per part (OBJ material group). Without a `material` of
@@ -190,6 +245,7 @@ fn mesh_object(
     node: &Node,
     parent: Option<&Transform>,
     inherited: Option<usize>,
+    emission: Option<Color>,
 ) -> Result<()> {
     let parts = mesh::parts(f, node, &mut ctx.shapes.meshes.borrow_mut())?;
     let t = compose(transform(ctx.file, f)?, parent);
@@ -224,7 +280,7 @@ fn mesh_object(
             },
         };
         let geometry = place(Geometry::Mesh(p.mesh), t);
-        ctx.out.push(Object { geometry, material });
+        push(ctx, f, node, geometry, material, emission)?;
     }
     Ok(())
 }
