@@ -352,3 +352,248 @@ fn book_scenes_load_with_their_lights() {
     let ao = Scene::load(&dir.join("lights-ambient-occlusion.toml")).unwrap();
     assert_eq!(ao.world.ambient_occlusion.unwrap().samples, 8);
 }
+
+/// The radiance a white-matte floor point at (1, 0, 0) reflects from a sphere of radius
+/// `r` at (0, 1, 0) emitting `L`, declared as `light` (a `[[lights]]` or `[[objects]]`
+/// entry), under `integrator`.
+fn floor_under_a_sphere(integrator: &str, light: &str) -> f64 {
+    let film = render_text(&format!(
+        r#"
+        [image]
+        width = 1
+        height = 1
+        pixel_size = 1e-4
+        samples = 1024
+        [camera]
+        eye = [1.0, 0.5, 0.0]
+        look_at = [1.0, 0.0, 0.0]
+        up = [0.0, 0.0, -1.0]
+        [integrator]
+        type = "{integrator}"
+        {light}
+        [[objects]]
+        type = "plane"
+        point = [0.0, 0.0, 0.0]
+        normal = [0.0, 1.0, 0.0]
+        material = {{ type = "matte", color = [1.0, 1.0, 1.0] }}
+        "#
+    ));
+    f64::from(film.pixels()[0][0])
+}
+
+#[test]
+fn an_emitting_sphere_lights_the_floor_as_an_area_light_does() {
+    // A sphere wholly above the horizon lights a point as a point source of equal
+    // power at its centre: E = L π r² cos α / D², here D² = 2 and cos α = 1/√2; the
+    // white floor reflects E / π.
+    let (r, l) = (0.25, 4.0);
+    let want = l * r * r * std::f64::consts::FRAC_1_SQRT_2 / 2.0;
+    let object = format!(
+        r#"
+        [[objects]]
+        type = "sphere"
+        center = [0.0, 1.0, 0.0]
+        radius = {r:?}
+        emission = [{l:?}, {l:?}, {l:?}]
+        material = {{ type = "matte", color = [0.0, 0.0, 0.0] }}
+        "#
+    );
+    let area = format!(
+        r#"
+        [[lights]]
+        type = "area"
+        intensity = {l:?}
+        shape = {{ type = "sphere", center = [0.0, 1.0, 0.0], radius = {r:?} }}
+        "#
+    );
+    for integrator in ["raycast", "whitted", "area_lighting"] {
+        let got = floor_under_a_sphere(integrator, &object);
+        // 1024 samples of an estimator whose relative spread is about 10 %: 0.3 %
+        // standard error, so 2 % is over 5 of them.
+        assert!(
+            (got - want).abs() < 0.02 * want,
+            "{integrator}: {got} vs {want}"
+        );
+    }
+    // The book's sphere area light, sampled the same way, agrees.
+    let got = floor_under_a_sphere("area_lighting", &area);
+    assert!(
+        (got - want).abs() < 0.02 * want,
+        "area light: {got} vs {want}"
+    );
+}
+
+#[test]
+fn emission_is_seen_from_the_front_only_on_top_of_the_material() {
+    // Looking down at a rectangle: facing up (a × b = +y) it shows its emission plus
+    // its flat material's colour; facing down only the colour.
+    for (z0, b, want) in [
+        (1.0, "[0.0, 0.0, -2.0]", [2.5, 1.5, 0.5]),
+        (-1.0, "[0.0, 0.0, 2.0]", [0.5, 0.5, 0.5]),
+    ] {
+        let film = render_text(&format!(
+            r#"
+            [image]
+            width = 2
+            height = 2
+            pixel_size = 0.1
+            {camera}
+            [[objects]]
+            type = "rectangle"
+            p0 = [-1.0, 0.0, {z0:?}]
+            a = [2.0, 0.0, 0.0]
+            b = {b}
+            emission = [2.0, 1.0, 0.0]
+            material = {{ type = "flat", color = [0.5, 0.5, 0.5] }}
+            "#,
+            camera = camera_down(1.0)
+        ));
+        for px in film.pixels() {
+            for (c, w) in px.iter().zip(want) {
+                assert!((f64::from(*c) - w).abs() < 1e-6, "b = {b}: {px:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn emission_makes_lights_of_objects_and_compound_members() {
+    let scene = Scene::parse(
+        r#"
+        [image]
+        width = 1
+        height = 1
+        [[lights]]
+        type = "area"
+        shape = { type = "disk", center = [0.0, 3.0, 0.0], normal = [0.0, -1.0, 0.0], radius = 1.0 }
+        [[objects]]
+        type = "sphere"
+        center = [0.0, 0.0, 0.0]
+        radius = 1.0
+        material = { type = "matte", color = [1.0, 1.0, 1.0] }
+        [[objects]]
+        type = "compound"
+        emission = [1.0, 1.0, 1.0]
+        material = { type = "matte", color = [1.0, 1.0, 1.0] }
+        transform = [{ translate = [0.0, 2.0, 0.0] }]
+        objects = [
+            { type = "box", min = [0.0, 0.0, 0.0], max = [1.0, 1.0, 1.0] },
+            { type = "torus", swept_radius = 1.0, tube_radius = 0.2, emission = [0.0, 0.0, 0.0] },
+            { type = "triangle", v0 = [0.0, 0.0, 0.0], v1 = [1.0, 0.0, 0.0], v2 = [0.0, 1.0, 0.0], emission = [3.0, 0.0, 0.0] },
+        ]
+        "#,
+        Syntax::Toml,
+        "test.toml",
+    )
+    .unwrap();
+    let w = &scene.world;
+    // The area light's disk (object 0), the box (2) and the triangle (4) are lights;
+    // the plain sphere and the torus, whose black emission overrides the group's, are
+    // not.
+    assert_eq!(w.lights.len(), 3);
+    let lights: Vec<Option<usize>> = (0..w.objects().len())
+        .map(|o| w.light_of_object(o))
+        .collect();
+    assert_eq!(lights, [Some(0), None, Some(1), None, Some(2)]);
+    assert!(w.light_sampler().pmf(2) > 0.0);
+}
+
+#[test]
+fn bad_emission_and_spot_keys_are_loader_errors() {
+    let cases = [
+        (
+            r#"[[objects]]
+            type = "plane"
+            point = [0.0, 0.0, 0.0]
+            normal = [0.0, 1.0, 0.0]
+            emission = [1.0, 1.0, 1.0]
+            material = { type = "matte", color = [1.0, 1.0, 1.0] }"#,
+            "objects[0].emission",
+        ),
+        (
+            r#"[[objects]]
+            type = "sphere"
+            center = [0.0, 0.0, 0.0]
+            radius = 1.0
+            emission = [1.0, -1.0, 1.0]
+            material = { type = "matte", color = [1.0, 1.0, 1.0] }"#,
+            "objects[0].emission",
+        ),
+        (
+            r#"[[lights]]
+            type = "spot"
+            position = [0.0, 1.0, 0.0]
+            direction = [0.0, -1.0, 0.0]
+            cutoff_angle = 10.0
+            beam_width = 20.0"#,
+            "lights[0].beam_width",
+        ),
+        (
+            r#"[[lights]]
+            type = "spot"
+            position = [0.0, 1.0, 0.0]
+            look_at = [0.0, 1.0, 0.0]"#,
+            "lights[0].look_at",
+        ),
+        (
+            r#"[[lights]]
+            type = "spot"
+            position = [0.0, 1.0, 0.0]"#,
+            "lights[0].look_at",
+        ),
+    ];
+    for (text, key) in cases {
+        let text = format!(
+            "[image]\nwidth = 1\nheight = 1\n{text}\n{}",
+            if text.contains("[[objects]]") {
+                ""
+            } else {
+                "[[objects]]\ntype = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = { type = \"matte\", color = [1.0, 1.0, 1.0] }"
+            }
+        );
+        let e = Scene::parse(&text, Syntax::Toml, "test.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && e.contains("test.toml"), "{key}: {e}");
+    }
+}
+
+#[test]
+fn a_spot_light_lights_inside_its_cone_only() {
+    // A spot 2 above the floor, pointing down: on the axis E = I / 4, so the white
+    // floor reflects I / 4π; 30° off the axis, outside a 20° cutoff, nothing.
+    let render_at = |x: f64| {
+        let film = render_text(&format!(
+            r#"
+            [image]
+            width = 1
+            height = 1
+            pixel_size = 1e-4
+            [camera]
+            eye = [{x:?}, 1.0, 0.0]
+            look_at = [{x:?}, 0.0, 0.0]
+            up = [0.0, 0.0, -1.0]
+            [[lights]]
+            type = "spot"
+            position = [0.0, 2.0, 0.0]
+            look_at = [0.0, 0.0, 0.0]
+            intensity = 8.0
+            [[objects]]
+            type = "plane"
+            point = [0.0, 0.0, 0.0]
+            normal = [0.0, 1.0, 0.0]
+            material = {{ type = "matte", color = [1.0, 1.0, 1.0] }}
+            "#
+        ));
+        f64::from(film.pixels()[0][0])
+    };
+    let on_axis = render_at(0.0);
+    assert!((on_axis - 8.0 / 4.0 / PI).abs() < 1e-5, "{on_axis}");
+    assert_eq!(render_at(2.0 * 30f64.to_radians().tan()), 0.0);
+    // Halfway between beam_width (15°) and cutoff (20°): half the intensity, and
+    // the cosine and distance of that point.
+    let t = 17.5f64.to_radians();
+    let got = render_at(2.0 * t.tan());
+    let want = 8.0 * 0.5 * t.cos() / (4.0 / (t.cos() * t.cos())) / PI;
+    assert!((got - want).abs() < 1e-4 * want, "{got} vs {want}");
+}
