@@ -98,6 +98,53 @@ mod tests {
     }
 
     #[test]
+    fn new_lights_are_drawn_in_proportion_to_their_power() {
+        use crate::geometry::{Geometry, Rectangle};
+        use crate::light::{Environment, ShapeLight, ShapeSampler, SpotLight};
+        use crate::texture::ImageMap;
+        use std::f64::consts::PI;
+        use std::sync::Arc;
+        // A 2 × 1 emitting rectangle of radiance 3: Φ = π · 2 · 3 = 6π.
+        let rect = Geometry::Rectangle(Box::new(
+            Rectangle::new(
+                Vec3::ZERO,
+                Vec3::new(2.0, 0.0, 0.0),
+                Vec3::new(0.0, 0.0, 1.0),
+            )
+            .unwrap(),
+        ));
+        let shape = Light::Shape(ShapeLight {
+            object: 0,
+            radiance: Color::splat(3.0),
+            sampler: ShapeSampler::new(&rect).unwrap(),
+        });
+        // A spot of intensity 5 whose cones coincide at 60°: Φ = 2π · 5 · (1 − cos 60°) = 5π.
+        let spot = Light::Spot(SpotLight {
+            position: Vec3::ZERO,
+            direction: -Vec3::Y,
+            color: Color::WHITE,
+            intensity: 5.0,
+            cutoff: 60f64.to_radians(),
+            beam_width: 60f64.to_radians(),
+            shadows: true,
+        });
+        // A map of constant radiance 1/4π² over a scene of radius 1: Φ = 4π · π · L = 1.
+        let img = ImageMap::from_texels(4, 2, vec![[1.0 / (4.0 * PI * PI) as f32; 3]; 8]).unwrap();
+        let env = Light::Environment(Environment::new(Color::WHITE, 1.0, Some(Arc::new(img)), 1));
+        let s = PowerLightSampler::new(&[shape, spot, point(0.25 / PI), env], 1.0);
+        let phi = [6.0 * PI, 5.0 * PI, 1.0, 1.0];
+        let total: f64 = phi.iter().sum();
+        for (i, p) in phi.iter().enumerate() {
+            assert!(
+                (s.pmf(i) - p / total).abs() < 1e-7,
+                "light {i}: {} vs {}",
+                s.pmf(i),
+                p / total
+            );
+        }
+    }
+
+    #[test]
     fn powerless_lights_are_drawn_uniformly() {
         let s = PowerLightSampler::new(&[point(0.0), point(0.0)], 1.0);
         assert_eq!(s.pmf(0), 0.5);
