@@ -36,8 +36,8 @@ pub enum ShapeSampler {
     Area {
         /// The surface in its own space.
         surface: AreaSurface,
-        /// Object to world, for instances.
-        transform: Option<Transform>,
+        /// Object to world, for instances (boxed: two matrices).
+        transform: Option<Box<Transform>>,
     },
 }
 
@@ -347,7 +347,7 @@ impl ShapeSampler {
             Geometry::Sphere(s) => Some(ShapeSampler::SphereCone(*s)),
             Geometry::Instance(i) => Some(ShapeSampler::Area {
                 surface: AreaSurface::of(&i.shape)?,
-                transform: Some(i.transform),
+                transform: Some(Box::new(i.transform)),
             }),
             _ => Some(ShapeSampler::Area {
                 surface: AreaSurface::of(g)?,
