@@ -44,7 +44,7 @@ impl Kind {
         what: "mesh files",
         cap: 2048 * MIB,
     };
-    /// An image file (PNG or OpenEXR), read as a stream; its texels are also counted
+    /// An image file (PNG, OpenEXR or Radiance HDR), read as a stream; its texels are also counted
     /// against the texel budget before they are decoded.
     pub const IMAGE: Kind = Kind {
         what: "image files",

@@ -597,3 +597,51 @@ fn a_spot_light_lights_inside_its_cone_only() {
     let want = 8.0 * 0.5 * t.cos() / (4.0 / (t.cos() * t.cos())) / PI;
     assert!((got - want).abs() < 1e-4 * want, "{got} vs {want}");
 }
+
+#[test]
+fn hdr_maps_light_environments_and_texture_surfaces() {
+    // A 2 × 1 RGBE file: (2, 0, 0) and (0, 0, 4) (mantissa 128 with exponents 130, 131).
+    // As the environment, rays along −z see the mix at u = ½ as with the EXR above; as a
+    // flat image texture on a sphere the map's colours are seen.
+    let dir = std::env::temp_dir().join(format!("raggio-hdr-env-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n".to_vec();
+    bytes.extend_from_slice(&[128, 0, 0, 130, 0, 0, 128, 131]);
+    std::fs::write(dir.join("env.hdr"), &bytes).unwrap();
+    let text = r#"
+        [image]
+        width = 2
+        height = 2
+        [[lights]]
+        type = "environment"
+        image = "env.hdr"
+        intensity = 0.5
+        [[objects]]
+        type = "sphere"
+        center = [100.0, 0.0, 0.0]
+        radius = 1.0
+        material = { type = "flat", color = { type = "image", file = "env.hdr" } }
+        "#;
+    let source = raggio::scene::Source::new("env.toml", dir.clone());
+    let scene = Scene::parse_source(text, Syntax::Toml, &source).unwrap();
+    let out = render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
+        .unwrap()
+        .film;
+    for px in out.pixels() {
+        assert_eq!(*px, [0.5, 0.0, 1.0]);
+    }
+    // The sphere in view, its front (normal +z, u = v = ½) reads the same mix, (1, 0, 2).
+    let text = text
+        .replace("center = [100.0, 0.0, 0.0]", "center = [0.0, 0.0, 0.0]")
+        .replace("height = 2", "height = 2\n        pixel_size = 1e-4");
+    let scene = Scene::parse_source(&text, Syntax::Toml, &source).unwrap();
+    let out = render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
+        .unwrap()
+        .film;
+    for px in out.pixels() {
+        for (c, want) in px.iter().zip([1.0, 0.0, 2.0]) {
+            assert!((f64::from(*c) - want).abs() < 1e-3, "{px:?}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
