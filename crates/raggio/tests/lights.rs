@@ -645,3 +645,50 @@ fn hdr_maps_light_environments_and_texture_surfaces() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// FNV-1a over the bits of every pixel of the book's scene `name`, rendered at 80 × 60
+/// (the middle of its view) with 4 samples per pixel, under the integrator of the scene
+/// and under `raycast`.
+fn book_scene_hash(name: &str) -> [u64; 2] {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/book");
+    let mut scene = Scene::load(&dir.join(name)).unwrap();
+    scene.image.width = 80;
+    scene.image.height = 60;
+    scene.image.samples = 4;
+    let mut out = [0; 2];
+    for (k, slot) in out.iter_mut().enumerate() {
+        if k == 1 {
+            scene.integrator = raggio::integrator::Integrator::RayCast;
+        }
+        let film = render(&scene, &RenderOptions::default(), &|_| Flow::Continue)
+            .unwrap()
+            .film;
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for px in film.pixels() {
+            for c in px {
+                for b in c.to_bits().to_le_bytes() {
+                    h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        *slot = h;
+    }
+    out
+}
+
+// The hashes depend on the platform's libm (sin, cos, powf), so they are checked where
+// they were recorded.
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[test]
+fn book_light_scenes_render_bit_for_bit_as_before_emission_and_spot_lights() {
+    // The hashes of these renders at the commit before emitting objects, spot lights
+    // and environment importance sampling (e666e26), recorded by running this test on
+    // that commit's library: the book's area lights and environment light keep their
+    // images exactly.
+    let got = ["lights-area.toml", "lights-environment.toml"].map(book_scene_hash);
+    let want = [
+        [0xe988_56e1_caaa_d802, 0xc170_0917_0555_e574],
+        [0x354d_a392_8da1_2783, 0x3b99_d46c_eab4_d5f3],
+    ];
+    assert_eq!(got, want, "{got:#x?}");
+}
