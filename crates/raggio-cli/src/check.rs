@@ -8,7 +8,7 @@ use raggio::film::Transfer;
 use raggio::filter::Reconstruct;
 use raggio::geometry::Geometry;
 use raggio::integrator::Integrator;
-use raggio::light::{Emitter, Falloff, Light};
+use raggio::light::{Emitter, Falloff, Illuminate, Light};
 use raggio::material::Material;
 use raggio::math::Vec3;
 use raggio::scene::{Limits, Scene};
@@ -209,6 +209,22 @@ fn summary(path: &Path, scene: &Scene) -> String {
                 c(e.color),
                 e.intensity,
                 e.samples
+            ),
+            Light::Shape(s) => format!(
+                "emission of object {}, radiance {}, power {:.4}",
+                s.object,
+                c(s.radiance),
+                s.power(1.0)
+            ),
+            Light::Spot(s) => format!(
+                "spot at {} along {}, colour {} × {}, cutoff {}°, beam {}°{}",
+                v(s.position),
+                v(s.direction),
+                c(s.color),
+                s.intensity,
+                s.cutoff.to_degrees(),
+                s.beam_width.to_degrees(),
+                if s.shadows { ", shadows" } else { "" }
             ),
         };
         out += &format!("{label}{line}\n");
