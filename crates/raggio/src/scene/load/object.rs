@@ -120,10 +120,18 @@ fn push(
 ) -> Result<()> {
     if let Some(radiance) = emission {
         let Some(sampler) = ShapeSampler::new(&geometry) else {
+            let plane = match &geometry {
+                Geometry::Instance(i) => matches!(*i.shape, Geometry::Plane(_)),
+                g => matches!(g, Geometry::Plane(_)),
+            };
             return Err(f.error(
                 "emission",
                 f.get("emission").unwrap_or(node),
-                "an infinite plane cannot emit (it would have infinite power): use a rectangle or a disk",
+                if plane {
+                    "an infinite plane cannot emit (it would have infinite power): use a rectangle or a disk"
+                } else {
+                    "the shape has no area to emit from"
+                },
             ));
         };
         ctx.lights.push(Light::Shape(ShapeLight {
