@@ -5,7 +5,7 @@ use crate::accel::{Customs, MeshAccel, MeshPart, CUSTOM_HIT};
 use crate::color::Color;
 use crate::geometry::{Geometry, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
-use crate::light::{AmbientOcclusion, Environment, Light, PowerLightSampler};
+use crate::light::{AmbientOcclusion, Emitter, Environment, Light, PowerLightSampler};
 use crate::material::Material;
 use crate::math::lanes::{dispatch, Lanes, Mask, WithLanes, MAX_LANES};
 use crate::math::{Aabb, Point3, Vec3};
@@ -483,10 +483,25 @@ impl World {
     /// The index in [`World::lights`] of the area light whose surface is object
     /// `object`, if it is one: for multiple importance sampling of a BSDF-sampled ray
     /// that hits an emitter.
-    #[inline]
+    ///
+    /// A `[[lights]] type = "area"` is loaded as a [`Light::Area`] and an emissive
+    /// object of the same shape; that object is the light's when its material is
+    /// emissive and its geometry is the light's shape. Asked only where a path finds
+    /// emission, so the search over the lights is not on the path of every hit.
     pub fn light_of_object(&self, object: usize) -> Option<usize> {
-        let _ = object;
-        None
+        let o = self.objects.get(object)?;
+        if !matches!(self.materials.get(o.material), Some(Material::Emissive(_))) {
+            return None;
+        }
+        self.lights.iter().position(|l| match (l, &o.geometry) {
+            (Light::Area(a), g) => match (&a.shape, g) {
+                (Emitter::Rectangle(r), Geometry::Rectangle(b)) => r == b.as_ref(),
+                (Emitter::Disk(d), Geometry::Disk(b)) => d == b.as_ref(),
+                (Emitter::Sphere(s), Geometry::Sphere(b)) => s == b,
+                _ => false,
+            },
+            _ => false,
+        })
     }
 
     /// Appends one object and rebuilds the index: for adding a few objects to a built
