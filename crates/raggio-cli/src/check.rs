@@ -213,10 +213,22 @@ fn summary(path: &Path, scene: &Scene) -> String {
         };
         out += &format!("{label}{line}\n");
     }
-    out += &format!("  ambient     {}\n", c(w.ambient));
+    // The physically based integrators take light from lights and emitters only.
+    let unlit = match scene.integrator {
+        Integrator::Path { .. } | Integrator::Direct { .. } => {
+            format!(" (ignored by {})", scene.integrator.name())
+        }
+        _ => String::new(),
+    };
+    let ambient_unlit = if w.ambient.is_black() {
+        ""
+    } else {
+        unlit.as_str()
+    };
+    out += &format!("  ambient     {}{ambient_unlit}\n", c(w.ambient));
     if let Some(ao) = &w.ambient_occlusion {
         out += &format!(
-            "  occlusion   {} × {}, min amount {}, {} ray(s)\n",
+            "  occlusion   {} × {}, min amount {}, {} ray(s){unlit}\n",
             c(ao.color),
             ao.intensity,
             ao.min_amount,
@@ -233,6 +245,16 @@ fn summary(path: &Path, scene: &Scene) -> String {
 fn integrator(i: Integrator) -> String {
     match i {
         Integrator::RayCast => i.name().to_string(),
+        Integrator::Path {
+            max_depth,
+            rr_depth,
+        } => format!(
+            "path, max depth {max_depth} bounce(s), Russian roulette from bounce {rr_depth}"
+        ),
+        Integrator::Direct {
+            emitter_samples,
+            bsdf_samples,
+        } => format!("direct, {emitter_samples} emitter sample(s), {bsdf_samples} BSDF sample(s)"),
         _ => format!("{}, max depth {}", i.name(), i.max_depth()),
     }
 }

@@ -636,13 +636,23 @@ mod tests {
             Integrator::RayCast,
             Integrator::Whitted { max_depth: 3 },
             Integrator::AreaLighting { max_depth: 3 },
+            Integrator::Path {
+                max_depth: 3,
+                rr_depth: 2,
+            },
+            Integrator::Direct {
+                emitter_samples: 2,
+                bsdf_samples: 1,
+            },
         ];
         // A new integrator is a compile error here until it is added to the list above.
         for i in integrators {
             match i {
                 Integrator::RayCast
                 | Integrator::Whitted { .. }
-                | Integrator::AreaLighting { .. } => {}
+                | Integrator::AreaLighting { .. }
+                | Integrator::Path { .. }
+                | Integrator::Direct { .. } => {}
             }
         }
         let area = seed_scene("multiple-objects-direct.toml")
@@ -692,14 +702,16 @@ shape = { type = "sphere", center = [-40.0, 120.0, 120.0], radius = 30.0 }
             }
         }
         // The last scene tells the integrators apart (the mirror, the area light's
-        // samples), so the comparison can fail.
-        let n = images.len();
-        assert_ne!(images[n - 3], images[n - 2], "ray casting against Whitted");
-        assert_ne!(
-            images[n - 2],
-            images[n - 1],
-            "Whitted against area lighting"
-        );
+        // samples, indirect light, multiple importance sampling), so the comparison
+        // can fail.
+        let last = &images[images.len() - integrators.len()..];
+        for (a, b) in (0..last.len()).flat_map(|a| (a + 1..last.len()).map(move |b| (a, b))) {
+            assert_ne!(
+                last[a], last[b],
+                "{:?} against {:?}",
+                integrators[a], integrators[b]
+            );
+        }
     }
 
     /// A camera with a lens draws its lens samples from the pixel's stream between the

@@ -16,8 +16,10 @@ use crate::sampling::mapping::hemisphere_cosine_power;
 use crate::sampling::Pcg32;
 use crate::world::{offset_ray_origin, World};
 
+mod direct;
 mod lit_packets;
 mod packets;
+mod path;
 mod primaries;
 
 pub use primaries::Primaries;
@@ -42,6 +44,26 @@ pub enum Integrator {
         /// The most secondary bounces along one path.
         max_depth: u32,
     },
+    /// Path tracing (pbrt-v4 §13.4, `PathIntegrator`; Mitsuba 3's `path`): next-event
+    /// estimation and BSDF sampling at every vertex, combined by the power heuristic,
+    /// and Russian roulette (`integrator/path.rs`). Works with BSDFs and the lights'
+    /// pdfs only: ambient light and ambient occlusion are not light here.
+    Path {
+        /// The most bounces along a path: 1 is direct lighting (pbrt-v4's `maxdepth`;
+        /// Mitsuba's `max_depth` is this + 1).
+        max_depth: u32,
+        /// The bounce after which Russian roulette may end a path (Mitsuba's
+        /// `rr_depth`).
+        rr_depth: u32,
+    },
+    /// Direct lighting by multiple importance sampling (Mitsuba 3's `direct`,
+    /// `integrator/direct.rs`).
+    Direct {
+        /// Light samples per shading point.
+        emitter_samples: u32,
+        /// BSDF samples per shading point.
+        bsdf_samples: u32,
+    },
 }
 
 impl Integrator {
@@ -51,6 +73,8 @@ impl Integrator {
             Integrator::RayCast => "raycast",
             Integrator::Whitted { .. } => "whitted",
             Integrator::AreaLighting { .. } => "area_lighting",
+            Integrator::Path { .. } => "path",
+            Integrator::Direct { .. } => "direct",
         }
     }
 
@@ -73,14 +97,20 @@ impl Integrator {
             Integrator::RayCast | Integrator::Whitted { .. } | Integrator::AreaLighting { .. } => {
                 true
             }
+            // Multiple importance sampling and indirect light: never the packets.
+            Integrator::Path { .. } | Integrator::Direct { .. } => false,
         }
     }
 
-    /// The most secondary bounces this integrator follows (0 for ray casting).
+    /// The most secondary bounces this integrator follows (0 for ray casting, 1 for
+    /// direct lighting, whose BSDF samples are one bounce).
     pub fn max_depth(self) -> u32 {
         match self {
             Integrator::RayCast => 0,
-            Integrator::Whitted { max_depth } | Integrator::AreaLighting { max_depth } => max_depth,
+            Integrator::Whitted { max_depth }
+            | Integrator::AreaLighting { max_depth }
+            | Integrator::Path { max_depth, .. } => max_depth,
+            Integrator::Direct { .. } => 1,
         }
     }
 }
@@ -142,7 +172,17 @@ impl<'a> Tracer<'a> {
         self.depth = 0;
         self.secondary_left = MAX_SECONDARY_RAYS;
         self.stats.count(RayKind::Primary);
-        self.shade_nearest(ray, nearest).0
+        match self.integrator {
+            Integrator::Path {
+                max_depth,
+                rr_depth,
+            } => path::radiance(self, ray, nearest, max_depth, rr_depth),
+            Integrator::Direct {
+                emitter_samples,
+                bsdf_samples,
+            } => direct::radiance(self, ray, nearest, emitter_samples, bsdf_samples),
+            _ => self.shade_nearest(ray, nearest).0,
+        }
     }
 
     /// The radiance arriving along a reflected or refracted ray, one bounce deeper, or
