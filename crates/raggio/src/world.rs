@@ -537,10 +537,11 @@ impl World {
         self.lights.iter().any(|l| matches!(l, Light::Shape(_)))
     }
 
-    /// The index in [`World::lights`] of the area light whose surface is object
-    /// `object`, if it is one: for multiple importance sampling of a BSDF-sampled ray
-    /// that hits an emitter.
-    #[inline]
+    /// The index in [`World::lights`] of the light whose surface is object `object`,
+    /// if it is one (an emitting object's, or the area light's whose emissive object of
+    /// the same shape the loader added): for multiple importance sampling of a
+    /// BSDF-sampled ray that hits an emitter. Looked up in the map
+    /// [`World::update_lights`] builds.
     pub fn light_of_object(&self, object: usize) -> Option<usize> {
         match self.object_lights.get(object) {
             Some(&i) if i != u32::MAX => Some(i as usize),
