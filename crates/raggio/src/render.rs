@@ -5,19 +5,32 @@
 //! pixel's samples depend only on the seed and the pixel's index, and each pixel sums its
 //! samples in a fixed order, so the bytes of the image do not depend on the number of
 //! threads or the order in which tiles finish.
+//!
+//! A render is one pass of the scene's samples per pixel, or several
+//! ([`render_passes`]): progressive rendering. Pass k (from 0) draws pixel i's random
+//! stream k·N + i of the seed (N: the film's pixels), so pass 0 is the one-pass render
+//! and every pass is independent of the others and of how many follow; the image is
+//! the mean of the passes, summed in pass order, so it depends only on the number of
+//! passes, not on the time they took.
+//!
+//! The arbitrary output variables the scene asks for ([`crate::film::Aov`]) are
+//! computed from each camera sample's first hit and averaged per pixel with the
+//! colour's weights, so that they line up with the image.
 
-use crate::camera::{AnyCamera, Camera, CameraSample};
+use crate::camera::{AnyCamera, Camera, CameraSample, ViewPlane};
 use crate::color::Color;
-use crate::film::{Film, FilmError};
+use crate::film::{Aov, Film, FilmError};
 use crate::filter::{Filter, Reconstruct};
 use crate::integrator::{Primaries, Tracer};
 use crate::math::lanes::{dispatch, run_on, Isa, Lanes, WithLanes};
 use crate::ray::RayStats;
 use crate::sampling::{Pcg32, Sampler, SamplerKind};
 use crate::scene::Scene;
+use crate::world::World;
 use rayon::prelude::*;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 /// The default side of a square tile, in pixels.
 pub const DEFAULT_TILE_SIZE: u32 = 32;
@@ -83,10 +96,69 @@ pub fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
 /// How far a render has come, passed to the progress callback after each tile.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
-    /// Tiles finished.
+    /// Tiles finished in this pass.
     pub tiles_done: usize,
-    /// Tiles in all.
+    /// Tiles in a pass.
     pub tiles_total: usize,
+    /// The pass being rendered, from 1.
+    pub pass: u32,
+    /// The most passes the render makes, if a number bounds them (`None` when only a
+    /// time limit does).
+    pub passes: Option<u32>,
+}
+
+/// How many passes a render makes ([`render_passes`]): passes are made until `max`
+/// are done or the `time_limit` is reached, whichever comes first, and at least one.
+/// With neither, one pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Passes {
+    /// The most passes; `None` for no bound but the time limit.
+    pub max: Option<u32>,
+    /// The time the render may take, from the call: no pass is started that would,
+    /// at the mean duration of those done, end after it, and a pass still running at
+    /// it is abandoned (its samples are not in the image). The first pass always
+    /// completes.
+    pub time_limit: Option<Duration>,
+}
+
+impl Default for Passes {
+    /// One pass: the render of [`render`].
+    fn default() -> Passes {
+        Passes {
+            max: Some(1),
+            time_limit: None,
+        }
+    }
+}
+
+impl Passes {
+    /// Exactly `n` passes (at least one).
+    pub fn fixed(n: u32) -> Passes {
+        Passes {
+            max: Some(n.max(1)),
+            time_limit: None,
+        }
+    }
+
+    /// As many passes as fit in `limit` (at least one).
+    pub fn timed(limit: Duration) -> Passes {
+        Passes {
+            max: None,
+            time_limit: Some(limit),
+        }
+    }
+}
+
+/// Why a render of several passes stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// All the passes asked for are done.
+    Done,
+    /// The time limit was reached.
+    TimeLimit,
+    /// A callback asked to stop after the first pass was complete: the image is that
+    /// of the passes completed before.
+    Cancelled,
 }
 
 /// What the progress callback asks for.
@@ -94,23 +166,30 @@ pub struct Progress {
 pub enum Flow {
     /// Go on rendering.
     Continue,
-    /// Stop as soon as possible; the render returns [`RenderError::Cancelled`].
+    /// Stop as soon as possible: in the first pass the render returns
+    /// [`RenderError::Cancelled`]; later, the image of the passes completed
+    /// ([`Ended::Cancelled`]).
     Cancel,
 }
 
-/// A finished render.
+/// A finished render, or the state of one after a pass.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rendered {
-    /// The image.
+    /// The image: the mean of the passes completed, with the scene's AOV layers.
     pub film: Film,
-    /// The rays cast, by kind.
+    /// The rays cast, by kind, in the passes completed and the one abandoned, if any
+    /// (the AOVs' own camera rays are not counted: they are not the integrator's).
     pub stats: RayStats,
+    /// The passes completed; the image has `passes ×` the scene's samples per pixel.
+    pub passes: u32,
+    /// Why the render stopped (after the last pass: [`Ended::Done`]).
+    pub ended: Ended,
 }
 
 /// Why a render did not finish.
 #[derive(Debug)]
 pub enum RenderError {
-    /// The progress callback asked to stop.
+    /// The progress callback asked to stop before the first pass was complete.
     Cancelled,
     /// The film could not be allocated.
     Film(FilmError),
@@ -140,15 +219,65 @@ pub fn render_tile(
     out: &mut [[f32; 3]],
     samples: &mut Vec<[f64; 2]>,
 ) -> RayStats {
-    // Dispatch on the camera once per tile, not once per sample: each camera gets its own
-    // copy of the sample loop, with its ray generation inlined.
+    let mut at = TileAt {
+        seed,
+        pass: 0,
+        tile,
+        out,
+        aovs: &mut [],
+    };
+    // The scene's AOVs are not asked for here: a tile of colour only.
+    tile_on_camera(scene, &mut at, samples, false)
+}
+
+/// [`render_tile`] for pass `pass` (from 0; pass 0 is [`render_tile`]'s), with the
+/// scene's AOVs too: `aovs` takes each pixel's AOV channels, in the order of
+/// `scene.image.aovs` (the channels of [`Aov::channels`] each), pixel after pixel.
+pub fn render_tile_pass(
+    scene: &Scene,
+    seed: u64,
+    pass: u32,
+    tile: Tile,
+    out: &mut [[f32; 3]],
+    aovs: &mut [f32],
+    samples: &mut Vec<[f64; 2]>,
+) -> RayStats {
+    let mut at = TileAt {
+        seed,
+        pass,
+        tile,
+        out,
+        aovs,
+    };
+    tile_on_camera(scene, &mut at, samples, true)
+}
+
+/// Where a tile goes and which of its samples are drawn.
+struct TileAt<'a> {
+    seed: u64,
+    pass: u32,
+    tile: Tile,
+    out: &'a mut [[f32; 3]],
+    aovs: &'a mut [f32],
+}
+
+/// Dispatches on the camera once per tile, not once per sample: each camera gets its
+/// own copy of the sample loop, with its ray generation inlined.
+fn tile_on_camera(
+    scene: &Scene,
+    at: &mut TileAt<'_>,
+    samples: &mut Vec<[f64; 2]>,
+    aovs: bool,
+) -> RayStats {
+    let aovs: &[Aov] = if aovs { &scene.image.aovs } else { &[] };
+    let p = Paths::ANY;
     match &scene.camera {
-        AnyCamera::Orthographic(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
-        AnyCamera::Pinhole(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
-        AnyCamera::ThinLens(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
-        AnyCamera::Fisheye(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
-        AnyCamera::Spherical(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
-        AnyCamera::Stereo(c) => tile_with(scene, c, seed, tile, out, samples, Paths::ANY),
+        AnyCamera::Orthographic(c) => tile_with(scene, c, at, aovs, samples, p),
+        AnyCamera::Pinhole(c) => tile_with(scene, c, at, aovs, samples, p),
+        AnyCamera::ThinLens(c) => tile_with(scene, c, at, aovs, samples, p),
+        AnyCamera::Fisheye(c) => tile_with(scene, c, at, aovs, samples, p),
+        AnyCamera::Spherical(c) => tile_with(scene, c, at, aovs, samples, p),
+        AnyCamera::Stereo(c) => tile_with(scene, c, at, aovs, samples, p),
     }
 }
 
@@ -173,9 +302,8 @@ impl Paths {
 fn tile_with<C: Camera>(
     scene: &Scene,
     camera: &C,
-    seed: u64,
-    tile: Tile,
-    out: &mut [[f32; 3]],
+    at: &mut TileAt<'_>,
+    aovs: &[Aov],
     samples: &mut Vec<[f64; 2]>,
     paths: Paths,
 ) -> RayStats {
@@ -188,9 +316,12 @@ fn tile_with<C: Camera>(
     let op = TileOp {
         scene,
         camera,
-        seed,
-        tile,
-        out,
+        seed: at.seed,
+        pass: at.pass,
+        tile: at.tile,
+        out: at.out,
+        aov_list: aovs,
+        aovs: at.aovs,
         samples,
         primaries,
     };
@@ -207,8 +338,13 @@ struct TileOp<'a, C> {
     scene: &'a Scene,
     camera: &'a C,
     seed: u64,
+    pass: u32,
     tile: Tile,
     out: &'a mut [[f32; 3]],
+    /// The AOVs to compute (none: the colour only).
+    aov_list: &'a [Aov],
+    /// Their channels, pixel by pixel.
+    aovs: &'a mut [f32],
     samples: &'a mut [[f64; 2]],
     primaries: Primaries<'a>,
 }
@@ -222,14 +358,18 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
             scene,
             camera,
             seed,
+            pass,
             tile,
             out,
+            aov_list,
+            aovs,
             samples,
             mut primaries,
         } = self;
         let vp = scene.view_plane();
         let spp = samples.len();
-        let pixels = PixelSamples::new(scene, seed);
+        let pixels = PixelSamples::new(scene, seed, pass);
+        let mut aov = AovPixel::new(aov_list, uses_lens_and(camera, aov_list, spp));
         let filter = pixels.filter;
         let weighted = pixels.spread && !filter.equal_weights();
         let uses_lens = camera.uses_lens();
@@ -244,13 +384,16 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                     // A lens sample is drawn from the pixel's stream before each ray,
                     // after the previous ray's shading drew its own: the rays are made
                     // and traced one by one, in that order.
-                    for (l, &offset) in radiance.iter_mut().zip(samples.iter()) {
+                    for (k, (l, &offset)) in radiance.iter_mut().zip(samples.iter()).enumerate() {
                         let sample = CameraSample {
                             col,
                             row,
                             offset,
                             lens: tracer.next_2d(),
                         };
+                        if let Some(lens) = aov.lenses.get_mut(k) {
+                            *lens = sample.lens;
+                        }
                         *l = match camera.generate_ray(&vp, &sample) {
                             Some(ray) => tracer.trace_primary(&ray),
                             None => scene.world.background,
@@ -292,10 +435,135 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                     sum / spp as f64
                 };
                 out[i] = to_film([c.r, c.g, c.b]);
+                if aov.channels > 0 {
+                    let n = aov.channels;
+                    let weights = weighted.then_some(&filter);
+                    let px = Px { col, row, vp: &vp };
+                    let dst = &mut aovs[i * n..(i + 1) * n];
+                    aov.pixel(&scene.world, camera, px, samples, weights, dst);
+                }
                 i += 1;
             }
         }
         stats
+    }
+}
+
+/// The lens samples an AOV pass needs: the ones the colour's rays drew, for a camera
+/// with a lens, when AOVs are asked for (no allocation otherwise).
+fn uses_lens_and<C: Camera>(camera: &C, aovs: &[Aov], spp: usize) -> usize {
+    if !aovs.is_empty() && camera.uses_lens() {
+        spp
+    } else {
+        0
+    }
+}
+
+/// A pixel of the view plane.
+#[derive(Clone, Copy)]
+struct Px<'a> {
+    col: u32,
+    row: u32,
+    vp: &'a ViewPlane,
+}
+
+/// The AOVs of a tile's pixels, and the scratch space they are summed in.
+struct AovPixel<'a> {
+    list: &'a [Aov],
+    /// The channels of all of `list`.
+    channels: usize,
+    /// Each sample's lens position, as the colour's ray drew it (empty without a lens).
+    lenses: Vec<[f64; 2]>,
+    /// The plain and the filter-weighted sums of each channel.
+    sum: Vec<f64>,
+    weighted: Vec<f64>,
+}
+
+impl<'a> AovPixel<'a> {
+    fn new(list: &'a [Aov], lenses: usize) -> AovPixel<'a> {
+        let channels = list.iter().map(|a| a.channels()).sum();
+        AovPixel {
+            list,
+            channels,
+            lenses: vec![[0.5; 2]; lenses],
+            sum: vec![0.0; channels],
+            weighted: vec![0.0; channels],
+        }
+    }
+
+    /// The AOVs of pixel `px` into `out`: each sample's camera ray made again (the
+    /// same ray as the colour's: the same sample position and lens position), its
+    /// first hit found, and the values combined as the colour is (the mean, or the
+    /// filter-weighted mean under `weights`). Out of line: it runs only when AOVs are
+    /// asked for, and the colour's loop stays as it was without them.
+    #[inline(never)]
+    fn pixel<C: Camera>(
+        &mut self,
+        world: &World,
+        camera: &C,
+        px: Px<'_>,
+        samples: &[[f64; 2]],
+        weights: Option<&Filter>,
+        out: &mut [f32],
+    ) {
+        self.sum.fill(0.0);
+        self.weighted.fill(0.0);
+        let mut weight_sum = 0.0;
+        for (k, &offset) in samples.iter().enumerate() {
+            let sample = CameraSample {
+                col: px.col,
+                row: px.row,
+                offset,
+                lens: self.lenses.get(k).copied().unwrap_or([0.5; 2]),
+            };
+            let w = weights.map(|f| f.weight([offset[0] - 0.5, offset[1] - 0.5]));
+            weight_sum += w.unwrap_or(0.0);
+            let hit = camera.generate_ray(px.vp, &sample).and_then(|ray| {
+                let (t, object, part) = world.nearest_t(&ray, f64::INFINITY)?;
+                Some((ray, world.hit_at_with_uv(&ray, t, object, part)))
+            });
+            let mut j = 0;
+            for &aov in self.list {
+                // A ray that hits nothing: every value 0 (Mitsuba's `aov`).
+                let v = hit.as_ref().map_or([0.0; 3], |(ray, hit)| match aov {
+                    Aov::Albedo => {
+                        let c = world.materials[hit.material].albedo(hit);
+                        [c.r, c.g, c.b]
+                    }
+                    Aov::Normal => {
+                        let n = hit.normal();
+                        [n.x, n.y, n.z]
+                    }
+                    Aov::Depth => [hit.t * ray.direction.length(), 0.0, 0.0],
+                    Aov::Position => {
+                        let p = hit.point();
+                        [p.x, p.y, p.z]
+                    }
+                    Aov::Uv => [hit.surface.uv[0], hit.surface.uv[1], 0.0],
+                    Aov::ObjectId => [(hit.object + 1) as f64, 0.0, 0.0],
+                });
+                for (c, &x) in v.iter().take(aov.channels()).enumerate() {
+                    self.sum[j + c] += x;
+                    if let Some(w) = w {
+                        self.weighted[j + c] += x * w;
+                    }
+                }
+                j += aov.channels();
+            }
+        }
+        // As the colour: one sample as it is, the weighted mean where the weights sum
+        // to more than 0, the mean otherwise.
+        let spp = samples.len();
+        for (o, (&s, &ws)) in out.iter_mut().zip(self.sum.iter().zip(&self.weighted)) {
+            let v = if spp == 1 {
+                s
+            } else if weights.is_some() && weight_sum > 0.0 {
+                ws / weight_sum
+            } else {
+                s / spp as f64
+            };
+            *o = to_film([v, 0.0, 0.0])[0];
+        }
     }
 }
 
@@ -324,6 +592,8 @@ fn to_film(c: [f64; 3]) -> [f32; 3] {
 #[derive(Clone, Copy)]
 struct PixelSamples {
     seed: u64,
+    /// The first stream of the pass: the pass's index times the film's pixels.
+    stream_base: u64,
     film_width: u32,
     sampler: SamplerKind,
     filter: Filter,
@@ -332,12 +602,15 @@ struct PixelSamples {
 }
 
 impl PixelSamples {
-    /// The pixels of `scene`'s image under `seed`.
-    fn new(scene: &Scene, seed: u64) -> PixelSamples {
+    /// The pixels of `scene`'s image under `seed` in pass `pass` (from 0).
+    fn new(scene: &Scene, seed: u64, pass: u32) -> PixelSamples {
         let filter = scene.image.filter;
+        let (w, h) = scene.film_size();
         PixelSamples {
             seed,
-            film_width: scene.film_size().0,
+            // At most 2²⁸ pixels times 2³² passes: below the 2⁶³ streams of a PCG32.
+            stream_base: u64::from(pass) * u64::from(w) * u64::from(h),
+            film_width: w,
             sampler: scene.image.sampler,
             filter,
             // The box over the pixel (the default) takes the samples as they are and
@@ -354,7 +627,7 @@ impl PixelSamples {
     #[inline(always)]
     fn fill(&self, col: u32, row: u32, samples: &mut [[f64; 2]]) -> Pcg32 {
         let index = u64::from(row) * u64::from(self.film_width) + u64::from(col);
-        let mut rng = Pcg32::new(self.seed, index);
+        let mut rng = Pcg32::new(self.seed, self.stream_base + index);
         self.sampler.pixel_samples(&mut rng, samples);
         if self.spread {
             for s in samples.iter_mut() {
@@ -366,10 +639,9 @@ impl PixelSamples {
     }
 }
 
-/// A rendered tile: where it goes, its pixels and the rays it cast.
-/// Renders the whole image on a pool of `options.threads` threads made for this call,
-/// calling `progress` after each tile (from whichever thread finished it). The
-/// callback returns [`Flow::Cancel`] to stop the render.
+/// Renders the whole image in one pass on a pool of `options.threads` threads made
+/// for this call, calling `progress` after each tile (from whichever thread finished
+/// it). The callback returns [`Flow::Cancel`] to stop the render.
 ///
 /// Each thread renders into one tile buffer of its own, reused, and copies each tile
 /// into the film as it finishes, so the render needs the film and a tile per thread,
@@ -379,74 +651,307 @@ pub fn render(
     options: &RenderOptions,
     progress: &(dyn Fn(Progress) -> Flow + Sync),
 ) -> Result<Rendered, RenderError> {
+    render_passes(
+        scene,
+        options,
+        &Passes::default(),
+        progress,
+        &mut |_| Flow::Continue,
+    )
+}
+
+/// Renders `passes` passes of the scene's samples per pixel (progressive rendering),
+/// each as [`render`] renders its one, with `progress` after each tile, and
+/// `on_pass` after each pass with the image so far (the mean of the passes done:
+/// what a live preview shows), from the calling thread.
+///
+/// Either callback may return [`Flow::Cancel`]: during the first pass the render
+/// returns [`RenderError::Cancelled`]; after it, the image of the passes completed
+/// (a pass in flight is abandoned) with [`Ended::Cancelled`]. The image after n
+/// passes is the same whether a number or a time limit stopped the render there.
+///
+/// One pass needs the film; more, a second film for the pass in flight and the sums
+/// of the passes in 64-bit floats (four films' memory in all).
+pub fn render_passes(
+    scene: &Scene,
+    options: &RenderOptions,
+    passes: &Passes,
+    progress: &(dyn Fn(Progress) -> Flow + Sync),
+    on_pass: &mut dyn FnMut(&Rendered) -> Flow,
+) -> Result<Rendered, RenderError> {
+    let start = Instant::now();
+    let deadline = passes.time_limit.and_then(|d| start.checked_add(d));
+    let max = match (passes.max, deadline) {
+        (Some(n), _) => n.max(1),
+        (None, Some(_)) => u32::MAX,
+        // A time limit too far to be represented, and no number: one pass.
+        (None, None) => 1,
+    };
     let (width, height) = scene.film_size();
-    let film = std::sync::Mutex::new(Film::new(width, height).map_err(RenderError::Film)?);
-    let all = tiles(width, height, options.tile_size);
-    let total = all.len();
-    let done = AtomicUsize::new(0);
-    let cancelled = AtomicBool::new(false);
+    let aovs = &scene.image.aovs;
+    let mut film = Film::with_aovs(width, height, aovs).map_err(RenderError::Film)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
         .map_err(|e| RenderError::Threads(e.to_string()))?;
-    let tile_pixels = all.iter().map(Tile::pixel_count).max().unwrap_or(0);
-    let stats: Result<RayStats, FilmError> = pool.install(|| {
-        all.par_iter()
-            .map_init(
-                || {
-                    // Reserved once per thread, fallibly: the tile side is the caller's.
-                    let mut out: Vec<[f32; 3]> = Vec::new();
-                    let ok = out.try_reserve_exact(tile_pixels).is_ok();
-                    (Vec::new(), out, ok)
-                },
-                |(samples, out, ok), &tile| {
-                    if !*ok {
-                        return Err(FilmError::OutOfMemory {
-                            width: tile.x1 - tile.x0,
-                            height: tile.y1 - tile.y0,
-                            bytes: tile_pixels as u64 * 12,
-                        });
-                    }
-                    if cancelled.load(Ordering::Relaxed) {
-                        return Ok(RayStats::default());
-                    }
-                    out.clear();
-                    out.resize(tile.pixel_count(), [0.0f32; 3]);
-                    let stats = render_tile(scene, options.seed, tile, out, samples);
-                    {
-                        // A panicking thread cannot leave the film half-copied in a
-                        // way that matters: the render fails as a whole then.
-                        let mut film = film.lock().unwrap_or_else(|e| e.into_inner());
-                        let pixels = film.pixels_mut();
-                        let tw = (tile.x1 - tile.x0) as usize;
-                        for (r, src) in out.chunks_exact(tw).enumerate() {
-                            let start = (tile.y0 as usize + r) * width as usize + tile.x0 as usize;
-                            pixels[start..start + tw].copy_from_slice(src);
-                        }
-                    }
-                    let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                    let p = Progress {
-                        tiles_done: n,
-                        tiles_total: total,
-                    };
-                    if progress(p) == Flow::Cancel {
-                        cancelled.store(true, Ordering::Relaxed);
-                    }
-                    Ok(stats)
-                },
-            )
-            // Sums of integers: the same in any order, so the same for any threads.
-            .try_reduce(RayStats::default, |mut a, b| {
-                a.merge(&b);
-                Ok(a)
-            })
-    });
-    let stats = stats.map_err(RenderError::Film)?;
-    if cancelled.load(Ordering::Relaxed) {
-        return Err(RenderError::Cancelled);
+    let job = Pass {
+        scene,
+        options,
+        tiles: tiles(width, height, options.tile_size),
+        progress,
+        passes: passes.max,
+    };
+    let stats = match job.run(&pool, 0, &mut film, None)? {
+        PassEnd::Done(s) => s,
+        PassEnd::Cancelled(_) | PassEnd::TimeUp(_) => return Err(RenderError::Cancelled),
+    };
+    let mut current = Rendered {
+        film,
+        stats,
+        passes: 1,
+        ended: Ended::Done,
+    };
+    let mut next: Option<Film> = None;
+    let mut sums: Option<Sums> = None;
+    loop {
+        if on_pass(&current) == Flow::Cancel {
+            current.ended = Ended::Cancelled;
+            break;
+        }
+        let done = current.passes;
+        if done >= max {
+            break;
+        }
+        if let Some(deadline) = deadline {
+            // No pass is started that would end after the limit at the mean pace.
+            let now = Instant::now();
+            let mean = now.duration_since(start) / done;
+            if now.checked_add(mean).is_none_or(|end| end > deadline) {
+                current.ended = Ended::TimeLimit;
+                break;
+            }
+        }
+        let pass_film = match &mut next {
+            Some(f) => f,
+            None => next.insert(Film::with_aovs(width, height, aovs).map_err(RenderError::Film)?),
+        };
+        let end = job.run(&pool, done, pass_film, deadline)?;
+        match end {
+            PassEnd::Done(s) => {
+                current.stats.merge(&s);
+                let sums = match &mut sums {
+                    Some(s) => s,
+                    None => sums.insert(Sums::of(&current.film).map_err(RenderError::Film)?),
+                };
+                sums.add(pass_film);
+                current.passes += 1;
+                sums.mean_into(&mut current.film, current.passes);
+            }
+            PassEnd::Cancelled(s) | PassEnd::TimeUp(s) => {
+                current.stats.merge(&s);
+                current.ended = if matches!(end, PassEnd::TimeUp(_)) {
+                    Ended::TimeLimit
+                } else {
+                    Ended::Cancelled
+                };
+                break;
+            }
+        }
     }
-    let film = film.into_inner().unwrap_or_else(|e| e.into_inner());
-    Ok(Rendered { film, stats })
+    Ok(current)
+}
+
+/// The sums of the passes' pixels, colour and AOV channels, in 64-bit floats: exact
+/// for any number of passes a render makes, so the mean does not depend on how the
+/// passes were grouped, only on their number.
+struct Sums {
+    color: Vec<[f64; 3]>,
+    layers: Vec<Vec<f64>>,
+}
+
+impl Sums {
+    /// The sums of one pass: `film`'s values.
+    fn of(film: &Film) -> Result<Sums, FilmError> {
+        let oom = |n: usize| FilmError::OutOfMemory {
+            width: film.width(),
+            height: film.height(),
+            bytes: n as u64 * 8,
+        };
+        let mut color = Vec::new();
+        color
+            .try_reserve_exact(film.pixels().len())
+            .map_err(|_| oom(film.pixels().len() * 3))?;
+        color.extend(film.pixels().iter().map(|p| p.map(f64::from)));
+        let mut layers = Vec::new();
+        for l in film.layers() {
+            let mut v = Vec::new();
+            v.try_reserve_exact(l.data.len())
+                .map_err(|_| oom(l.data.len()))?;
+            v.extend(l.data.iter().map(|&x| f64::from(x)));
+            layers.push(v);
+        }
+        Ok(Sums { color, layers })
+    }
+
+    /// Adds one pass's film.
+    fn add(&mut self, film: &Film) {
+        for (s, p) in self.color.iter_mut().zip(film.pixels()) {
+            for k in 0..3 {
+                s[k] += f64::from(p[k]);
+            }
+        }
+        for (s, l) in self.layers.iter_mut().zip(film.layers()) {
+            for (s, &x) in s.iter_mut().zip(&l.data) {
+                *s += f64::from(x);
+            }
+        }
+    }
+
+    /// The mean of `passes` passes into `film`.
+    fn mean_into(&self, film: &mut Film, passes: u32) {
+        let n = f64::from(passes);
+        for (p, s) in film.pixels_mut().iter_mut().zip(&self.color) {
+            *p = to_film(s.map(|x| x / n));
+        }
+        for (l, s) in film.layers_mut().iter_mut().zip(&self.layers) {
+            for (x, &v) in l.data.iter_mut().zip(s) {
+                *x = (v / n) as f32;
+            }
+        }
+    }
+}
+
+/// How a pass ended, with the rays it cast.
+enum PassEnd {
+    Done(RayStats),
+    /// The progress callback asked to stop.
+    Cancelled(RayStats),
+    /// The deadline came before the pass was done.
+    TimeUp(RayStats),
+}
+
+/// What every pass of a render shares.
+struct Pass<'a> {
+    scene: &'a Scene,
+    options: &'a RenderOptions,
+    tiles: Vec<Tile>,
+    progress: &'a (dyn Fn(Progress) -> Flow + Sync),
+    passes: Option<u32>,
+}
+
+impl Pass<'_> {
+    /// Renders pass `pass` (from 0) into `film` on `pool`, stopping early when the
+    /// progress callback asks to or `deadline` passes. A pass that did not end
+    /// [`PassEnd::Done`] leaves `film` partly written.
+    fn run(
+        &self,
+        pool: &rayon::ThreadPool,
+        pass: u32,
+        film: &mut Film,
+        deadline: Option<Instant>,
+    ) -> Result<PassEnd, RenderError> {
+        let scene = self.scene;
+        let width = film.width() as usize;
+        let total = self.tiles.len();
+        let done = AtomicUsize::new(0);
+        let cancelled = AtomicBool::new(false);
+        let timed_out = AtomicBool::new(false);
+        let aov_n = film.aov_channels();
+        let film = std::sync::Mutex::new(film);
+        let tile_pixels = self.tiles.iter().map(Tile::pixel_count).max().unwrap_or(0);
+        let stats: Result<RayStats, FilmError> = pool.install(|| {
+            self.tiles
+                .par_iter()
+                .map_init(
+                    || {
+                        // Reserved once per thread, fallibly: the tile side is the caller's.
+                        let mut out: Vec<[f32; 3]> = Vec::new();
+                        let mut aovs: Vec<f32> = Vec::new();
+                        let ok = out.try_reserve_exact(tile_pixels).is_ok()
+                            && aovs.try_reserve_exact(tile_pixels * aov_n).is_ok();
+                        (Vec::new(), out, aovs, ok)
+                    },
+                    |(samples, out, aovs, ok), &tile| {
+                        if !*ok {
+                            return Err(FilmError::OutOfMemory {
+                                width: tile.x1 - tile.x0,
+                                height: tile.y1 - tile.y0,
+                                bytes: tile_pixels as u64 * (12 + 4 * aov_n as u64),
+                            });
+                        }
+                        if cancelled.load(Ordering::Relaxed) || timed_out.load(Ordering::Relaxed)
+                        {
+                            return Ok(RayStats::default());
+                        }
+                        if deadline.is_some_and(|d| Instant::now() >= d) {
+                            timed_out.store(true, Ordering::Relaxed);
+                            return Ok(RayStats::default());
+                        }
+                        out.clear();
+                        out.resize(tile.pixel_count(), [0.0f32; 3]);
+                        aovs.clear();
+                        aovs.resize(tile.pixel_count() * aov_n, 0.0);
+                        let seed = self.options.seed;
+                        let stats = render_tile_pass(scene, seed, pass, tile, out, aovs, samples);
+                        {
+                            // A panicking thread cannot leave the film half-copied in a
+                            // way that matters: the render fails as a whole then.
+                            let mut film = film.lock().unwrap_or_else(|e| e.into_inner());
+                            copy_tile(&mut film, width, tile, out, aovs);
+                        }
+                        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                        let p = Progress {
+                            tiles_done: n,
+                            tiles_total: total,
+                            pass: pass + 1,
+                            passes: self.passes,
+                        };
+                        if (self.progress)(p) == Flow::Cancel {
+                            cancelled.store(true, Ordering::Relaxed);
+                        }
+                        Ok(stats)
+                    },
+                )
+                // Sums of integers: the same in any order, so the same for any threads.
+                .try_reduce(RayStats::default, |mut a, b| {
+                    a.merge(&b);
+                    Ok(a)
+                })
+        });
+        let stats = stats.map_err(RenderError::Film)?;
+        Ok(if cancelled.load(Ordering::Relaxed) {
+            PassEnd::Cancelled(stats)
+        } else if timed_out.load(Ordering::Relaxed) {
+            PassEnd::TimeUp(stats)
+        } else {
+            PassEnd::Done(stats)
+        })
+    }
+}
+
+/// Copies a rendered tile, colour and AOV channels, into its place in `film`.
+fn copy_tile(film: &mut Film, width: usize, tile: Tile, out: &[[f32; 3]], aovs: &[f32]) {
+    let tw = (tile.x1 - tile.x0) as usize;
+    let pixels = film.pixels_mut();
+    for (r, src) in out.chunks_exact(tw).enumerate() {
+        let start = (tile.y0 as usize + r) * width + tile.x0 as usize;
+        pixels[start..start + tw].copy_from_slice(src);
+    }
+    if aovs.is_empty() {
+        return;
+    }
+    // The tile's AOV channels are interleaved per pixel, the film's apart per layer.
+    let n: usize = film.layers().iter().map(|l| l.aov.channels()).sum();
+    let mut offset = 0;
+    for layer in film.layers_mut() {
+        let c = layer.aov.channels();
+        for (k, px) in aovs.chunks_exact(n).enumerate() {
+            let (r, col) = (k / tw, k % tw);
+            let i = (tile.y0 as usize + r) * width + tile.x0 as usize + col;
+            layer.data[i * c..(i + 1) * c].copy_from_slice(&px[offset..offset + c]);
+        }
+        offset += c;
+    }
 }
 
 #[cfg(test)]
@@ -526,9 +1031,16 @@ mod tests {
         [Paths::General, a, b, c, d].map(|paths| {
             let mut out = vec![[0.0f32; 3]; tile.pixel_count()];
             let (o, s) = (&mut out, &mut samples);
+            let mut at = TileAt {
+                seed: 7,
+                pass: 0,
+                tile,
+                out: o,
+                aovs: &mut [],
+            };
             let stats = match &scene.camera {
-                AnyCamera::Orthographic(c) => tile_with(scene, c, 7, tile, o, s, paths),
-                AnyCamera::Pinhole(c) => tile_with(scene, c, 7, tile, o, s, paths),
+                AnyCamera::Orthographic(c) => tile_with(scene, c, &mut at, &[], s, paths),
+                AnyCamera::Pinhole(c) => tile_with(scene, c, &mut at, &[], s, paths),
                 _ => panic!("orthographic or pinhole expected"),
             };
             (out, stats)
@@ -590,7 +1102,7 @@ mod tests {
     /// filter). The reference the renderer's image must equal, bit for bit.
     fn reference_tile(scene: &Scene, seed: u64, tile: Tile) -> (Vec<[f32; 3]>, RayStats) {
         let vp = scene.view_plane();
-        let pixels = PixelSamples::new(scene, seed);
+        let pixels = PixelSamples::new(scene, seed, 0);
         assert!(!pixels.spread, "the box filter");
         let mut samples = vec![[0.0; 2]; scene.image.samples as usize];
         let mut stats = RayStats::default();

@@ -753,8 +753,24 @@ impl World {
     /// the surface is built in place rather than copied into the `Hit`.
     #[inline(always)]
     pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
+        let uv = self
+            .materials
+            .get(self.objects[object].material)
+            .is_none_or(Material::uses_uv);
+        self.hit_at_uv(ray, t, object, part, uv)
+    }
+
+    /// [`World::hit_at`] with the surface's (u, v) always computed, whatever the
+    /// material reads: for the `uv` AOV.
+    pub fn hit_at_with_uv(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
+        self.hit_at_uv(ray, t, object, part, true)
+    }
+
+    /// [`World::hit_at`], computing (u, v) where the shape skips them otherwise only
+    /// when `uv` is set.
+    #[inline(always)]
+    fn hit_at_uv(&self, ray: &Ray, t: f64, object: usize, part: u32, uv: bool) -> Hit {
         let o = &self.objects[object];
-        let uv = self.materials.get(o.material).is_none_or(Material::uses_uv);
         let material = o.material;
         // One `Hit` per arm, built in place: a surface chosen by a `match` and then moved
         // into the `Hit` was a 136-byte `memcpy` per hit (6% of the lit seed scene).

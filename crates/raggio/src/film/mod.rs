@@ -1,10 +1,12 @@
 //! The film: linear float radiance per pixel, and the image writers (PNG, PFM, EXR).
 
+mod aov;
 mod exr;
 mod pfm;
 mod png;
 mod tonemap;
 
+pub use aov::{Aov, Layer};
 pub use tonemap::{OutOfGamut, Transfer};
 
 use crate::color::Color;
@@ -14,12 +16,14 @@ use std::path::Path;
 /// The largest image raggio allocates: 2²⁸ pixels (16384 × 16384), 3 GiB of film.
 pub const MAX_PIXELS: u64 = 1 << 28;
 
-/// A `width × height` grid of linear RGB radiance, row 0 at the top.
+/// A `width × height` grid of linear RGB radiance, row 0 at the top, and the
+/// arbitrary output variables asked for ([`Aov`]), each in a layer of its own.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Film {
     width: u32,
     height: u32,
     pixels: Vec<[f32; 3]>,
+    layers: Vec<Layer>,
 }
 
 /// Why a film could not be made or written.
@@ -131,6 +135,70 @@ impl Film {
             width,
             height,
             pixels,
+            layers: Vec::new(),
+        })
+    }
+
+    /// A black film with a zeroed layer for each of `aovs`, in that order.
+    pub fn with_aovs(width: u32, height: u32, aovs: &[Aov]) -> Result<Film, FilmError> {
+        let mut film = Film::new(width, height)?;
+        let n = u64::from(width) * u64::from(height);
+        for &aov in aovs {
+            let len = n * aov.channels() as u64;
+            let mut data = Vec::new();
+            data.try_reserve_exact(len as usize)
+                .map_err(|_| FilmError::OutOfMemory {
+                    width,
+                    height,
+                    bytes: len * 4,
+                })?;
+            data.resize(len as usize, 0.0);
+            film.layers.push(Layer { aov, data });
+        }
+        Ok(film)
+    }
+
+    /// The AOV layers, in the order asked for.
+    pub fn layers(&self) -> &[Layer] {
+        &self.layers
+    }
+
+    /// The AOV layers, mutable.
+    pub fn layers_mut(&mut self) -> &mut [Layer] {
+        &mut self.layers
+    }
+
+    /// The layer of `aov`, if the film has one.
+    pub fn layer(&self, aov: Aov) -> Option<&Layer> {
+        self.layers.iter().find(|l| l.aov == aov)
+    }
+
+    /// The AOV channels of all layers together, per pixel.
+    pub fn aov_channels(&self) -> usize {
+        self.layers.iter().map(|l| l.aov.channels()).sum()
+    }
+
+    /// The layer of `aov` as the bytes of a file of its own in `format` (PNG or PFM:
+    /// an EXR has its layers inside, [`Film::encode`]): three channels per pixel (a
+    /// one-channel layer is grey), linear and raw in a PFM; in a PNG, the albedo
+    /// through the scene's `encoding` and the others mapped to `[0, 1]` linearly
+    /// (normals as n·0.5 + 0.5, depth and object id divided by their largest value,
+    /// positions by each axis's range). `None` if the film has no such layer.
+    pub fn encode_layer(
+        &self,
+        aov: Aov,
+        format: ImageFormat,
+        encoding: &Encoding,
+    ) -> Option<Result<Vec<u8>, FilmError>> {
+        let layer = self.layer(aov)?;
+        let png = format == ImageFormat::Png;
+        let pixels = layer.rgb(png);
+        Some(match format {
+            ImageFormat::Png => {
+                let enc = (aov == Aov::Albedo).then_some(encoding);
+                aov::png_rgb8(&pixels, self.width, self.height, enc)
+            }
+            _ => pfm::encode_pixels(&pixels, self.width, self.height),
         })
     }
 
@@ -160,11 +228,12 @@ impl Film {
         Color::new(f64::from(r), f64::from(g), f64::from(b))
     }
 
-    /// The image encoded in `format`, as the bytes of a file.
+    /// The image encoded in `format`, as the bytes of a file: in an EXR with its AOV
+    /// layers; a PNG or PFM has the colour only ([`Film::encode_layer`]).
     pub fn encode(&self, format: ImageFormat, encoding: &Encoding) -> Result<Vec<u8>, FilmError> {
         match format {
             ImageFormat::Png => png::encode(self, encoding),
-            ImageFormat::Pfm => pfm::encode(self),
+            ImageFormat::Pfm => pfm::encode_pixels(&self.pixels, self.width, self.height),
             ImageFormat::Exr => exr::encode(self),
         }
     }

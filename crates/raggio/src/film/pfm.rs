@@ -2,18 +2,22 @@
 //! RGB rows from the bottom of the image to the top (the format's definition, as in
 //! Paul Debevec's HDRShop and netpbm's `pfm`).
 
-use super::{Film, FilmError};
+use super::FilmError;
 
-/// Encodes the film as a colour PFM.
-pub(super) fn encode(film: &Film) -> Result<Vec<u8>, FilmError> {
-    let header = format!("PF\n{} {}\n-1.0\n", film.width(), film.height());
-    let w = film.width() as usize;
-    let n = header.len() + film.pixels().len() * 12;
+/// Encodes `pixels` (`width` per row, from the top) as a colour PFM.
+pub(super) fn encode_pixels(
+    pixels: &[[f32; 3]],
+    width: u32,
+    height: u32,
+) -> Result<Vec<u8>, FilmError> {
+    let header = format!("PF\n{width} {height}\n-1.0\n");
+    let w = width as usize;
+    let n = header.len() + pixels.len() * 12;
     let mut out = Vec::new();
     out.try_reserve_exact(n)
         .map_err(|_| FilmError::OutOfMemory {
-            width: film.width(),
-            height: film.height(),
+            width,
+            height,
             bytes: n as u64,
         })?;
     out.resize(n, 0);
@@ -21,7 +25,7 @@ pub(super) fn encode(film: &Film) -> Result<Vec<u8>, FilmError> {
     // Pixel by pixel into a buffer sized once: a push per float took 16 ms for a
     // 1920×1080 film, more than writing the file.
     let body = out[header.len()..].chunks_exact_mut(12);
-    let pixels = film.pixels().chunks_exact(w.max(1)).rev().flatten();
+    let pixels = pixels.chunks_exact(w.max(1)).rev().flatten();
     for (bytes, p) in body.zip(pixels) {
         for (b, c) in bytes.chunks_exact_mut(4).zip(p) {
             b.copy_from_slice(&c.to_le_bytes());
@@ -33,13 +37,14 @@ pub(super) fn encode(film: &Film) -> Result<Vec<u8>, FilmError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::film::Film;
 
     #[test]
     fn layout_is_bottom_up_little_endian() {
         let mut film = Film::new(2, 2).unwrap();
         film.pixels_mut()[0] = [1.0, 2.0, 3.0]; // top-left
         film.pixels_mut()[2] = [4.0, 5.0, 6.0]; // bottom-left
-        let bytes = encode(&film).unwrap();
+        let bytes = encode_pixels(film.pixels(), 2, 2).unwrap();
         let header = b"PF\n2 2\n-1.0\n";
         assert_eq!(&bytes[..header.len()], header);
         let floats: Vec<f32> = bytes[header.len()..]

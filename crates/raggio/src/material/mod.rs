@@ -28,6 +28,7 @@ use crate::color::Color;
 use crate::hit::Hit;
 use crate::integrator::Tracer;
 use crate::ray::Ray;
+use crate::texture::Evaluate;
 
 /// A material shades a hit: the outgoing radiance towards the ray's origin.
 pub trait Shade {
@@ -91,6 +92,27 @@ impl Material {
             Material::Transparent(m) => phong(&m.phong) || m.cr.uses_uv(),
             Material::Dielectric(m) => phong(&m.phong),
             Material::Emissive(m) => m.color.uses_uv(),
+        }
+    }
+
+    /// The material's diffuse (base) reflectance at `hit`: the `albedo` AOV, what
+    /// denoisers take as the surface's colour (Mitsuba 3's
+    /// `BSDF::eval_diffuse_reflectance`, which its `aov` integrator writes). The
+    /// diffuse lobe's `kd·cd` for matte and phong, and for the materials built on a
+    /// phong (reflective, glossy reflector, transparent, dielectric) their phong's;
+    /// a flat material's colour; an emissive one's `color·intensity` (it has no
+    /// reflection: its colour is what it shows).
+    pub fn albedo(&self, hit: &Hit) -> Color {
+        let phong = |p: &Phong| p.color.eval(&hit.surface) * p.kd;
+        match self {
+            Material::Flat(m) => m.color.eval(&hit.surface),
+            Material::Matte(m) => m.color.eval(&hit.surface) * m.kd,
+            Material::Phong(m) => phong(m),
+            Material::Reflective(m) => phong(&m.phong),
+            Material::GlossyReflector(m) => phong(&m.phong),
+            Material::Transparent(m) => phong(&m.phong),
+            Material::Dielectric(m) => phong(&m.phong),
+            Material::Emissive(m) => m.color.eval(&hit.surface) * m.intensity,
         }
     }
 

@@ -20,7 +20,7 @@ pub use nff::NFF_MAX_DEPTH;
 pub use reader::{MAX_MAGNITUDE, MIN_MAGNITUDE};
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
-use crate::film::{Encoding, MAX_PIXELS};
+use crate::film::{Aov, Encoding, MAX_PIXELS};
 use crate::filter::Filter;
 use crate::input::{self, InputError, Kind};
 use crate::integrator::Integrator;
@@ -47,6 +47,9 @@ pub struct ImageSettings {
     /// How the samples are combined into the pixel's value (the box over the pixel, the
     /// mean, unless the scene says otherwise).
     pub filter: Filter,
+    /// The arbitrary output variables rendered beside the colour, in the order asked for
+    /// (`aovs`; none by default).
+    pub aovs: Vec<Aov>,
 }
 
 /// A complete scene: image settings, camera, world and the 8-bit encoding.

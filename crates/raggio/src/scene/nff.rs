@@ -79,6 +79,7 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
         samples: 1,
         sampler: SamplerKind::Jittered,
         filter: Filter::default(),
+        aovs: Vec::new(),
     };
 
     let mut world = World::default();

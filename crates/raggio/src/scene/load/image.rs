@@ -1,11 +1,12 @@
 //! `[image]`: resolution, pixel size, sampling and the 8-bit encoding.
 
 use super::Result;
-use crate::film::{Encoding, OutOfGamut, Transfer};
+use crate::film::{Aov, Encoding, OutOfGamut, Transfer};
 use crate::filter::{BoxFilter, Filter, Gaussian, Mitchell, Tent};
 use crate::sampling::SamplerKind;
 use crate::scene::node::{Node, Value};
-use crate::scene::reader::Fields;
+use crate::scene::reader::{suggest, Fields};
+use crate::scene::echo;
 use crate::scene::Source;
 use crate::scene::{check_resolution, ImageSettings, MAX_SAMPLES};
 
@@ -27,6 +28,7 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
             "filter_c",
             "gamma",
             "out_of_gamut",
+            "aovs",
         ],
     )?;
     let max = i64::from(u32::MAX);
@@ -74,6 +76,7 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
         samples,
         sampler,
         filter,
+        aovs: aovs(&f)?,
     };
     Ok((
         settings,
@@ -82,6 +85,58 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
             out_of_gamut,
         },
     ))
+}
+
+/// `aovs`: an array of distinct AOV names (Mitsuba 3's `aov` integrator's types).
+fn aovs(f: &Fields) -> Result<Vec<Aov>> {
+    let Some(node) = f.get("aovs") else {
+        return Ok(Vec::new());
+    };
+    let Value::Array(items) = &node.value else {
+        return Err(f.error(
+            "aovs",
+            node,
+            format!(
+                "expected an array of AOV names, found {}",
+                node.value.type_name()
+            ),
+        ));
+    };
+    let names = Aov::ALL.map(Aov::name);
+    let mut out = Vec::with_capacity(items.len());
+    for item in items {
+        let Value::Str(name) = &item.value else {
+            return Err(f.error(
+                "aovs",
+                item,
+                format!("expected an AOV name, found {}", item.value.type_name()),
+            ));
+        };
+        let Some(aov) = Aov::from_name(name) else {
+            let hint = match suggest(name, &names) {
+                Some(c) => format!(" (did you mean \"{c}\"?)"),
+                None => String::new(),
+            };
+            return Err(f.error(
+                "aovs",
+                item,
+                format!(
+                    "unknown AOV {}{hint}; expected any of: {}",
+                    echo::quoted(name),
+                    names.join(", ")
+                ),
+            ));
+        };
+        if out.contains(&aov) {
+            return Err(f.error(
+                "aovs",
+                item,
+                format!("{} is listed twice", echo::quoted(name)),
+            ));
+        }
+        out.push(aov);
+    }
+    Ok(out)
 }
 
 /// The widest filter radius accepted, in pixels: wider is a blur better done otherwise,
