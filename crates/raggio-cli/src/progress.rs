@@ -8,7 +8,9 @@ use crate::stream::{Stream, StreamError};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle, TermLike};
 use raggio::render::Progress;
 use std::io::{self, IsTerminal};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Duration;
 
 /// How often the bar is redrawn, per second (indicatif's own default for stderr).
 const REFRESH_HZ: u8 = 20;
@@ -17,11 +19,16 @@ const REFRESH_HZ: u8 = 20;
 pub struct Bar {
     bar: Option<ProgressBar>,
     failed: Arc<Mutex<Option<io::Error>>>,
+    /// The time limit of a progressive render, shown beside the pass.
+    limit: Option<Duration>,
+    /// The pass shown, so that the message changes once per pass.
+    pass: AtomicU32,
 }
 
 impl Bar {
-    /// A bar on standard error when it is a terminal and `quiet` is off.
-    pub fn new(quiet: bool) -> Bar {
+    /// A bar on standard error when it is a terminal and `quiet` is off; `limit` is the
+    /// time limit of a progressive render.
+    pub fn new(quiet: bool, limit: Option<Duration>) -> Bar {
         let failed = Arc::new(Mutex::new(None));
         let bar = (!quiet && io::stderr().is_terminal()).then(|| {
             let term = Guarded {
@@ -32,18 +39,38 @@ impl Bar {
             let bar = ProgressBar::with_draw_target(None, target);
             bar.set_style(
                 ProgressStyle::with_template(
-                    "{spinner} rendering [{bar:40}] {percent:>3}% {elapsed_precise} (eta {eta})",
+                    "{spinner} rendering {msg}[{bar:40}] {percent:>3}% {elapsed_precise} (eta {eta})",
                 )
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> "),
             );
             bar
         });
-        Bar { bar, failed }
+        Bar {
+            bar,
+            failed,
+            limit,
+            pass: AtomicU32::new(0),
+        }
     }
 
+    /// Shows `p`: the tiles of the pass in the bar and, for a render of several
+    /// passes, the pass (`pass 2/8`, or `pass 2, limit 10 s`) before it; the elapsed
+    /// time is the whole render's.
     pub fn update(&self, p: Progress) {
         if let Some(bar) = &self.bar {
+            if self.pass.swap(p.pass, Ordering::Relaxed) != p.pass {
+                let msg = match (p.passes, self.limit) {
+                    (Some(1), None) => String::new(),
+                    (Some(n), None) => format!("pass {}/{n} ", p.pass),
+                    (Some(n), Some(l)) => {
+                        format!("pass {}/{n}, limit {} s ", p.pass, l.as_secs_f64())
+                    }
+                    (None, Some(l)) => format!("pass {}, limit {} s ", p.pass, l.as_secs_f64()),
+                    (None, None) => format!("pass {} ", p.pass),
+                };
+                bar.set_message(msg);
+            }
             bar.set_length(p.tiles_total as u64);
             bar.set_position(p.tiles_done as u64);
         }

@@ -6,10 +6,11 @@ use crate::progress::Bar;
 use crate::stream::{self, printable};
 use crate::{Failure, Stop};
 use clap::Args;
-use raggio::render::{render, Flow, Progress, RenderOptions};
+use raggio::film::Aov;
+use raggio::render::{render_passes, Ended, Flow, Passes, Progress, RenderOptions};
 use raggio::scene::{check_resolution, Scene};
-use std::path::PathBuf;
-use std::time::Instant;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 /// The most threads `--threads` accepts: more cores than machines have, and few enough
 /// to start quickly (a hundred thousand threads took over a minute to start).
@@ -42,6 +43,17 @@ pub struct RenderArgs {
     /// Seed of the random sample patterns; the same seed gives the same image.
     #[arg(long, value_name = "S", default_value_t = 0)]
     seed: u64,
+    /// Render passes of the scene's samples per pixel until SECONDS have passed (at
+    /// least one pass; none is started that would end after the limit, and one
+    /// still running at it is dropped). The image is the mean of the passes, the same
+    /// for the same number of passes (see --passes).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    time_limit: Option<f64>,
+    /// Render N passes of the scene's samples per pixel (N × samples in all), each
+    /// with its own random streams: the image of N passes is the same however they
+    /// were asked for. With --time-limit, at most N.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    passes: Option<u32>,
     /// Print nothing but errors: no progress bar, no summary line.
     #[arg(short, long)]
     quiet: bool,
@@ -77,15 +89,29 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
             .set_samples(n)
             .map_err(|m| Failure(format!("--samples: {m}")))?;
     }
+    // The AOVs' files beside a PNG or PFM (an EXR has them inside), checked as OUT is.
+    let extra = aov_targets(&target, &scene)?;
+    for (_, t) in &extra {
+        t.refuse_inputs([&args.scene])?;
+        t.refuse_inputs(&scene.inputs)?;
+    }
     let options = RenderOptions {
         threads: args.threads as usize,
         seed: args.seed,
         ..RenderOptions::default()
     };
+    let time_limit = args.time_limit.map(Duration::from_secs_f64);
+    let passes = Passes {
+        max: match (args.passes, time_limit) {
+            (None, Some(_)) => None,
+            (n, _) => Some(n.unwrap_or(1)),
+        },
+        time_limit,
+    };
 
     // From here on a SIGINT or SIGTERM stops the render or the write cleanly.
     interrupt::install()?;
-    let bar = Bar::new(args.quiet);
+    let bar = Bar::new(args.quiet, time_limit);
     let on_progress = |p: Progress| {
         bar.update(p);
         if interrupt::pending().is_some() {
@@ -95,20 +121,44 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         }
     };
     let start = Instant::now();
-    let rendered = render(&scene, &options, &on_progress);
+    let rendered = render_passes(&scene, &options, &passes, &on_progress, &mut |_| {
+        Flow::Continue
+    });
     let seconds = start.elapsed().as_secs_f64();
     let bar_result = bar.finish();
     if let Some(signal) = interrupt::pending() {
         return Err(Stop::Signal(signal));
     }
     let rendered = rendered.map_err(|e| Failure(e.to_string()))?;
+    if rendered.ended == Ended::Cancelled {
+        // Only a signal cancels here, and it was seen above; never write a render
+        // that stopped for another reason as though it were complete.
+        return Err(Stop::Failure(Failure("render cancelled".to_owned())));
+    }
 
+    // Every file is encoded before any is written, so that a failure to encode one
+    // writes none; then the AOV files, and OUT last: each is put in place whole.
     let bytes = rendered
         .film
         .encode(target.format, &scene.encoding)
         .map_err(|e| Failure(e.to_string()))?;
+    let mut extra_bytes = Vec::with_capacity(extra.len());
+    for (aov, t) in &extra {
+        let b = rendered
+            .film
+            .encode_layer(*aov, t.format, &scene.encoding)
+            .unwrap_or_else(|| Ok(Vec::new()))
+            .map_err(|e| Failure(format!("{}: {e}", t.path.display())))?;
+        extra_bytes.push(b);
+    }
     if let Some(signal) = interrupt::pending() {
         return Err(Stop::Signal(signal));
+    }
+    for ((_, t), b) in extra.into_iter().zip(&extra_bytes) {
+        t.write(b)?;
+        if let Some(signal) = interrupt::pending() {
+            return Err(Stop::Signal(signal));
+        }
     }
     let out = target.path.clone();
     target.write(&bytes)?;
@@ -122,6 +172,18 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
     if !args.quiet {
         let s = rendered.stats;
         let mrays = s.total() as f64 / seconds.max(1e-9) / 1e6;
+        // One pass as before; several as `P passes × S spp = T spp`.
+        let spp = if args.passes.is_none() && args.time_limit.is_none() {
+            format!("{}", scene.image.samples)
+        } else {
+            let n = rendered.passes;
+            format!(
+                "{n} pass{} × {} spp = {}",
+                if n == 1 { "" } else { "es" },
+                scene.image.samples,
+                u64::from(n) * u64::from(scene.image.samples)
+            )
+        };
         let line = format!(
             "{} → {}: {}×{}, {} spp, loaded in {:.3} s, rendered in {:.3} s; \
              rays: {} primary, {} shadow; {:.1} Mrays/s\n",
@@ -129,7 +191,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
             printable(&out.display().to_string()),
             scene.image.width,
             scene.image.height,
-            scene.image.samples,
+            spp,
             load_seconds,
             seconds,
             s.primary,
@@ -139,6 +201,45 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         stream::err(&line)?;
     }
     Ok(())
+}
+
+/// `--time-limit`: a positive, finite number of seconds, at most a year (beyond it a
+/// `Duration` is not the point).
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a number of seconds, found `{s}`"))?;
+    if !(v > 0.0 && v <= 365.0 * 86400.0) {
+        return Err(format!(
+            "must be more than 0 and at most a year (31536000 s), found {s}"
+        ));
+    }
+    Ok(v)
+}
+
+/// The file of each of the scene's AOVs beside a PNG or PFM OUT:
+/// `STEM.NAME.EXT` in OUT's directory (`out.png` → `out.albedo.png`); none for an EXR,
+/// which has them as layers.
+fn aov_targets(target: &Target, scene: &Scene) -> Result<Vec<(Aov, Target)>, Failure> {
+    if target.format == raggio::film::ImageFormat::Exr {
+        return Ok(Vec::new());
+    }
+    let mut out = Vec::new();
+    for &aov in &scene.image.aovs {
+        let path = aov_path(&target.path, aov);
+        let t = Target::new(&path)
+            .map_err(|Failure(m)| Failure(format!("the {} AOV's file: {m}", aov.name())))?;
+        out.push((aov, t));
+    }
+    Ok(out)
+}
+
+/// `OUT` with `.NAME` before its extension.
+fn aov_path(out: &Path, aov: Aov) -> PathBuf {
+    let stem = out.file_stem().unwrap_or_default().to_string_lossy();
+    let ext = out.extension().unwrap_or_default().to_string_lossy();
+    out.with_file_name(format!("{stem}.{}.{ext}", aov.name()))
 }
 
 /// `--width` and `--height`, named in every error they cause.

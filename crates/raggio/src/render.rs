@@ -651,13 +651,9 @@ pub fn render(
     options: &RenderOptions,
     progress: &(dyn Fn(Progress) -> Flow + Sync),
 ) -> Result<Rendered, RenderError> {
-    render_passes(
-        scene,
-        options,
-        &Passes::default(),
-        progress,
-        &mut |_| Flow::Continue,
-    )
+    render_passes(scene, options, &Passes::default(), progress, &mut |_| {
+        Flow::Continue
+    })
 }
 
 /// Renders `passes` passes of the scene's samples per pixel (progressive rendering),
@@ -879,8 +875,7 @@ impl Pass<'_> {
                                 bytes: tile_pixels as u64 * (12 + 4 * aov_n as u64),
                             });
                         }
-                        if cancelled.load(Ordering::Relaxed) || timed_out.load(Ordering::Relaxed)
-                        {
+                        if cancelled.load(Ordering::Relaxed) || timed_out.load(Ordering::Relaxed) {
                             return Ok(RayStats::default());
                         }
                         if deadline.is_some_and(|d| Instant::now() >= d) {

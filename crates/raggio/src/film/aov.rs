@@ -144,7 +144,11 @@ impl Layer {
                 for p in &mut out {
                     for k in 0..3 {
                         let span = hi[k] - lo[k];
-                        p[k] = if span > 0.0 { (p[k] - lo[k]) / span } else { 0.0 };
+                        p[k] = if span > 0.0 {
+                            (p[k] - lo[k]) / span
+                        } else {
+                            0.0
+                        };
                     }
                 }
             }

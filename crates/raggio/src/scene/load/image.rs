@@ -4,9 +4,9 @@ use super::Result;
 use crate::film::{Aov, Encoding, OutOfGamut, Transfer};
 use crate::filter::{BoxFilter, Filter, Gaussian, Mitchell, Tent};
 use crate::sampling::SamplerKind;
+use crate::scene::echo;
 use crate::scene::node::{Node, Value};
 use crate::scene::reader::{suggest, Fields};
-use crate::scene::echo;
 use crate::scene::Source;
 use crate::scene::{check_resolution, ImageSettings, MAX_SAMPLES};
 
