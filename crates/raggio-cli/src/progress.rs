@@ -60,16 +60,7 @@ impl Bar {
     pub fn update(&self, p: Progress) {
         if let Some(bar) = &self.bar {
             if self.pass.swap(p.pass, Ordering::Relaxed) != p.pass {
-                let msg = match (p.passes, self.limit) {
-                    (Some(1), None) => String::new(),
-                    (Some(n), None) => format!("pass {}/{n} ", p.pass),
-                    (Some(n), Some(l)) => {
-                        format!("pass {}/{n}, limit {} s ", p.pass, l.as_secs_f64())
-                    }
-                    (None, Some(l)) => format!("pass {}, limit {} s ", p.pass, l.as_secs_f64()),
-                    (None, None) => format!("pass {} ", p.pass),
-                };
-                bar.set_message(msg);
+                bar.set_message(pass_message(p, self.limit));
             }
             bar.set_length(p.tiles_total as u64);
             bar.set_position(p.tiles_done as u64);
@@ -88,6 +79,18 @@ impl Bar {
             }),
             None => Ok(()),
         }
+    }
+}
+
+/// What the bar shows before itself: nothing for a render of one pass, else the pass
+/// and how many there are or the time limit.
+fn pass_message(p: Progress, limit: Option<Duration>) -> String {
+    match (p.passes, limit) {
+        (Some(1), None) => String::new(),
+        (Some(n), None) => format!("pass {}/{n} ", p.pass),
+        (Some(n), Some(l)) => format!("pass {}/{n}, limit {} s ", p.pass, l.as_secs_f64()),
+        (None, Some(l)) => format!("pass {}, limit {} s ", p.pass, l.as_secs_f64()),
+        (None, None) => format!("pass {} ", p.pass),
     }
 }
 
@@ -224,9 +227,29 @@ mod tests {
             term.flush().unwrap();
         }
         assert_eq!(calls(&term), 4, "it went on writing after an error");
-        let bar = Bar { bar: None, failed };
+        let bar = Bar {
+            bar: None,
+            failed,
+            limit: None,
+            pass: AtomicU32::new(0),
+        };
         let e = bar.finish().expect_err("the error is reported");
         assert_eq!(e.stream, Stream::Stderr);
         assert_eq!(e.error.raw_os_error(), Some(28));
+    }
+
+    #[test]
+    fn the_pass_is_shown_for_more_than_one() {
+        let p = |pass, passes| Progress {
+            tiles_done: 1,
+            tiles_total: 4,
+            pass,
+            passes,
+        };
+        let limit = Some(Duration::from_millis(1500));
+        assert_eq!(pass_message(p(1, Some(1)), None), "");
+        assert_eq!(pass_message(p(2, Some(5)), None), "pass 2/5 ");
+        assert_eq!(pass_message(p(3, None), limit), "pass 3, limit 1.5 s ");
+        assert_eq!(pass_message(p(3, Some(8)), limit), "pass 3/8, limit 1.5 s ");
     }
 }
