@@ -369,7 +369,10 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
         let vp = scene.view_plane();
         let spp = samples.len();
         let pixels = PixelSamples::new(scene, seed, pass);
-        let mut aov = AovPixel::new(aov_list, uses_lens_and(camera, aov_list, spp));
+        // A lens camera's lens positions are drawn between the rays' shading: kept for
+        // the AOVs, when they are asked for (nothing is kept otherwise).
+        let keep_lenses = !aov_list.is_empty() && camera.uses_lens();
+        let mut lenses: Vec<[f64; 2]> = Vec::new();
         let filter = pixels.filter;
         let weighted = pixels.spread && !filter.equal_weights();
         let uses_lens = camera.uses_lens();
@@ -384,15 +387,15 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                     // A lens sample is drawn from the pixel's stream before each ray,
                     // after the previous ray's shading drew its own: the rays are made
                     // and traced one by one, in that order.
-                    for (k, (l, &offset)) in radiance.iter_mut().zip(samples.iter()).enumerate() {
+                    for (l, &offset) in radiance.iter_mut().zip(samples.iter()) {
                         let sample = CameraSample {
                             col,
                             row,
                             offset,
                             lens: tracer.next_2d(),
                         };
-                        if let Some(lens) = aov.lenses.get_mut(k) {
-                            *lens = sample.lens;
+                        if keep_lenses {
+                            lenses.push(sample.lens);
                         }
                         *l = match camera.generate_ray(&vp, &sample) {
                             Some(ray) => tracer.trace_primary(&ray),
@@ -435,27 +438,65 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                     sum / spp as f64
                 };
                 out[i] = to_film([c.r, c.g, c.b]);
-                if aov.channels > 0 {
-                    let n = aov.channels;
-                    let weights = weighted.then_some(&filter);
-                    let px = Px { col, row, vp: &vp };
-                    let dst = &mut aovs[i * n..(i + 1) * n];
-                    aov.pixel(&scene.world, camera, px, samples, weights, dst);
-                }
                 i += 1;
             }
+        }
+        if !aov_list.is_empty() {
+            let at = AovTile {
+                seed,
+                pass,
+                tile,
+                list: aov_list,
+                lenses: &lenses,
+            };
+            at.render(scene, camera, aovs, samples);
         }
         stats
     }
 }
 
-/// The lens samples an AOV pass needs: the ones the colour's rays drew, for a camera
-/// with a lens, when AOVs are asked for (no allocation otherwise).
-fn uses_lens_and<C: Camera>(camera: &C, aovs: &[Aov], spp: usize) -> usize {
-    if !aovs.is_empty() && camera.uses_lens() {
-        spp
-    } else {
-        0
+/// A tile's AOVs, computed after its colour in a loop of their own, so that the
+/// colour's loop is the same code with and without them.
+struct AovTile<'a> {
+    seed: u64,
+    pass: u32,
+    tile: Tile,
+    list: &'a [Aov],
+    /// The lens positions of the colour's rays, pixel after pixel (empty without a
+    /// lens).
+    lenses: &'a [[f64; 2]],
+}
+
+impl AovTile<'_> {
+    /// The AOVs of every pixel of the tile into `out`, each pixel's channels together.
+    /// Each pixel's sample positions are drawn again from its stream, as the colour's
+    /// were: the same positions.
+    #[inline(never)]
+    fn render<C: Camera>(
+        &self,
+        scene: &Scene,
+        camera: &C,
+        out: &mut [f32],
+        samples: &mut [[f64; 2]],
+    ) {
+        let vp = scene.view_plane();
+        let pixels = PixelSamples::new(scene, self.seed, self.pass);
+        let weighted = pixels.spread && !pixels.filter.equal_weights();
+        let weights = weighted.then_some(&pixels.filter);
+        let spp = samples.len();
+        let mut aov = AovPixel::new(self.list);
+        let n = aov.channels;
+        let mut i = 0;
+        for row in self.tile.y0..self.tile.y1 {
+            for col in self.tile.x0..self.tile.x1 {
+                pixels.fill(col, row, samples);
+                let lenses = self.lenses.get(i * spp..(i + 1) * spp).unwrap_or(&[]);
+                let px = Px { col, row, vp: &vp };
+                let dst = &mut out[i * n..(i + 1) * n];
+                aov.pixel(&scene.world, camera, px, samples, lenses, weights, dst);
+                i += 1;
+            }
+        }
     }
 }
 
@@ -472,37 +513,35 @@ struct AovPixel<'a> {
     list: &'a [Aov],
     /// The channels of all of `list`.
     channels: usize,
-    /// Each sample's lens position, as the colour's ray drew it (empty without a lens).
-    lenses: Vec<[f64; 2]>,
     /// The plain and the filter-weighted sums of each channel.
     sum: Vec<f64>,
     weighted: Vec<f64>,
 }
 
 impl<'a> AovPixel<'a> {
-    fn new(list: &'a [Aov], lenses: usize) -> AovPixel<'a> {
+    fn new(list: &'a [Aov]) -> AovPixel<'a> {
         let channels = list.iter().map(|a| a.channels()).sum();
         AovPixel {
             list,
             channels,
-            lenses: vec![[0.5; 2]; lenses],
             sum: vec![0.0; channels],
             weighted: vec![0.0; channels],
         }
     }
 
     /// The AOVs of pixel `px` into `out`: each sample's camera ray made again (the
-    /// same ray as the colour's: the same sample position and lens position), its
-    /// first hit found, and the values combined as the colour is (the mean, or the
-    /// filter-weighted mean under `weights`). Out of line: it runs only when AOVs are
-    /// asked for, and the colour's loop stays as it was without them.
-    #[inline(never)]
+    /// same ray as the colour's: the same sample position and lens position, from
+    /// `lenses` or the centre without a lens), its first hit found, and the values
+    /// combined as the colour is (the mean, or the filter-weighted mean under
+    /// `weights`).
+    #[allow(clippy::too_many_arguments)]
     fn pixel<C: Camera>(
         &mut self,
         world: &World,
         camera: &C,
         px: Px<'_>,
         samples: &[[f64; 2]],
+        lenses: &[[f64; 2]],
         weights: Option<&Filter>,
         out: &mut [f32],
     ) {
@@ -514,7 +553,7 @@ impl<'a> AovPixel<'a> {
                 col: px.col,
                 row: px.row,
                 offset,
-                lens: self.lenses.get(k).copied().unwrap_or([0.5; 2]),
+                lens: lenses.get(k).copied().unwrap_or([0.5; 2]),
             };
             let w = weights.map(|f| f.weight([offset[0] - 0.5, offset[1] - 0.5]));
             weight_sum += w.unwrap_or(0.0);
