@@ -313,23 +313,99 @@ fn tile_with<C: Camera>(
         Paths::General => Primaries::general(&scene.world, spp),
         Paths::Lanes(_) => Primaries::new(&scene.world, scene.integrator, spp),
     };
-    let op = TileOp {
-        scene,
-        camera,
-        seed: at.seed,
-        pass: at.pass,
-        tile: at.tile,
-        out: at.out,
-        aov_list: aovs,
-        aovs: at.aovs,
-        samples,
-        primaries,
+    // A lens camera's lens positions are drawn between the rays' shading: the AOVs'
+    // rays need them, so with AOVs such a tile takes a loop that keeps them. Every
+    // other tile's colour is the same code with and without AOVs.
+    let mut lenses = Vec::new();
+    let stats = if !aovs.is_empty() && camera.uses_lens() {
+        lens_tile(scene, camera, at, samples, &mut lenses)
+    } else {
+        let op = TileOp {
+            scene,
+            camera,
+            seed: at.seed,
+            pass: at.pass,
+            tile: at.tile,
+            out: &mut *at.out,
+            samples,
+            primaries,
+        };
+        match paths {
+            Paths::Lanes(Isa::Best) => dispatch(op),
+            Paths::Lanes(isa) => run_on(isa, op).unwrap_or_else(|op| op.run::<wide::f64x4>()),
+            Paths::General => op.run::<f64>(),
+        }
     };
-    match paths {
-        Paths::Lanes(Isa::Best) => dispatch(op),
-        Paths::Lanes(isa) => run_on(isa, op).unwrap_or_else(|op| op.run::<wide::f64x4>()),
-        Paths::General => op.run::<f64>(),
+    if !aovs.is_empty() {
+        let aov_tile = AovTile {
+            seed: at.seed,
+            pass: at.pass,
+            tile: at.tile,
+            list: aovs,
+            lenses: &lenses,
+        };
+        aov_tile.render(scene, camera, at.aovs, samples);
     }
+    stats
+}
+
+/// The colour of a tile seen through a lens, as [`TileOp`] renders it (its lens
+/// path: rays made and traced one by one, each lens position drawn from the pixel's
+/// stream before its ray), keeping the lens positions in `lenses`, pixel after pixel.
+#[inline(never)]
+fn lens_tile<C: Camera>(
+    scene: &Scene,
+    camera: &C,
+    at: &mut TileAt<'_>,
+    samples: &mut [[f64; 2]],
+    lenses: &mut Vec<[f64; 2]>,
+) -> RayStats {
+    let vp = scene.view_plane();
+    let spp = samples.len();
+    let pixels = PixelSamples::new(scene, at.seed, at.pass);
+    let filter = pixels.filter;
+    let weighted = pixels.spread && !filter.equal_weights();
+    let mut stats = RayStats::default();
+    let mut i = 0;
+    for row in at.tile.y0..at.tile.y1 {
+        for col in at.tile.x0..at.tile.x1 {
+            let mut rng = pixels.fill(col, row, samples);
+            let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
+            let mut sum = Color::BLACK;
+            let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
+            for &offset in samples.iter() {
+                let sample = CameraSample {
+                    col,
+                    row,
+                    offset,
+                    lens: tracer.next_2d(),
+                };
+                lenses.push(sample.lens);
+                let l = match camera.generate_ray(&vp, &sample) {
+                    Some(ray) => tracer.trace_primary(&ray),
+                    None => scene.world.background,
+                };
+                debug_check_sample([l.r, l.g, l.b], col, row);
+                sum += l;
+                if weighted {
+                    let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
+                    weighted_sum += l * w;
+                    weight_sum += w;
+                }
+            }
+            // As `TileOp::run` combines the samples.
+            let c = if spp == 1 {
+                sum
+            } else if weighted && weight_sum > 0.0 {
+                weighted_sum / weight_sum
+            } else {
+                sum / spp as f64
+            };
+            at.out[i] = to_film([c.r, c.g, c.b]);
+            i += 1;
+        }
+    }
+    stats
 }
 
 /// A tile's pixels, run by [`dispatch`] so that the integrator's packets
@@ -341,10 +417,6 @@ struct TileOp<'a, C> {
     pass: u32,
     tile: Tile,
     out: &'a mut [[f32; 3]],
-    /// The AOVs to compute (none: the colour only).
-    aov_list: &'a [Aov],
-    /// Their channels, pixel by pixel.
-    aovs: &'a mut [f32],
     samples: &'a mut [[f64; 2]],
     primaries: Primaries<'a>,
 }
@@ -361,18 +433,12 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
             pass,
             tile,
             out,
-            aov_list,
-            aovs,
             samples,
             mut primaries,
         } = self;
         let vp = scene.view_plane();
         let spp = samples.len();
         let pixels = PixelSamples::new(scene, seed, pass);
-        // A lens camera's lens positions are drawn between the rays' shading: kept for
-        // the AOVs, when they are asked for (nothing is kept otherwise).
-        let keep_lenses = !aov_list.is_empty() && camera.uses_lens();
-        let mut lenses: Vec<[f64; 2]> = Vec::new();
         let filter = pixels.filter;
         let weighted = pixels.spread && !filter.equal_weights();
         let uses_lens = camera.uses_lens();
@@ -394,9 +460,6 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                             offset,
                             lens: tracer.next_2d(),
                         };
-                        if keep_lenses {
-                            lenses.push(sample.lens);
-                        }
                         *l = match camera.generate_ray(&vp, &sample) {
                             Some(ray) => tracer.trace_primary(&ray),
                             None => scene.world.background,
@@ -440,16 +503,6 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                 out[i] = to_film([c.r, c.g, c.b]);
                 i += 1;
             }
-        }
-        if !aov_list.is_empty() {
-            let at = AovTile {
-                seed,
-                pass,
-                tile,
-                list: aov_list,
-                lenses: &lenses,
-            };
-            at.render(scene, camera, aovs, samples);
         }
         stats
     }
