@@ -21,10 +21,18 @@ use support::{command, exec, repo, tmp};
 
 mod support;
 
-/// The issue-14 features this build has (`needs` in CASES.tsv): "path", "emission",
-/// "spot", "conductor", "roughconductor", "roughdielectric", "plastic", "hdr". Add each
-/// as it merges; a case runs when all it needs is here.
-const MERGED: &[&str] = &[];
+/// The issue-14 features this build has (`needs` in CASES.tsv); a case runs when all it
+/// needs is here, and a feature that a future case needs is added as it merges.
+const MERGED: &[&str] = &[
+    "path",
+    "emission",
+    "spot",
+    "conductor",
+    "roughconductor",
+    "roughdielectric",
+    "plastic",
+    "hdr",
+];
 
 /// Familywise significance level per image (Šidák), and the share of pixels that must
 /// agree (issue 14).

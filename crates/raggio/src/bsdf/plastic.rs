@@ -99,11 +99,12 @@ impl PlasticBxdf {
         let fdr_int = internal_diffuse_reflectance(self.eta);
         let rho = self.diffuse_reflectance;
         let base = if self.nonlinear {
-            Color::new(
-                rho.r / (1.0 - rho.r * fdr_int),
-                rho.g / (1.0 - rho.g * fdr_int),
-                rho.b / (1.0 - rho.b * fdr_int),
-            )
+            // The series `ρ Σ (ρ Fdr)ᵏ` converges for `ρ ≤ 1` only; a texture may exceed
+            // 1 (a scene's choice), and there the ratio would turn negative: the
+            // denominator takes `ρ` at most 1, which is Mitsuba's value for every
+            // physical `ρ`.
+            let nl = |r: f64| r / (1.0 - r.min(1.0) * fdr_int);
+            Color::new(nl(rho.r), nl(rho.g), nl(rho.b))
         } else {
             rho * (1.0 / (1.0 - fdr_int))
         };

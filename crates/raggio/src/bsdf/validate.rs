@@ -64,6 +64,42 @@ fn expect(b: &BxdfKind) -> Expect {
             p.diffuse_reflectance == Color::WHITE && p.specular_reflectance == Color::WHITE,
             5e-3,
         ),
+        // The book's Phong is lossless only as a white Lambertian (the highlight is not
+        // normalised).
+        BxdfKind::Phong(p) => reflect(
+            p.diffuse.kd == 1.0 && p.cd == Color::WHITE && p.is_diffuse(),
+            0.0,
+        ),
+        BxdfKind::Specular(s) => match s.interface {
+            Interface::Mirror { r } => reflect(
+                r == Color::WHITE && s.phong.diffuse.kd == 0.0 && s.phong.is_diffuse(),
+                0.0,
+            ),
+            // Transmission in radiance (`1/η²`): the furnace from inside does not apply;
+            // `bsdf::book`'s tests weigh its power instead.
+            Interface::Fixed { .. } | Interface::Fresnel { .. } => Expect {
+                lossless: false,
+                tolerance: 0.0,
+                ior_of: |b, w| match b {
+                    BxdfKind::Specular(SpecularBxdf {
+                        interface: Interface::Fixed { ior, .. },
+                        ..
+                    }) if w.z < 0.0 => *ior,
+                    BxdfKind::Specular(SpecularBxdf {
+                        interface: Interface::Fresnel { ior, ior_out },
+                        ..
+                    }) => {
+                        if w.z < 0.0 {
+                            *ior
+                        } else {
+                            *ior_out
+                        }
+                    }
+                    _ => 1.0,
+                },
+                radiance: true,
+            },
+        },
     }
 }
 
@@ -194,6 +230,99 @@ fn cases() -> Vec<Case> {
                 nonlinear,
             }),
             &above,
+        );
+    }
+    // The book's materials (RTFGU ch. 15, 24–28) as `bsdf::book` builds them.
+    let phong = |kd: f64, cd: Color, ks: f64, exp: f64, reflection: GlossyLobe| PhongBxdf {
+        cd,
+        diffuse: crate::material::brdf::Lambertian { kd },
+        lobes: [
+            GlossyLobe {
+                cs: Color::new(1.0, 0.8, 0.5),
+                lobe: crate::material::brdf::GlossySpecular { ks, exp },
+            },
+            reflection,
+        ],
+    };
+    let tint = Color::new(0.9, 0.6, 0.3);
+    let none = GlossyLobe::NONE;
+    for (name, b) in [
+        ("phong white kd=1", phong(1.0, Color::WHITE, 0.0, 1.0, none)),
+        ("phong kd=.5 ks=.4 e=20", phong(0.5, tint, 0.4, 20.0, none)),
+        ("phong kd=.3 ks=.2 e=1", phong(0.3, tint, 0.2, 1.0, none)),
+        (
+            "glossy_reflector kr=.6 e=8",
+            phong(
+                0.2,
+                tint,
+                0.1,
+                30.0,
+                GlossyLobe::normalised(0.6, Color::new(1.0, 0.9, 0.8), 8.0),
+            ),
+        ),
+        (
+            "glossy_reflector kr=1 e=200",
+            phong(
+                0.0,
+                tint,
+                0.0,
+                1.0,
+                GlossyLobe::normalised(1.0, Color::WHITE, 200.0),
+            ),
+        ),
+    ] {
+        add(name.into(), BxdfKind::Phong(b), &above);
+    }
+    let dull = phong(0.1, tint, 0.2, 12.0, none);
+    let black = phong(0.0, Color::BLACK, 0.0, 1.0, none);
+    for (name, phong, interface, wos) in [
+        (
+            "reflective white",
+            black,
+            Interface::Mirror { r: Color::WHITE },
+            &above,
+        ),
+        (
+            "reflective with highlights",
+            dull,
+            Interface::Mirror {
+                r: Color::new(0.5, 0.6, 0.7),
+            },
+            &above,
+        ),
+        (
+            "transparent kr=.1 kt=.5 η=1.5",
+            dull,
+            Interface::Fixed {
+                r: Color::WHITE * 0.1,
+                kt: 0.5,
+                ior: 1.5,
+            },
+            &both,
+        ),
+        (
+            "dielectric η=1.5",
+            dull,
+            Interface::Fresnel {
+                ior: 1.5,
+                ior_out: 1.0,
+            },
+            &both,
+        ),
+        (
+            "dielectric η=1.33/1.5, no highlights",
+            black,
+            Interface::Fresnel {
+                ior: 1.33,
+                ior_out: 1.5,
+            },
+            &both,
+        ),
+    ] {
+        add(
+            name.into(),
+            BxdfKind::Specular(SpecularBxdf { phong, interface }),
+            wos,
         );
     }
     out

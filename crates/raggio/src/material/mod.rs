@@ -126,7 +126,10 @@ impl Material {
     /// diffuse lobe's `kd·cd` for matte and phong, and for the materials built on a
     /// phong (reflective, glossy reflector, transparent, dielectric) their phong's;
     /// a flat material's colour; an emissive one's `color·intensity` (it has no
-    /// reflection: its colour is what it shows).
+    /// reflection: its colour is what it shows); plastic's `diffuse_reflectance`; a
+    /// conductor's reflectance at normal incidence, `specular_reflectance · F(1)` (Open
+    /// Image Denoise's advice for metals, where Mitsuba writes 0); a rough dielectric's
+    /// `specular_transmittance`.
     pub fn albedo(&self, hit: &Hit) -> Color {
         let phong = |p: &Phong| p.color.eval(&hit.surface) * p.kd;
         match self {
@@ -138,6 +141,10 @@ impl Material {
             Material::Transparent(m) => phong(&m.phong),
             Material::Dielectric(m) => phong(&m.phong),
             Material::Emissive(m) => m.color.eval(&hit.surface) * m.intensity,
+            Material::Conductor(m) => normal_reflectance(&m.ior, m.specular_reflectance),
+            Material::RoughConductor(m) => normal_reflectance(&m.ior, m.specular_reflectance),
+            Material::RoughDielectric(m) => m.specular_transmittance,
+            Material::Plastic(m) => m.diffuse_reflectance.eval(&hit.surface),
         }
     }
 
@@ -240,6 +247,16 @@ impl Material {
             _ => None,
         }
     }
+}
+
+/// A conductor's reflectance at normal incidence, per channel.
+fn normal_reflectance(ior: &crate::bsdf::ComplexIor, scale: Color) -> Color {
+    let f = crate::bsdf::fresnel_conductor;
+    Color::new(
+        f(1.0, ior.eta.r, ior.k.r),
+        f(1.0, ior.eta.g, ior.k.g),
+        f(1.0, ior.eta.b, ior.k.b),
+    ) * scale
 }
 
 /// The BSDF of the book's specular materials: `interface` and the Phong part, about
