@@ -370,7 +370,8 @@ fn lens_tile<C: Camera>(
     for row in at.tile.y0..at.tile.y1 {
         for col in at.tile.x0..at.tile.x1 {
             let mut rng = pixels.fill(col, row, samples);
-            let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
+            let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats)
+                .stratified(samples.len());
             let mut sum = Color::BLACK;
             let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
             for &offset in samples.iter() {
@@ -448,7 +449,8 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
         for row in tile.y0..tile.y1 {
             for col in tile.x0..tile.x1 {
                 let mut rng = pixels.fill(col, row, samples);
-                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
+                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats)
+                    .stratified(samples.len());
                 if uses_lens {
                     // A lens sample is drawn from the pixel's stream before each ray,
                     // after the previous ray's shading drew its own: the rays are made
@@ -1197,7 +1199,8 @@ mod tests {
         for row in tile.y0..tile.y1 {
             for col in tile.x0..tile.x1 {
                 let mut rng = pixels.fill(col, row, &mut samples);
-                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats);
+                let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats)
+                    .stratified(samples.len());
                 let mut sum = Color::BLACK;
                 for &offset in &samples {
                     let lens = if scene.camera.uses_lens() {

@@ -605,3 +605,54 @@ fn a_closed_emitting_enclosure_sees_le_over_one_minus_rho() {
     assert_agrees("Russian roulette", e, [want; 3], rho.powi(5));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Stratification over a pixel's samples ([`Tracer::stratified`]) keeps the estimate
+/// unbiased and takes variance out of it. A "pixel" here is 256 samples of the direct
+/// light (max_depth 1) at one point of the sphere-light enclosure's wall, along one
+/// ray; over 400 pixels (streams), the mean of the pixel values agrees with the truth
+/// within `Z` standard errors, stratified or not, and the stratified pixels' variance
+/// is less than a tenth of the unstratified (their ratio is about 1/80 here: the light
+/// sample's two dimensions fill a 16 × 16 grid).
+#[test]
+fn stratified_samples_are_unbiased_and_less_noisy() {
+    let (rho, r, le) = (0.5, 0.25, 16.0);
+    let scene = sphere_light_enclosure(rho, r, le);
+    let want = sphere_light_truth(rho, r, le, Some(1));
+    // From outside the light, away from it, to the wall.
+    let o = Vec3::new(0.3, 0.4, -0.2);
+    let ray = Ray::new(o, (o + Vec3::new(0.1, -0.2, 0.0)).normalize());
+    let (pixels, spp) = (400u64, 256usize);
+    let pixel_values = |stratify: bool| -> Vec<f64> {
+        (0..pixels)
+            .map(|k| {
+                let mut rng = Pcg32::new(900 + k, 4);
+                let mut stats = RayStats::default();
+                let mut tracer = Tracer::new(&scene.world, path(1, NO_RR), &mut rng, &mut stats);
+                if stratify {
+                    tracer = tracer.stratified(spp);
+                }
+                (0..spp).map(|_| tracer.trace_primary(&ray).r).sum::<f64>() / spp as f64
+            })
+            .collect()
+    };
+    let stats = |v: &[f64]| {
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0);
+        (m, var)
+    };
+    let (m_plain, v_plain) = stats(&pixel_values(false));
+    let (m_strat, v_strat) = stats(&pixel_values(true));
+    for (what, m, v) in [
+        ("plain", m_plain, v_plain),
+        ("stratified", m_strat, v_strat),
+    ] {
+        let se = (v / pixels as f64).sqrt();
+        assert!((m - want).abs() < Z * se, "{what}: {m} ± {se} vs {want}");
+        assert!(Z * se < 0.05 * want, "{what}: the band {se} resolves 5 %");
+    }
+    assert!(
+        v_strat < 0.1 * v_plain,
+        "stratified variance {v_strat} vs plain {v_plain}"
+    );
+}

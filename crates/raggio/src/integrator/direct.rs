@@ -53,9 +53,12 @@ pub(super) fn radiance(
         }
     }
     let p = hit.point();
+    // The BSDF samples' stratified dimensions follow the light samples' two each,
+    // drawn or not.
+    tracer.set_dimension(emitter_samples.saturating_mul(2));
     for _ in 0..bsdf_samples {
-        let uc = tracer.rng.next_f64();
-        let u = tracer.next_2d();
+        let uc = tracer.sample_1d();
+        let u = tracer.sample_2d();
         let Some(s) = bsdf.sample(wo, uc, u) else {
             continue;
         };

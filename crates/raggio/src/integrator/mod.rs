@@ -13,6 +13,7 @@ use crate::material::Shade;
 use crate::math::{Onb, Vec3};
 use crate::ray::{Ray, RayKind, RayStats};
 use crate::sampling::mapping::hemisphere_cosine_power;
+use crate::sampling::strata::Strata;
 use crate::sampling::Pcg32;
 use crate::world::{offset_ray_origin, World};
 
@@ -136,6 +137,11 @@ pub struct Tracer<'a> {
     pub rng: &'a mut Pcg32,
     /// Rays cast, by kind.
     pub stats: &'a mut RayStats,
+    /// The stratification of the pixel's samples over the path's dimensions
+    /// ([`Tracer::stratified`]); none by default.
+    strata: Strata,
+    /// The index of the next camera sample of the pixel.
+    next_sample: u32,
 }
 
 impl<'a> Tracer<'a> {
@@ -154,7 +160,46 @@ impl<'a> Tracer<'a> {
             secondary_left: MAX_SECONDARY_RAYS,
             rng,
             stats,
+            strata: Strata::default(),
+            next_sample: 0,
         }
+    }
+
+    /// This tracer for the `count` samples of one pixel, traced in order, with the
+    /// numbers of the `path` and `direct` integrators stratified over them
+    /// ([`Strata`], as Mitsuba 3's `stratified` sampler): their estimates are the same
+    /// in expectation and less noisy. The book's integrators draw plain uniform numbers
+    /// as before, so their images do not change.
+    pub fn stratified(mut self, count: usize) -> Tracer<'a> {
+        if matches!(
+            self.integrator,
+            Integrator::Path { .. } | Integrator::Direct { .. }
+        ) {
+            self.strata = Strata::new(u32::try_from(count).unwrap_or(u32::MAX), self.rng);
+        }
+        self
+    }
+
+    /// A uniform number in `[0, 1)` for the path's next dimension (stratified over the
+    /// pixel's samples under [`Tracer::stratified`]); one number of the stream either way.
+    #[inline]
+    pub fn sample_1d(&mut self) -> f64 {
+        let j = self.rng.next_f64();
+        self.strata.sample_1d(j)
+    }
+
+    /// A uniform point of `[0, 1)²` for the path's next dimension, as
+    /// [`Tracer::sample_1d`]; two numbers of the stream.
+    #[inline]
+    pub fn sample_2d(&mut self) -> [f64; 2] {
+        let j = self.next_2d();
+        self.strata.sample_2d(j)
+    }
+
+    /// Moves the stratified draws to dimension `dim` (a path vertex's first).
+    #[inline]
+    pub fn set_dimension(&mut self, dim: u32) {
+        self.strata.set_dimension(dim);
     }
 
     /// The radiance arriving along a camera ray.
@@ -169,6 +214,8 @@ impl<'a> Tracer<'a> {
     /// same random numbers drawn.
     #[inline]
     pub fn trace_primary_hit(&mut self, ray: &Ray, nearest: Option<(f64, usize, u32)>) -> Color {
+        self.strata.start(self.next_sample);
+        self.next_sample = self.next_sample.wrapping_add(1);
         self.depth = 0;
         self.secondary_left = MAX_SECONDARY_RAYS;
         self.stats.count(RayKind::Primary);

@@ -23,6 +23,10 @@ use crate::ray::{Ray, RayKind};
 use crate::texture::Evaluate;
 use crate::world::{offset_ray_origin, World};
 
+/// The stratified dimensions a path vertex draws ([`Tracer::stratified`]): the light
+/// sample's choice and point, the BSDF sample's lobe and direction, Russian roulette.
+const DIMENSIONS_PER_VERTEX: u32 = 5;
+
 /// The power heuristic with β = 2 for one sample of each of two strategies whose pdfs
 /// (times their sample counts) are `a` and `b`: `a² / (a² + b²)` (Veach's thesis
 /// §9.2.4; pbrt-v4 §2.2.3, `PowerHeuristic`, which also gives 1 when `a²` overflows).
@@ -121,8 +125,8 @@ pub(crate) fn light_sample(
     let world = tracer.world;
     // Three numbers per sample, always drawn, so that a pixel's stream does not depend
     // on which light was chosen.
-    let u_light = tracer.rng.next_f64();
-    let u = tracer.next_2d();
+    let u_light = tracer.sample_1d();
+    let u = tracer.sample_2d();
     let (i, pmf) = world.light_sampler().sample(u_light)?;
     let light = &world.lights[i];
     let n = bsdf.frame.w;
@@ -214,14 +218,19 @@ pub(super) fn radiance(
             break;
         };
         bounces += 1;
+        // Each vertex draws from dimensions of its own (light 1D + 2D, BSDF 1D + 2D,
+        // roulette), whether or not it takes a light sample, so that the stratified
+        // dimensions of a pixel's samples stay aligned vertex by vertex.
+        tracer.set_dimension((bounces - 1).saturating_mul(DIMENSIONS_PER_VERTEX));
         let flags = bsdf.flags();
         if flags.has_non_specular() {
             if let Some((c, p_light, p_bsdf)) = light_sample(tracer, &hit, &bsdf, wo) {
                 l += beta * c * power_heuristic(p_light, p_bsdf);
             }
         }
-        let uc = tracer.rng.next_f64();
-        let u = tracer.next_2d();
+        tracer.set_dimension((bounces - 1).saturating_mul(DIMENSIONS_PER_VERTEX) + 2);
+        let uc = tracer.sample_1d();
+        let u = tracer.sample_2d();
         let Some(s) = bsdf.sample(wo, uc, u) else {
             break;
         };
@@ -242,7 +251,7 @@ pub(super) fn radiance(
             let m = beta.max_channel() * eta_scale;
             if m < 1.0 {
                 let q = (1.0 - m).max(0.0);
-                if tracer.rng.next_f64() < q {
+                if tracer.sample_1d() < q {
                     break;
                 }
                 beta = beta / (1.0 - q);

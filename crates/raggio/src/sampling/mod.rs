@@ -9,6 +9,7 @@ mod n_rooks;
 mod random;
 mod regular;
 mod rng;
+pub mod strata;
 
 pub use hammersley::{hammersley, radical_inverse_2, Hammersley};
 pub use jittered::Jittered;

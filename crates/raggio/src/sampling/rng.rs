@@ -57,6 +57,13 @@ impl Pcg32 {
     pub fn next_f64(&mut self) -> f64 {
         f64::from(self.next_u32()) * (1.0 / 4294967296.0)
     }
+
+    /// A hash of the generator's state, which it does not advance: a key for what
+    /// must differ from stream to stream without drawing from it
+    /// ([`super::strata::Strata`]).
+    pub fn fingerprint(&self) -> u64 {
+        super::strata::mix64(self.state ^ super::strata::mix64(self.inc))
+    }
 }
 
 #[cfg(test)]
