@@ -53,6 +53,21 @@ pub struct LiSample {
     pub delta: bool,
 }
 
+impl LiSample {
+    /// The sample of a delta light (point, spot, directional) from its irradiance
+    /// sample: the radiance-like `I / d²` or `E` with the delta pdf 1.
+    #[inline]
+    pub fn delta(s: LightSample) -> LiSample {
+        LiSample {
+            radiance: s.irradiance,
+            wi: s.wi,
+            distance: s.distance,
+            pdf: 1.0,
+            delta: true,
+        }
+    }
+}
+
 /// A light that illuminates points from a direction.
 pub trait Illuminate {
     /// A sample of the radiance arriving at `p` from the light, `u` a uniform sample of

@@ -52,14 +52,7 @@ impl Illuminate for SpotLight {
     /// `Li = I(θ) / d²` from the one direction to the light, pdf 1 (pbrt-v4 §12.1.1;
     /// Mitsuba's `sample_direction`).
     fn sample_li(&self, p: Point3, n: Vec3, u: [f64; 2]) -> Option<LiSample> {
-        let s = self.sample_irradiance(p, n, u)?;
-        Some(LiSample {
-            radiance: s.irradiance,
-            wi: s.wi,
-            distance: s.distance,
-            pdf: 1.0,
-            delta: true,
-        })
+        self.sample_irradiance(p, n, u).map(LiSample::delta)
     }
 
     #[inline]
