@@ -186,7 +186,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         };
         let line = format!(
             "{} → {}: {}×{}, {} spp, loaded in {:.3} s, rendered in {:.3} s; \
-             rays: {} primary, {} shadow; {:.1} Mrays/s\n",
+             rays: {} primary, {} secondary, {} shadow; {:.1} Mrays/s\n",
             printable(&args.scene.display().to_string()),
             printable(&out.display().to_string()),
             scene.image.width,
@@ -195,6 +195,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
             load_seconds,
             seconds,
             s.primary,
+            s.secondary,
             s.shadow,
             mrays
         );

@@ -407,7 +407,7 @@ fn every_seed_scene_renders_to_every_format() {
             let run = render_ok(&scene, &out, &[]);
             assert!(run.stdout.is_empty(), "{name}: stdout: {}", run.stdout);
             let last = run.stderr.lines().last().unwrap_or("");
-            for word in ["Mrays/s", "primary", "shadow"] {
+            for word in ["Mrays/s", "primary", "secondary", "shadow"] {
                 assert!(
                     last.contains(word),
                     "{name}: last line {last:?} lacks {word:?}"
