@@ -306,9 +306,19 @@ impl PropertyAccess for Skipped {
 }
 
 fn invalid(e: ply_rs_bw::parser::ParseError) -> MeshError {
+    // ply-rs's message starts with its own "Line N: ", which [`MeshError`] gives
+    // already ("line 12: invalid PLY: Line 12: …", issue 15).
+    let text = e.to_string();
+    let message = match e.line() {
+        Some(l) => text
+            .strip_prefix(&format!("Line {l}: "))
+            .unwrap_or(&text)
+            .to_owned(),
+        None => text,
+    };
     MeshError {
         line: e.line(),
-        message: format!("invalid PLY: {e}"),
+        message: format!("invalid PLY: {message}"),
     }
 }
 
@@ -943,6 +953,9 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
             .unwrap_err();
         assert_eq!(e.line, Some(header_lines + 3001), "{e}");
         assert!(e.to_string().contains("0..5"), "{e}");
+        // The line is said once (ply-rs's own "Line N: " is dropped; issue 15).
+        assert_eq!(e.to_string().matches("3010").count(), 1, "{e}");
+        assert!(!e.to_string().contains("Line"), "{e}");
         assert_eq!(e, read_sequential(&mut s.as_bytes(), 10_000).unwrap_err());
         // The good file is decoded by the parallel decoder, not left to the
         // sequential reader, and agrees with it.
