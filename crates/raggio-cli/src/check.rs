@@ -2,36 +2,80 @@
 
 use crate::stream::{self, printable};
 use crate::{Failure, Stop};
+use raggio::camera::ViewPlane;
 use raggio::camera::{AnyCamera, Pinhole, Projection, Viewing};
 use raggio::color::Color;
-use raggio::film::Transfer;
+use raggio::film::{OutOfGamut, Transfer};
 use raggio::filter::Reconstruct;
 use raggio::geometry::Geometry;
 use raggio::integrator::Integrator;
 use raggio::light::{Emitter, Falloff, Illuminate, Light};
 use raggio::material::Material;
 use raggio::math::Vec3;
-use raggio::scene::{Limits, Scene};
+use raggio::scene::{Limits, Scene, Warning};
 use std::path::Path;
 
 pub fn run(path: &Path, limits: &Limits) -> Result<(), Stop> {
     let scene = Scene::load_with(path, limits).map_err(|e| Failure(e.to_string()))?;
     stream::out(&summary(path, &scene))?;
+    warn(&scene.warnings)?;
     Ok(())
 }
 
-/// A perspective camera's eye, direction and view-plane distance.
-fn perspective(p: &Pinhole) -> String {
-    let f = p.frame();
-    let d = match *p.projection() {
-        Projection::Distance { d, zoom } => format!("view plane at {d}, zoom {zoom}"),
-        Projection::Fov { degrees, .. } => format!("horizontal fov {degrees}°"),
-    };
-    format!("at {} looking along {}, {d}", v(f.eye), v(-f.w))
+/// Writes the scene's warnings to standard error, one `warning: …` line each. `check`
+/// writes them after its summary, `render` before it renders (with `--quiet` too: like
+/// an error, a warning is about the scene, not the progress).
+pub fn warn(warnings: &[Warning]) -> Result<(), Stop> {
+    let text: String = warnings
+        .iter()
+        .map(|w| format!("warning: {}\n", printable(&w.to_string())))
+        .collect();
+    if !text.is_empty() {
+        stream::err(&text)?;
+    }
+    Ok(())
 }
 
+/// A perspective camera's eye (written by `eye`), direction and view-plane distance,
+/// with the horizontal field of view it gives over the window `vp`.
+fn perspective(p: &Pinhole, vp: &ViewPlane, eye: fn(Vec3) -> String) -> String {
+    let f = p.frame();
+    let d = match *p.projection() {
+        Projection::Distance { d, zoom } => {
+            // The window's half-width over the distance, after zoom (RTFGU §9.6).
+            let fov = 2.0 * (0.5 * vp.window_width() / zoom / d).atan().to_degrees();
+            format!(
+                "view plane at {d}, zoom {zoom} (horizontal fov {}°)",
+                num(fov)
+            )
+        }
+        Projection::Fov { degrees, .. } => format!("horizontal fov {}°", num(degrees)),
+    };
+    format!("at {} looking along {}, {d}", eye(f.eye), dir(-f.w))
+}
+
+/// A point, each coordinate as given (the shortest text that reads back the same).
 fn v(p: Vec3) -> String {
     format!("({}, {}, {})", p.x + 0.0, p.y + 0.0, p.z + 0.0)
+}
+
+/// A direction, normalised by the loader, or a point the loader computed (a stereo
+/// eye): 4 decimals are plenty to read it by.
+fn dir(p: Vec3) -> String {
+    format!("({}, {}, {})", num(p.x), num(p.y), num(p.z))
+}
+
+/// `x` with at most 4 decimals, trailing zeros dropped (`0.7071`, `1`, `-0.5`).
+fn num(x: f64) -> String {
+    let s = format!("{:.4}", x);
+    let s = match s.contains('.') {
+        true => s.trim_end_matches('0').trim_end_matches('.'),
+        false => s.as_str(),
+    };
+    match s {
+        "-0" => "0".to_owned(),
+        s => s.to_owned(),
+    }
 }
 
 fn c(c: Color) -> String {
@@ -52,9 +96,13 @@ fn summary(path: &Path, scene: &Scene) -> String {
     let w = &scene.world;
     let mut out = format!("{}: ok\n", printable(&path.display().to_string()));
     out += &format!(
-        "  image       {}×{} pixels of {} (window {} × {}), {} sample{} per pixel ({})\n",
+        "  image       {}×{} pixels{} of {} (window {} × {}), {} sample{} per pixel ({})\n",
         img.width,
         img.height,
+        match scene.camera {
+            AnyCamera::Stereo(_) => " per eye",
+            _ => "",
+        },
         img.pixel_size,
         vp.window_width(),
         vp.window_height(),
@@ -75,24 +123,26 @@ fn summary(path: &Path, scene: &Scene) -> String {
         Transfer::Srgb => "sRGB".to_owned(),
         Transfer::Gamma(g) => format!("gamma {g}"),
     };
-    out += &format!(
-        "  encoding    {transfer}, out-of-gamut colours {:?}\n",
-        scene.encoding.out_of_gamut
-    );
+    // The scene keys' spelling (`out_of_gamut = "clamp"`).
+    let gamut = match scene.encoding.out_of_gamut {
+        OutOfGamut::Clamp => "clamp",
+        OutOfGamut::Scale => "scale",
+    };
+    out += &format!("  encoding    {transfer}, out-of-gamut colours {gamut}\n");
     match &scene.camera {
         AnyCamera::Orthographic(o) => {
             out += &format!(
                 "  camera      orthographic, rays along {}\n",
-                v(o.direction())
+                dir(o.direction())
             )
         }
         AnyCamera::Pinhole(p) => {
-            out += &format!("  camera      pinhole, {}\n", perspective(p));
+            out += &format!("  camera      pinhole, {}\n", perspective(p, &vp, v));
         }
         AnyCamera::ThinLens(t) => {
             out += &format!(
                 "  camera      thin lens, {}, lens radius {}, in focus at {}\n",
-                perspective(t.pinhole()),
+                perspective(t.pinhole(), &vp, v),
                 t.lens_radius(),
                 t.focal_distance()
             );
@@ -101,7 +151,7 @@ fn summary(path: &Path, scene: &Scene) -> String {
             out += &format!(
                 "  camera      fisheye at {} looking along {}, psi_max {}°\n",
                 v(f.frame().eye),
-                v(-f.frame().w),
+                dir(-f.frame().w),
                 f.psi_max()
             );
         }
@@ -110,20 +160,20 @@ fn summary(path: &Path, scene: &Scene) -> String {
             out += &format!(
                 "  camera      spherical at {} looking along {}, lambda_max {lambda}°, psi_max {psi}°\n",
                 v(c.frame().eye),
-                v(-c.frame().w)
+                dir(-c.frame().w)
             );
         }
         AnyCamera::Stereo(st) => {
             let (l, r) = st.eyes();
             let (fw, fh) = scene.film_size();
             out += &format!(
-                "  camera      stereo ({} viewing), film {fw}×{fh}, eyes {} apart; left eye {}\n",
+                "  camera      stereo ({} viewing), film {fw}×{fh} (both eyes), eyes {} apart; left eye {}\n",
                 match st.viewing() {
                     Viewing::Parallel => "parallel",
                     Viewing::Transverse => "transverse",
                 },
-                (r.pinhole().frame().eye - l.pinhole().frame().eye).length(),
-                perspective(l.pinhole())
+                num((r.pinhole().frame().eye - l.pinhole().frame().eye).length()),
+                perspective(l.pinhole(), &vp, dir)
             );
         }
     }
@@ -146,11 +196,10 @@ fn summary(path: &Path, scene: &Scene) -> String {
     if instances > 0 {
         parts.push(format!("{instances} transformed"));
     }
-    out += &format!(
-        "  objects     {} ({})\n",
-        w.objects().len(),
-        parts.join(", ")
-    );
+    out += &match w.objects().len() {
+        0 => "  objects     none\n".to_owned(),
+        n => format!("  objects     {n} ({})\n", parts.join(", ")),
+    };
     let parts: Vec<String> = Material::NAMES
         .iter()
         .filter_map(|&kind| {
@@ -158,11 +207,10 @@ fn summary(path: &Path, scene: &Scene) -> String {
             count(n, kind, kind)
         })
         .collect();
-    out += &format!(
-        "  materials   {} ({})\n",
-        w.materials.len(),
-        parts.join(", ")
-    );
+    out += &match w.materials.len() {
+        0 => "  materials   none\n".to_owned(),
+        n => format!("  materials   {n} ({})\n", parts.join(", ")),
+    };
     if w.lights.is_empty() {
         out += "  lights      none\n";
     }
@@ -187,13 +235,13 @@ fn summary(path: &Path, scene: &Scene) -> String {
             ),
             Light::Directional(d) => format!(
                 "directional towards {}, colour {} × {}{}",
-                v(d.direction),
+                dir(d.direction),
                 c(d.color),
                 d.intensity,
                 if d.shadows { ", shadows" } else { "" }
             ),
             Light::Area(a) => format!(
-                "area ({}), radiance {} × {}, {} shadow sample(s)",
+                "area ({}), radiance {} × {}, {}",
                 match a.shape {
                     Emitter::Rectangle(_) => "rectangle",
                     Emitter::Disk(_) => "disk",
@@ -201,14 +249,19 @@ fn summary(path: &Path, scene: &Scene) -> String {
                 },
                 c(a.color),
                 a.intensity,
-                a.samples
+                area_samples(scene.integrator, a.samples)
             ),
             Light::Environment(e) => format!(
-                "environment{}, radiance {} × {}, {} sample(s)",
+                "environment{}, radiance {} × {}, {}",
                 if e.image.is_some() { " map" } else { "" },
                 c(e.color),
                 e.intensity,
-                e.samples
+                match scene.integrator {
+                    Integrator::Path { .. } | Integrator::Direct { .. } => {
+                        format!("sampled by {}", scene.integrator.name())
+                    }
+                    _ => format!("{} sample(s)", e.samples),
+                }
             ),
             Light::Shape(s) => format!(
                 "emission of object {}, radiance {}, power {:.4}",
@@ -219,7 +272,7 @@ fn summary(path: &Path, scene: &Scene) -> String {
             Light::Spot(s) => format!(
                 "spot at {} along {}, colour {} × {}, cutoff {}°, beam {}°{}",
                 v(s.position),
-                v(s.direction),
+                dir(s.direction),
                 c(s.color),
                 s.intensity,
                 s.cutoff.to_degrees(),
@@ -255,6 +308,19 @@ fn summary(path: &Path, scene: &Scene) -> String {
     out += &format!("  epsilon     {}\n", w.epsilon);
     out += &format!("  integrator  {}\n", integrator(scene.integrator));
     out
+}
+
+/// How an area light of `samples` is sampled under `integrator`: only `area_lighting`
+/// takes its `samples` (`Tracer::light_samples`); `raycast` and `whitted` take one shadow
+/// ray to its centre, `path` and `direct` sample it as they sample every light.
+fn area_samples(integrator: Integrator, samples: u32) -> String {
+    match integrator {
+        Integrator::AreaLighting { .. } => format!("{samples} shadow sample(s)"),
+        Integrator::RayCast | Integrator::Whitted { .. } => {
+            "1 shadow ray to its centre (hard shadows)".to_owned()
+        }
+        _ => format!("sampled by {}", integrator.name()),
+    }
 }
 
 /// The integrator, with its recursion depth where it has one.

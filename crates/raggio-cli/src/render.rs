@@ -54,7 +54,7 @@ pub struct RenderArgs {
     /// were asked for. With --time-limit, at most N.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     passes: Option<u32>,
-    /// Print nothing but errors: no progress bar, no summary line.
+    /// Print nothing but errors and warnings: no progress bar, no summary line.
     #[arg(short, long)]
     quiet: bool,
     #[command(flatten)]
@@ -80,6 +80,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         .install(|| Scene::load_with(&args.scene, &args.limits.limits()))
         .map_err(|e| Failure(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();
+    crate::check::warn(&scene.warnings)?;
     target.refuse_inputs(&scene.inputs)?;
     if let Some(o) = &overrides {
         o.apply(&mut scene)?;
@@ -189,8 +190,9 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
              rays: {} primary, {} secondary, {} shadow; {:.1} Mrays/s\n",
             printable(&args.scene.display().to_string()),
             printable(&out.display().to_string()),
-            scene.image.width,
-            scene.image.height,
+            // The film's size: a stereo pair's is both eyes and the gap.
+            scene.film_size().0,
+            scene.film_size().1,
             spp,
             load_seconds,
             seconds,

@@ -39,6 +39,11 @@ impl Orthographic {
     pub fn direction(&self) -> Vec3 {
         self.direction
     }
+
+    /// The centre of the view window, where the central ray starts.
+    pub fn eye(&self) -> Point3 {
+        self.eye
+    }
 }
 
 impl Orthographic {

@@ -6,6 +6,7 @@
 //! the scene's: their point is that a hostile file cannot make the loader allocate more
 //! than the user allowed, so a file cannot raise them.
 
+use super::Warning;
 use crate::texture::ImageMap;
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
@@ -47,6 +48,8 @@ pub(crate) struct Usage {
     pub(crate) texels: u64,
     pub(crate) triangles: u64,
     pub(crate) inputs: Vec<PathBuf>,
+    /// What the readers found worth a warning (a missing MTL library), in order.
+    pub(crate) warnings: Vec<Warning>,
     /// `inputs` as a set, so that a file named many times is recorded once in O(1).
     seen: HashSet<PathBuf>,
     /// The images loaded, by canonical path: a file that many materials name is decoded
@@ -99,6 +102,11 @@ impl Budget {
     pub(crate) fn use_triangles(&self, n: u64) {
         let mut u = self.usage.borrow_mut();
         u.triangles = u.triangles.saturating_add(n);
+    }
+
+    /// Records a warning for [`Scene::warnings`](super::Scene).
+    pub(crate) fn warn(&self, w: Warning) {
+        self.usage.borrow_mut().warnings.push(w);
     }
 
     /// Records that the load reads `path`.

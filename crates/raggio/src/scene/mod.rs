@@ -7,17 +7,20 @@ mod echo;
 mod error;
 mod json;
 mod limits;
+mod lint;
 mod load;
 mod nff;
 mod node;
 mod reader;
 mod toml;
+mod warning;
 
 pub use echo::escape_controls;
 pub use error::{Pos, SceneError};
 pub use limits::{Limits, DEFAULT_TEXELS, DEFAULT_TRIANGLES};
 pub use nff::NFF_MAX_DEPTH;
 pub use reader::{MAX_MAGNITUDE, MIN_MAGNITUDE};
+pub use warning::Warning;
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Aov, Encoding, MAX_PIXELS};
@@ -69,6 +72,10 @@ pub struct Scene {
     /// given), then meshes, MTL libraries, image textures and environment maps (resolved
     /// against the scene's directory). Empty for parsed text that names no file.
     pub inputs: Vec<PathBuf>,
+    /// What loads but is probably not meant, in the order found: settings the
+    /// integrator ignores, a scene without light, an MTL library that is missing (see
+    /// `docs/scene-format.md`, *Warnings*). The library does not print them.
+    pub warnings: Vec<Warning>,
 }
 
 /// Where scene text came from: the name used in error messages, and the directory that
@@ -196,7 +203,12 @@ impl Scene {
             Syntax::Json => load::scene(&json::parse(text, source)?, source)?,
             Syntax::Nff => nff::scene(text, source)?,
         };
-        scene.inputs = source.budget.usage.borrow().inputs.clone();
+        let usage = source.budget.usage.borrow();
+        scene.inputs = usage.inputs.clone();
+        // The readers' warnings (found while loading) before the scene's (found after).
+        let mut warnings = usage.warnings.clone();
+        warnings.append(&mut scene.warnings);
+        scene.warnings = warnings;
         Ok(scene)
     }
 

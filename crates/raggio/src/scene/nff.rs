@@ -157,7 +157,7 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
     polygons(nff, file, &mut world)?;
     world.reindex();
 
-    Ok(Scene {
+    let mut scene = Scene {
         image,
         camera,
         world,
@@ -166,7 +166,10 @@ pub(super) fn map(nff: &NffScene, file: &Source) -> Result<Scene> {
             max_depth: NFF_MAX_DEPTH,
         },
         inputs: Vec::new(),
-    })
+        warnings: Vec::new(),
+    };
+    scene.warnings = super::lint::lint(file, &scene, &[]);
+    Ok(scene)
 }
 
 /// A fill as a material (the table in `docs/scene-format.md`). NFF's `Ks` is both the

@@ -27,9 +27,12 @@ const PINHOLE: &[&str] = &["distance", "zoom", "fov"];
 /// The thin lens's keys beyond the pinhole's.
 const LENS: &[&str] = &["lens_radius", "focal_distance"];
 
-/// The default view-plane distance of perspective cameras, in world units: with the
-/// seed's 200-pixel window it gives a 90° field of view.
-const DEFAULT_DISTANCE: f64 = 100.0;
+/// The horizontal field of view of a perspective camera given neither `fov` nor
+/// `distance`, in degrees: a normal lens, in the 40–60° that pbrt-v4 (`fov = 90`
+/// over the shorter side) and Mitsuba 3 (`fov = 39.3`) users meet in practice, and the
+/// same whatever the resolution. (Until issue 15 the default was a view plane at 100
+/// units, 135° over a 480-pixel window.)
+const DEFAULT_FOV: f64 = 50.0;
 
 pub(super) fn default_camera() -> AnyCamera {
     // (0, 0, 100) looking at the origin with +y up: always a valid frame.
@@ -175,9 +178,18 @@ fn pinhole(f: &Fields<'_>, node: &Node) -> Result<Pinhole> {
         let fov = degrees(f, "fov", 0.0, 180.0, false)?;
         Projection::fov(fov).ok_or_else(|| invalid(f, node))?
     } else {
-        Projection::Distance {
-            d: f.positive("distance")?.unwrap_or(DEFAULT_DISTANCE),
-            zoom: f.positive("zoom")?.unwrap_or(1.0),
+        let zoom = f.positive("zoom")?.unwrap_or(1.0);
+        match f.positive("distance")? {
+            Some(d) => Projection::Distance { d, zoom },
+            // `zoom` alone magnifies the default view: it divides the pixel size, so
+            // `tan(fov / 2)` (RTFGU §9.6).
+            None => {
+                let tan_half = (0.5 * DEFAULT_FOV).to_radians().tan() / zoom;
+                Projection::Fov {
+                    degrees: 2.0 * tan_half.atan().to_degrees(),
+                    tan_half,
+                }
+            }
         }
     };
     Ok(Pinhole::new(frame, projection))

@@ -110,7 +110,7 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
         budget.read(f.file.resolve(written));
     }
     if !cache.loaded.contains_key(&key) {
-        let loaded = load(&key, written, budget).map_err(|m| {
+        let (loaded, warning) = load(&key, written, budget).map_err(|m| {
             // The readers say when a mesh is over the budget; the advice is the scene's.
             let m = match m.contains("triangle budget") {
                 true => format!("{m}; {}", budget.triangle_advice()),
@@ -123,6 +123,9 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
             .map(|p| p.mesh.triangles().triangle_count())
             .sum();
         budget.use_triangles(triangles as u64);
+        if let Some(w) = warning {
+            budget.warn(f.error(source, at(source), w).into());
+        }
         cache.loaded.insert(key.clone(), loaded);
     }
     let parts = &cache.loaded[&key];
@@ -180,11 +183,17 @@ fn generated(what: &str, n: u64, left: u64) -> std::result::Result<(), String> {
 
 /// Loads or generates the mesh `key` names, as parts with their hierarchies built;
 /// `written` is the file name as the scene gives it, for messages. Sizes are checked
-/// against what is left of `budget` before anything is allocated for them.
-fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Part>, String> {
-    let whole = |m: std::result::Result<TriangleMesh, MeshError>| -> std::result::Result<Vec<Part>, String> {
+/// against what is left of `budget` before anything is allocated for them. With the
+/// parts comes a warning, when the mesh loads without something it names (an OBJ's
+/// missing MTL library).
+fn load(
+    key: &Key,
+    written: &str,
+    budget: &Budget,
+) -> std::result::Result<(Vec<Part>, Option<String>), String> {
+    let whole = |m: std::result::Result<TriangleMesh, MeshError>| -> std::result::Result<(Vec<Part>, Option<String>), String> {
         let m = m.map_err(|e| e.to_string())?;
-        Ok(vec![part(m, None, None)?])
+        Ok((vec![part(m, None, None)?], None))
     };
     let left = budget.triangles_left();
     match key {
@@ -218,6 +227,7 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
                 .extension()
                 .and_then(|e| e.to_str())
                 .map(str::to_ascii_lowercase);
+            let mut warning = None;
             let parts = match ext.as_deref() {
                 Some("ply") => {
                     let (m, _) = load_ply_within(path, left).map_err(with_file)?;
@@ -227,6 +237,24 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
                     let s = load_obj_within(path, left).map_err(with_file)?;
                     for m in &s.mtl_files {
                         budget.read(m.clone());
+                    }
+                    // tobj reads on without the library (its groups keep their names
+                    // but get no `Kd`): the scene loads, and is told.
+                    if let Some(e) = &s.mtl_error {
+                        let missing: Vec<String> = s
+                            .mtl_files
+                            .iter()
+                            .filter(|m| !m.is_file())
+                            .map(|m| m.display().to_string())
+                            .collect();
+                        warning = Some(if missing.is_empty() {
+                            format!("{shown}: {e}; its groups get no MTL colours")
+                        } else {
+                            format!(
+                                "{shown}: no MTL library {}; its groups get no MTL colours",
+                                missing.join(", ")
+                            )
+                        });
                     }
                     s.groups
                         .into_iter()
@@ -253,7 +281,7 @@ fn load(key: &Key, written: &str, budget: &Budget) -> std::result::Result<Vec<Pa
             {
                 return Err(format!("{shown}: the mesh has no triangles"));
             }
-            Ok(parts)
+            Ok((parts, warning))
         }
     }
 }

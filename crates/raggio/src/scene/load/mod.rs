@@ -14,6 +14,7 @@ mod transform;
 
 use super::echo;
 use super::error::SceneError;
+use super::lint::{lint, LightSite};
 use super::node::{Node, Value};
 use super::reader::{join, suggest, Fields};
 use super::Scene;
@@ -78,9 +79,18 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         }
     }
 
+    // Each light table with the light it became, for the warnings' keys.
+    let mut sites = Vec::new();
     if let Some(n) = top.get("lights") {
         for (i, l) in array_of_tables(&top, "lights", n)?.iter().enumerate() {
-            light::light(file, &format!("lights[{i}]"), l, &mut world)?;
+            let path = format!("lights[{i}]");
+            let before = world.lights.len();
+            light::light(file, &path, l, &mut world)?;
+            sites.push(LightSite {
+                path,
+                node: l,
+                index: (world.lights.len() > before).then_some(before),
+            });
         }
     }
 
@@ -105,14 +115,17 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
     }
 
     world.reindex();
-    Ok(Scene {
+    let mut scene = Scene {
         image,
         camera,
         world,
         encoding,
         integrator,
         inputs: Vec::new(),
-    })
+        warnings: Vec::new(),
+    };
+    scene.warnings = lint(file, &scene, &sites);
+    Ok(scene)
 }
 
 fn array_of_tables<'a>(top: &Fields<'a>, key: &str, n: &'a Node) -> Result<&'a [Node]> {

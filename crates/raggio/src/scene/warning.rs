@@ -1,0 +1,59 @@
+//! Scene warnings: settings that load but do not do what they say, and scenes that
+//! will render black. The loader collects them in [`Scene::warnings`](super::Scene);
+//! the library never prints them (the `raggio` command does, to stderr).
+
+use super::echo;
+use super::error::{Pos, SceneError};
+use std::fmt;
+
+/// Something in a scene that loads but is probably not what was meant, and where.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Warning {
+    /// The file (or the name given to a string being parsed).
+    pub file: String,
+    /// Where in the file, when the warning is about one key or table.
+    pub pos: Option<Pos>,
+    /// The key as a path (`lights[1].samples`), when there is one.
+    pub key: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl Warning {
+    /// A warning about the whole scene `file`: no position, no key.
+    pub(crate) fn scene(file: &str, message: impl Into<String>) -> Warning {
+        Warning {
+            file: file.to_owned(),
+            pos: None,
+            key: None,
+            message: message.into(),
+        }
+    }
+}
+
+/// The loader builds warnings as it builds errors (`Fields::error`), with the key's
+/// path and position.
+impl From<SceneError> for Warning {
+    fn from(e: SceneError) -> Warning {
+        Warning {
+            file: e.file,
+            pos: e.pos,
+            key: e.key,
+            message: e.message,
+        }
+    }
+}
+
+/// One line, escaped as [`SceneError`]'s is.
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", echo::escape_controls(&self.file))?;
+        if let Some(p) = self.pos {
+            write!(f, ":{}:{}", p.line, p.column)?;
+        }
+        if let Some(k) = &self.key {
+            write!(f, ": key `{}`", echo::plain(k))?;
+        }
+        write!(f, ": {}", echo::escape_controls(&self.message))
+    }
+}
