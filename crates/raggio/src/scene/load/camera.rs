@@ -28,10 +28,10 @@ const PINHOLE: &[&str] = &["distance", "zoom", "fov"];
 const LENS: &[&str] = &["lens_radius", "focal_distance"];
 
 /// The horizontal field of view of a perspective camera given neither `fov` nor
-/// `distance`, in degrees: a normal lens, in the 40–60° that pbrt-v4 (`fov = 90`
-/// over the shorter side) and Mitsuba 3 (`fov = 39.3`) users meet in practice, and the
-/// same whatever the resolution. (Until issue 15 the default was a view plane at 100
-/// units, 135° over a 480-pixel window.)
+/// `distance`, in degrees, whatever the resolution: a normal lens. Mitsuba 3's
+/// `perspective` defaults to `focal_length = 50mm` on a 36 mm film, 2 atan(18/50) =
+/// 39.6° across; pbrt-v4's to `fov = 90` over the shorter side (cameras.cpp). Until
+/// issue 15 the default was a view plane at 100 units: 135° over a 480-pixel window.
 const DEFAULT_FOV: f64 = 50.0;
 
 pub(super) fn default_camera() -> AnyCamera {
