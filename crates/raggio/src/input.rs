@@ -224,6 +224,17 @@ pub fn open(path: &Path, kind: Kind) -> Result<Input, InputError> {
     })
 }
 
+/// Reads a stream (standard input, a pipe) to its end as a `kind` file: the same cap
+/// as a file of that kind, found by reading at most one byte past it.
+pub fn read_stream(r: impl Read, kind: Kind) -> Result<Vec<u8>, InputError> {
+    let mut out = Vec::new();
+    r.take(kind.cap + 1).read_to_end(&mut out)?;
+    if out.len() as u64 > kind.cap {
+        return Err(InputError::TooLarge { len: None, kind });
+    }
+    Ok(out)
+}
+
 /// Reads the whole `kind` file at `path` (see [`open`]).
 pub fn read(path: &Path, kind: Kind) -> Result<Vec<u8>, InputError> {
     open(path, kind)?.read_all()
@@ -237,6 +248,13 @@ mod tests {
         what: "test files",
         cap: 8,
     };
+
+    #[test]
+    fn streams_read_up_to_the_cap() {
+        assert_eq!(read_stream(&b"12345678"[..], SMALL).unwrap(), b"12345678");
+        let e = read_stream(&b"123456789"[..], SMALL).unwrap_err();
+        assert!(matches!(e, InputError::TooLarge { len: None, .. }), "{e:?}");
+    }
 
     #[test]
     fn regular_files_read_up_to_the_cap() {

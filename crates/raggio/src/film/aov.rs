@@ -168,6 +168,23 @@ pub(super) fn png_rgb8(
 ) -> Result<Vec<u8>, FilmError> {
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     use image::{ExtendedColorType, ImageEncoder};
+    let rgb = rgb8(pixels, width, height, encoding)?;
+    let mut out = Vec::new();
+    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(&rgb, width, height, ExtendedColorType::Rgb8)
+        .map_err(|e| FilmError::Encode(e.to_string()))?;
+    Ok(out)
+}
+
+/// A layer's three channels as 8-bit RGB: through `encoding`'s out-of-gamut handling
+/// and transfer curve (not its exposure or tone mapping), or clamped to `[0, 1]`
+/// linearly without one.
+pub(super) fn rgb8(
+    pixels: &[[f32; 3]],
+    width: u32,
+    height: u32,
+    encoding: Option<&Encoding>,
+) -> Result<Vec<u8>, FilmError> {
     let mut rgb = Vec::new();
     rgb.try_reserve_exact(pixels.len() * 3)
         .map_err(|_| FilmError::OutOfMemory {
@@ -186,11 +203,7 @@ pub(super) fn png_rgb8(
         };
         rgb.extend_from_slice(&bytes);
     }
-    let mut out = Vec::new();
-    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive)
-        .write_image(&rgb, width, height, ExtendedColorType::Rgb8)
-        .map_err(|e| FilmError::Encode(e.to_string()))?;
-    Ok(out)
+    Ok(rgb)
 }
 
 #[cfg(test)]

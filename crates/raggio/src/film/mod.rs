@@ -1,13 +1,15 @@
-//! The film: linear float radiance per pixel, and the image writers (PNG, PFM, EXR).
+//! The film: linear float radiance per pixel, and the image writers (PNG, JPEG, PFM,
+//! EXR).
 
 mod aov;
 mod exr;
+mod jpeg;
 mod pfm;
 mod png;
 mod tonemap;
 
 pub use aov::{Aov, Layer};
-pub use tonemap::{OutOfGamut, Transfer};
+pub use tonemap::{OutOfGamut, Tonemap, Transfer};
 
 use crate::color::Color;
 use std::fmt;
@@ -76,34 +78,88 @@ impl std::error::Error for FilmError {}
 /// The image file formats raggio writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ImageFormat {
-    /// 8-bit sRGB (or gamma-encoded) PNG: clamps or scales out-of-gamut colours.
+    /// 8- or 16-bit sRGB (or gamma-encoded) PNG: exposed, tone mapped, and clamps or
+    /// scales out-of-gamut colours ([`Encoding`]).
     Png,
+    /// Baseline JPEG of quality [`JPEG_QUALITY`], encoded as an 8-bit PNG is.
+    Jpeg,
     /// Portable float map: linear 32-bit float, little-endian, rows bottom to top.
     Pfm,
     /// OpenEXR: linear 32-bit float, unclamped.
     Exr,
 }
 
+/// The quality of JPEG output (of 100, the `image` crate's scale, as libjpeg's): high
+/// enough that its artefacts are not seen at 1:1, about a third of a PNG's size on a
+/// photographic render.
+pub const JPEG_QUALITY: u8 = 90;
+
+/// The widest or tallest JPEG (its header stores each side in 16 bits).
+pub const JPEG_MAX_SIDE: u32 = 65535;
+
 impl ImageFormat {
-    /// The format named by a file's extension (case-insensitive), if raggio writes it.
+    /// Every format, in the order the CLI lists them.
+    pub const ALL: [ImageFormat; 4] = [
+        ImageFormat::Png,
+        ImageFormat::Jpeg,
+        ImageFormat::Pfm,
+        ImageFormat::Exr,
+    ];
+
+    /// The format named by a file's extension (case-insensitive), if raggio writes it:
+    /// `.png`, `.jpg` or `.jpeg`, `.pfm`, `.exr`.
     pub fn from_path(path: &Path) -> Option<ImageFormat> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "png" => Some(ImageFormat::Png),
+            "jpg" | "jpeg" => Some(ImageFormat::Jpeg),
             "pfm" => Some(ImageFormat::Pfm),
             "exr" => Some(ImageFormat::Exr),
             _ => None,
         }
     }
+
+    /// The usual extension of the format, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ImageFormat::Png => "png",
+            ImageFormat::Jpeg => "jpg",
+            ImageFormat::Pfm => "pfm",
+            ImageFormat::Exr => "exr",
+        }
+    }
+
+    /// The format's name (`png`, `jpeg`, `pfm`, `exr`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ImageFormat::Jpeg => "jpeg",
+            f => f.extension(),
+        }
+    }
+
+    /// Whether the format is for display (8- or 16-bit, through the [`Encoding`]) rather
+    /// than linear radiance.
+    pub fn is_display(self) -> bool {
+        matches!(self, ImageFormat::Png | ImageFormat::Jpeg)
+    }
 }
 
-/// How an 8-bit image is encoded from linear radiance.
+/// How a display image (PNG, JPEG) is encoded from linear radiance: the exposed
+/// radiance `L · 2^exposure` goes through the tone-mapping operator, the out-of-gamut
+/// handling and the transfer curve, and is quantised to `bit_depth` bits. Float outputs
+/// (PFM, EXR) are the linear radiance, untouched.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Encoding {
     /// The transfer curve.
     pub transfer: Transfer,
     /// What happens to channels above 1.
     pub out_of_gamut: OutOfGamut,
+    /// Exposure in stops: radiance is multiplied by `2^exposure`.
+    pub exposure: f64,
+    /// The tone-mapping operator.
+    pub tonemap: Tonemap,
+    /// Bits per channel of a PNG: 8 or 16 (a JPEG is always 8).
+    pub bit_depth: u8,
 }
 
 impl Default for Encoding {
@@ -111,7 +167,25 @@ impl Default for Encoding {
         Encoding {
             transfer: Transfer::Srgb,
             out_of_gamut: OutOfGamut::Clamp,
+            exposure: 0.0,
+            tonemap: Tonemap::Clamp,
+            bit_depth: 8,
         }
+    }
+}
+
+impl Encoding {
+    /// A linear colour as display values in `[0, 1]`, before quantisation. With the
+    /// defaults (exposure 0, `Clamp`) the exposure multiplies by exactly 1 and the
+    /// operator is the identity, so the values are bit for bit those of the
+    /// out-of-gamut step and transfer curve alone.
+    #[inline]
+    pub fn display(&self, c: Color) -> [f64; 3] {
+        let k = self.exposure.exp2();
+        let t = self.tonemap;
+        let c = Color::new(t.apply(c.r * k), t.apply(c.g * k), t.apply(c.b * k));
+        let c = tonemap::to_gamut(c, self.out_of_gamut);
+        [c.r, c.g, c.b].map(|v| self.transfer.encode(v))
     }
 }
 
@@ -178,10 +252,12 @@ impl Film {
         self.layers.iter().map(|l| l.aov.channels()).sum()
     }
 
-    /// The layer of `aov` as the bytes of a file of its own in `format` (PNG or PFM:
-    /// an EXR has its layers inside, [`Film::encode`]): three channels per pixel (a
-    /// one-channel layer is grey), linear and raw in a PFM; in a PNG, the albedo
-    /// through the scene's `encoding` and the others mapped to `[0, 1]` linearly
+    /// The layer of `aov` as the bytes of a file of its own in `format` (PNG, JPEG or
+    /// PFM: an EXR has its layers inside, [`Film::encode`]): three channels per pixel (a
+    /// one-channel layer is grey), linear and raw in a PFM; in a PNG or JPEG (8-bit),
+    /// the albedo through the scene's transfer curve and out-of-gamut handling (not its
+    /// exposure and tone mapping: an albedo is a reflectance, not a radiance) and the
+    /// others mapped to `[0, 1]` linearly
     /// (normals as n·0.5 + 0.5, depth and object id divided by their largest value,
     /// positions by each axis's range). `None` if the film has no such layer.
     pub fn encode_layer(
@@ -191,13 +267,13 @@ impl Film {
         encoding: &Encoding,
     ) -> Option<Result<Vec<u8>, FilmError>> {
         let layer = self.layer(aov)?;
-        let png = format == ImageFormat::Png;
-        let pixels = layer.rgb(png);
+        let display = format.is_display();
+        let pixels = layer.rgb(display);
+        let enc = (aov == Aov::Albedo).then_some(encoding);
         Some(match format {
-            ImageFormat::Png => {
-                let enc = (aov == Aov::Albedo).then_some(encoding);
-                aov::png_rgb8(&pixels, self.width, self.height, enc)
-            }
+            ImageFormat::Png => aov::png_rgb8(&pixels, self.width, self.height, enc),
+            ImageFormat::Jpeg => aov::rgb8(&pixels, self.width, self.height, enc)
+                .and_then(|rgb| jpeg::encode(self.width, self.height, &rgb)),
             _ => pfm::encode_pixels(&pixels, self.width, self.height),
         })
     }
@@ -232,7 +308,9 @@ impl Film {
     /// layers; a PNG or PFM has the colour only ([`Film::encode_layer`]).
     pub fn encode(&self, format: ImageFormat, encoding: &Encoding) -> Result<Vec<u8>, FilmError> {
         match format {
+            ImageFormat::Png if encoding.bit_depth == 16 => png::encode16(self, encoding),
             ImageFormat::Png => png::encode(self, encoding),
+            ImageFormat::Jpeg => jpeg::encode(self.width, self.height, &png::rgb8(self, encoding)?),
             ImageFormat::Pfm => pfm::encode_pixels(&self.pixels, self.width, self.height),
             ImageFormat::Exr => exr::encode(self),
         }

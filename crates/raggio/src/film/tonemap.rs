@@ -1,6 +1,70 @@
-//! From linear radiance to 8-bit values: out-of-gamut handling and transfer curves.
+//! From linear radiance to display values: exposure, tone mapping, out-of-gamut
+//! handling, transfer curves and quantisation.
 
 use crate::color::Color;
+
+/// The tone-mapping operator of display outputs (PNG, JPEG), applied per channel to the
+/// exposed radiance `x = L · 2^exposure` (`docs/scene-format.md`, `[image]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tonemap {
+    /// `x` as it is; channels above 1 are then clamped or scaled ([`OutOfGamut`]). The
+    /// default, and what raggio always did.
+    Clamp,
+    /// Reinhard et al. 2002, "Photographic Tone Reproduction for Digital Images", eq. 3
+    /// (the simple global operator), per channel: `x / (1 + x)`.
+    Reinhard,
+    /// Narkowicz 2015, "ACES Filmic Tone Mapping Curve": the fit
+    /// `x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)` of the ACES reference rendering
+    /// and output transforms, per channel, clamped to 1.
+    Aces,
+}
+
+impl Tonemap {
+    /// The names the scene format uses, in the order of the variants.
+    pub const NAMES: [&'static str; 3] = ["clamp", "reinhard", "aces"];
+
+    /// The operator's scene-format name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Tonemap::Clamp => "clamp",
+            Tonemap::Reinhard => "reinhard",
+            Tonemap::Aces => "aces",
+        }
+    }
+
+    /// The operator named `name` in the scene format.
+    pub fn from_name(name: &str) -> Option<Tonemap> {
+        match name {
+            "clamp" => Some(Tonemap::Clamp),
+            "reinhard" => Some(Tonemap::Reinhard),
+            "aces" => Some(Tonemap::Aces),
+            _ => None,
+        }
+    }
+
+    /// Maps one exposed channel. NaN and negative values become 0 first (both curves
+    /// would otherwise turn a large negative value bright); `Clamp` leaves the value
+    /// as it is, so that the default path is exactly the old one.
+    #[inline]
+    pub fn apply(self, x: f64) -> f64 {
+        if self == Tonemap::Clamp {
+            return x;
+        }
+        let x = if x > 0.0 { x } else { 0.0 };
+        if x.is_infinite() {
+            // The limits of the curves as x → ∞ (ACES's 2.51/2.43 is then clamped).
+            return 1.0;
+        }
+        match self {
+            Tonemap::Clamp => x,
+            Tonemap::Reinhard => x / (1.0 + x),
+            Tonemap::Aces => {
+                let y = x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14);
+                y.min(1.0)
+            }
+        }
+    }
+}
 
 /// The transfer curve applied before quantising to 8 bits.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,6 +139,12 @@ pub fn quantize(v: f64) -> u8 {
     (v * 255.0 + 0.5).clamp(0.0, 255.0) as u8
 }
 
+/// Quantises an encoded value in `[0, 1]` to 16 bits, rounding to nearest.
+#[inline]
+pub fn quantize16(v: f64) -> u16 {
+    (v * 65535.0 + 0.5).clamp(0.0, 65535.0) as u16
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,6 +160,29 @@ mod tests {
         assert_eq!(quantize(Transfer::Srgb.encode(0.5)), 188);
         assert_eq!(quantize(Transfer::Gamma(1.0).encode(0.3)), 77);
         assert_eq!(quantize(Transfer::Gamma(2.2).encode(0.5)), 186);
+    }
+
+    #[test]
+    fn tone_curves() {
+        // Clamp is the identity (the default path is bit-identical to the old one).
+        for x in [-1.0, 0.0, 0.25, 1.0, 7.5] {
+            assert_eq!(Tonemap::Clamp.apply(x).to_bits(), f64::to_bits(x));
+        }
+        assert_eq!(Tonemap::Reinhard.apply(1.0), 0.5);
+        assert_eq!(Tonemap::Reinhard.apply(3.0), 0.75);
+        assert_eq!(Tonemap::Reinhard.apply(-5.0), 0.0);
+        assert_eq!(Tonemap::Reinhard.apply(f64::INFINITY), 1.0);
+        assert_eq!(Tonemap::Reinhard.apply(f64::NAN), 0.0);
+        // ACES at 1: 2.54 / 3.16.
+        assert!((Tonemap::Aces.apply(1.0) - 2.54 / 3.16).abs() < 1e-15);
+        assert_eq!(Tonemap::Aces.apply(0.0), 0.0);
+        assert_eq!(Tonemap::Aces.apply(1e6), 1.0);
+        assert_eq!(Tonemap::Aces.apply(-3.0), 0.0);
+        for t in [Tonemap::Clamp, Tonemap::Reinhard, Tonemap::Aces] {
+            assert_eq!(Tonemap::from_name(t.name()), Some(t));
+        }
+        assert_eq!(quantize16(1.0), 65535);
+        assert_eq!(quantize16(0.5), 32768);
     }
 
     #[test]

@@ -72,6 +72,8 @@ impl Eq for ImageCache {}
 pub(crate) struct Budget {
     pub(crate) limits: Limits,
     pub(crate) usage: RefCell<Usage>,
+    /// Who is told of each file read (the CLI's spinner), if anyone.
+    pub(crate) reporter: super::Reporter,
 }
 
 impl Budget {
@@ -105,7 +107,15 @@ impl Budget {
     pub(crate) fn read(&self, path: PathBuf) {
         let mut u = self.usage.borrow_mut();
         if u.seen.insert(path.clone()) {
+            self.report(super::LoadStep::Reading(&path));
             u.inputs.push(path);
+        }
+    }
+
+    /// Tells the reporter, if any, what the load does next.
+    pub(crate) fn report(&self, step: super::LoadStep<'_>) {
+        if let Some(f) = &self.reporter.0 {
+            f(step);
         }
     }
 

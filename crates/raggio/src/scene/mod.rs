@@ -156,31 +156,55 @@ impl Scene {
     /// Reads and validates a scene file; the images and meshes it names may use at most
     /// `limits`.
     pub fn load_with(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
+        Scene::load_reporting(path, limits, None)
+    }
+
+    /// [`Scene::load_with`], telling `progress` what the load is doing as it goes (each
+    /// file it reads, the index it builds), for a caller that shows it.
+    pub fn load_reporting(
+        path: &Path,
+        limits: &Limits,
+        progress: Option<&LoadProgress>,
+    ) -> Result<Scene, SceneError> {
         let name = path.display().to_string();
-        let bytes = input::read(path, Kind::SCENE).map_err(|e| {
-            let msg = match e {
-                InputError::NotFound => "no such file".to_owned(),
-                e @ InputError::Io(_) => e.to_string(),
-                e => format!("cannot read: {e}"),
-            };
-            SceneError::new(&name, None, None, msg)
-        })?;
-        // Decoded here rather than by `read_to_string` so the message can say where the
-        // first byte that is not UTF-8 is.
-        let text = std::str::from_utf8(&bytes).map_err(|e| {
-            let valid = &bytes[..e.valid_up_to()];
-            let pos = std::str::from_utf8(valid)
-                .ok()
-                .map(|v| node::LineIndex::new(v).pos(v.len()));
-            SceneError::new(&name, pos, None, "not a UTF-8 text file")
-        })?;
+        let bytes = input::read(path, Kind::SCENE).map_err(|e| read_error(&name, e))?;
         let base = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let source = Source::new(name, base).with_limits(*limits);
+        let mut source = Source::new(name, base).with_limits(*limits);
+        source.budget.reporter = Reporter(progress.cloned());
         source.budget.read(path.to_path_buf());
-        Scene::parse_source(text, Syntax::from_path(path), &source)
+        Scene::parse_bytes(&bytes, Syntax::from_path(path), &source)
+    }
+
+    /// Reads a TOML scene from a stream (standard input) to its end, within the cap of
+    /// scene files; `name` is used in messages (`<stdin>`), and relative file names in
+    /// the scene are resolved against the working directory.
+    pub fn read_reporting(
+        stream: impl std::io::Read,
+        name: &str,
+        limits: &Limits,
+        progress: Option<&LoadProgress>,
+    ) -> Result<Scene, SceneError> {
+        let bytes = input::read_stream(stream, Kind::SCENE).map_err(|e| read_error(name, e))?;
+        let mut source = Source::new(name, ".").with_limits(*limits);
+        source.budget.reporter = Reporter(progress.cloned());
+        Scene::parse_bytes(&bytes, Syntax::Toml, &source)
+    }
+
+    /// Decodes scene bytes and parses them. Decoded here rather than by
+    /// `read_to_string` so the message can say where the first byte that is not UTF-8
+    /// is.
+    fn parse_bytes(bytes: &[u8], syntax: Syntax, source: &Source) -> Result<Scene, SceneError> {
+        let text = std::str::from_utf8(bytes).map_err(|e| {
+            let valid = &bytes[..e.valid_up_to()];
+            let pos = std::str::from_utf8(valid)
+                .ok()
+                .map(|v| node::LineIndex::new(v).pos(v.len()));
+            SceneError::new(&source.name, pos, None, "not a UTF-8 text file")
+        })?;
+        Scene::parse_source(text, syntax, source)
     }
 
     /// Parses and validates scene text; `name` is used in error messages, and relative
@@ -262,6 +286,53 @@ impl Scene {
         Ok(())
     }
 }
+
+/// The message of a scene file that could not be read.
+fn read_error(name: &str, e: InputError) -> SceneError {
+    let msg = match e {
+        InputError::NotFound => "no such file".to_owned(),
+        e @ InputError::Io(_) => e.to_string(),
+        e => format!("cannot read: {e}"),
+    };
+    SceneError::new(name, None, None, msg)
+}
+
+/// What a load is doing, told to a [`LoadProgress`] callback.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadStep<'a> {
+    /// Reading (and, for a mesh, indexing) a file the scene names.
+    Reading(&'a Path),
+    /// Building the index over the scene's objects, once all are read.
+    Indexing {
+        /// The objects indexed.
+        objects: usize,
+    },
+}
+
+/// A callback told each [`LoadStep`] of a load (the CLI's spinner).
+pub type LoadProgress = std::sync::Arc<dyn Fn(LoadStep<'_>) + Send + Sync>;
+
+/// A [`LoadProgress`] or none, as a field of a [`Source`]: not part of its identity.
+#[derive(Clone, Default)]
+pub(crate) struct Reporter(pub(crate) Option<LoadProgress>);
+
+impl std::fmt::Debug for Reporter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "Reporter(Some)"
+        } else {
+            "Reporter(None)"
+        })
+    }
+}
+
+impl PartialEq for Reporter {
+    fn eq(&self, _: &Reporter) -> bool {
+        true
+    }
+}
+
+impl Eq for Reporter {}
 
 /// Checks that a `width × height` image is non-empty and small enough to allocate.
 pub fn check_resolution(width: u32, height: u32) -> Result<(), &'static str> {

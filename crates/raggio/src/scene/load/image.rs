@@ -1,7 +1,7 @@
-//! `[image]`: resolution, pixel size, sampling and the 8-bit encoding.
+//! `[image]`: resolution, pixel size, sampling and the display encoding.
 
 use super::Result;
-use crate::film::{Aov, Encoding, OutOfGamut, Transfer};
+use crate::film::{Aov, Encoding, OutOfGamut, Tonemap, Transfer};
 use crate::filter::{BoxFilter, Filter, Gaussian, Mitchell, Tent};
 use crate::sampling::SamplerKind;
 use crate::scene::echo;
@@ -28,6 +28,9 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
             "filter_c",
             "gamma",
             "out_of_gamut",
+            "exposure",
+            "tonemap",
+            "bit_depth",
             "aovs",
         ],
     )?;
@@ -69,6 +72,29 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
         Some("scale") => OutOfGamut::Scale,
         _ => OutOfGamut::Clamp,
     };
+    let exposure = f.f64("exposure")?.unwrap_or(0.0);
+    if let (true, Some(n)) = (exposure.abs() > MAX_EXPOSURE, f.get("exposure")) {
+        return Err(f.error(
+            "exposure",
+            n,
+            format!("must be between -{MAX_EXPOSURE} and {MAX_EXPOSURE} stops, found {exposure}"),
+        ));
+    }
+    let tonemap = f
+        .choice("tonemap", &Tonemap::NAMES)?
+        .and_then(Tonemap::from_name)
+        .unwrap_or(Tonemap::Clamp);
+    let bit_depth = match (
+        f.int_in("bit_depth", i64::MIN, i64::MAX)?,
+        f.get("bit_depth"),
+    ) {
+        (None, _) => 8,
+        (Some(b @ (8 | 16)), _) => b as u8,
+        (Some(b), Some(n)) => {
+            return Err(f.error("bit_depth", n, format!("must be 8 or 16, found {b}")));
+        }
+        (Some(_), None) => 8,
+    };
     let settings = ImageSettings {
         width,
         height,
@@ -83,9 +109,16 @@ pub(super) fn image(file: &Source, node: &Node) -> Result<(ImageSettings, Encodi
         Encoding {
             transfer,
             out_of_gamut,
+            exposure,
+            tonemap,
+            bit_depth,
         },
     ))
 }
+
+/// The largest exposure accepted, in stops: `2^64` takes the dimmest radiance a scene
+/// can give (about `1e-30`) far above white, and its square stays finite in the curves.
+const MAX_EXPOSURE: f64 = 64.0;
 
 /// `aovs`: an array of distinct AOV names (Mitsuba 3's `aov` integrator's types).
 fn aovs(f: &Fields) -> Result<Vec<Aov>> {

@@ -104,6 +104,9 @@ pub(super) fn scene(root: &Node, file: &Source) -> Result<Scene> {
         object::object(&mut ctx, &format!("objects[{i}]"), o)?;
     }
 
+    file.budget().report(crate::scene::LoadStep::Indexing {
+        objects: world.objects.len(),
+    });
     world.reindex();
     Ok(Scene {
         image,
