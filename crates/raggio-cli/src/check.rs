@@ -75,8 +75,20 @@ fn summary(path: &Path, scene: &Scene) -> String {
         Transfer::Srgb => "sRGB".to_owned(),
         Transfer::Gamma(g) => format!("gamma {g}"),
     };
+    // The display keys of issue 15 only when set, so that older scenes' summaries stay.
+    let e = &scene.encoding;
+    let mut display = String::new();
+    if e.exposure != 0.0 {
+        display += &format!(", exposure {} stops", e.exposure);
+    }
+    if e.tonemap != raggio::film::Tonemap::Clamp {
+        display += &format!(", tonemap {}", e.tonemap.name());
+    }
+    if e.bit_depth != 8 {
+        display += &format!(", {}-bit PNG", e.bit_depth);
+    }
     out += &format!(
-        "  encoding    {transfer}, out-of-gamut colours {:?}\n",
+        "  encoding    {transfer}, out-of-gamut colours {:?}{display}\n",
         scene.encoding.out_of_gamut
     );
     match &scene.camera {

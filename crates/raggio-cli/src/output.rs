@@ -4,7 +4,7 @@
 use crate::staging::{Staging, WriteError};
 use crate::{Failure, Stop};
 use raggio::film::ImageFormat;
-use std::io;
+use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
 
 /// Where an image goes: its format, the existing, writable directory it is written in,
@@ -14,6 +14,57 @@ pub struct Target {
     pub format: ImageFormat,
     dir: PathBuf,
     staging: Staging,
+}
+
+/// Where `--output` sends the image: a file, or standard output (`-o -`).
+pub enum Output {
+    /// A file, written through a temporary file.
+    File(Target),
+    /// Standard output, written in one piece once the image is encoded.
+    Stdout(ImageFormat),
+}
+
+impl Output {
+    /// Checks `--output` and `--format` before any work is done: `-` is standard output
+    /// (in `format`, PNG by default; not a terminal); `DIR/` (ending in `/`, or `.`,
+    /// `..`) for an existing directory is `DIR/STEM.EXT`, `STEM` the scene's and `EXT`
+    /// the format's; anything else is a file whose extension must agree with `format`.
+    pub fn new(path: &Path, format: Option<ImageFormat>, stem: &str) -> Result<Output, Failure> {
+        if path.as_os_str() == "-" {
+            if io::stdout().is_terminal() {
+                return Err(Failure(
+                    "--output -: standard output is a terminal, where an image is garbage;                      redirect it to a file or a pipe"
+                        .to_owned(),
+                ));
+            }
+            return Ok(Output::Stdout(format.unwrap_or(ImageFormat::Png)));
+        }
+        if !names_a_file(path) && std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+            let format = format.unwrap_or(ImageFormat::Png);
+            let file = path.join(format!("{stem}.{}", format.extension()));
+            return Target::new(&file).map(Output::File);
+        }
+        let target = Target::new(path)?;
+        if let Some(f) = format {
+            if f != target.format {
+                return Err(Failure(format!(
+                    "--output {}: its extension says {}, --format says {}; make them agree",
+                    path.display(),
+                    target.format.name(),
+                    f.name()
+                )));
+            }
+        }
+        Ok(Output::File(target))
+    }
+
+    /// The image format.
+    pub fn format(&self) -> ImageFormat {
+        match self {
+            Output::File(t) => t.format,
+            Output::Stdout(f) => *f,
+        }
+    }
 }
 
 impl Target {
@@ -27,7 +78,8 @@ impl Target {
         let fail = |what: String| Failure(format!("--output {shown}: {what}"));
         if !names_a_file(path) {
             return Err(fail(
-                "is not a file name (it ends with `/`, `.` or `..`)".to_owned(),
+                "is not a file name (it ends with `/`, `.` or `..`) nor an existing directory"
+                    .to_owned(),
             ));
         }
         let format = ImageFormat::from_path(path).ok_or_else(|| {
@@ -35,7 +87,7 @@ impl Target {
                 format!("`.{}`", e.to_string_lossy())
             });
             fail(format!(
-                "unknown image format ({ext}); use .png, .pfm or .exr"
+                "unknown image format ({ext}); use .png, .jpg, .pfm or .exr"
             ))
         })?;
         let dir = match path.parent() {
@@ -57,7 +109,9 @@ impl Target {
         // directory entry, as every atomic writer does), never written through, so a link
         // planted at OUT cannot redirect the write.
         if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-            return Err(fail("is a directory".to_owned()));
+            return Err(fail(format!(
+                "is a directory (`{shown}/` writes the image in it)"
+            )));
         }
         let staging = Staging::open(&dir)
             .map_err(|e| fail(format!("cannot create a file in {}: {e}", dir.display())))?;

@@ -1,4 +1,5 @@
-//! The progress bar of a render, on standard error when it is a terminal.
+//! The spinner of a scene load and the progress bar of a render, on standard error when
+//! it is a terminal.
 //!
 //! indicatif ignores the errors of its writes; the bar draws through [`Guarded`], which
 //! keeps the first error, draws nothing after it, and hands it back at the end so that
@@ -7,13 +8,88 @@
 use crate::stream::{Stream, StreamError};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle, TermLike};
 use raggio::render::Progress;
+use raggio::scene::LoadStep;
+use std::fmt::Write as _;
 use std::io::{self, IsTerminal};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// How often the bar is redrawn, per second (indicatif's own default for stderr).
 const REFRESH_HZ: u8 = 20;
+
+/// The time between two frames of the load's spinner.
+const SPIN: Duration = Duration::from_millis(100);
+
+/// A drawn bar on standard error, through a [`Guarded`] terminal whose first write
+/// error lands in `failed`; none unless standard error is a terminal and not `quiet`.
+fn drawn(quiet: bool, failed: &Arc<Mutex<Option<io::Error>>>) -> Option<ProgressBar> {
+    (!quiet && io::stderr().is_terminal()).then(|| {
+        let term = Guarded {
+            inner: console::Term::buffered_stderr(),
+            failed: Arc::clone(failed),
+        };
+        let target = ProgressDrawTarget::term_like_with_hz(Box::new(term), REFRESH_HZ);
+        ProgressBar::with_draw_target(None, target)
+    })
+}
+
+/// The spinner of a scene load: what is being read, or the index being built.
+#[derive(Clone)]
+pub struct Spinner {
+    bar: Option<ProgressBar>,
+    failed: Arc<Mutex<Option<io::Error>>>,
+}
+
+impl Spinner {
+    /// A spinner saying `loading SCENE` on standard error when it is a terminal and
+    /// `quiet` is off; it turns on its own until [`Spinner::finish`].
+    pub fn new(quiet: bool, scene: &str) -> Spinner {
+        let failed = Arc::new(Mutex::new(None));
+        let bar = drawn(quiet, &failed);
+        if let Some(bar) = &bar {
+            // `{wide_msg}` cuts the message to the terminal's width.
+            bar.set_style(
+                ProgressStyle::with_template("{spinner} {elapsed} {wide_msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+            );
+            bar.set_message(format!("loading {}", crate::stream::printable(scene)));
+            bar.enable_steady_tick(SPIN);
+        }
+        Spinner { bar, failed }
+    }
+
+    /// Shows the load's step.
+    pub fn step(&self, step: LoadStep<'_>) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(step_message(step));
+        }
+    }
+
+    /// Removes the spinner; the first write error it met, if any.
+    pub fn finish(self) -> Result<(), StreamError> {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+        take_error(&self.failed)
+    }
+}
+
+/// What the spinner says for a step.
+fn step_message(step: LoadStep<'_>) -> String {
+    match step {
+        LoadStep::Reading(p) => format!(
+            "reading {}",
+            crate::stream::printable(&p.display().to_string())
+        ),
+        LoadStep::Indexing { objects } => {
+            format!(
+                "indexing {objects} object{}",
+                if objects == 1 { "" } else { "s" }
+            )
+        }
+    }
+}
 
 /// A progress bar, or nothing when it is not wanted.
 pub struct Bar {
@@ -23,45 +99,59 @@ pub struct Bar {
     limit: Option<Duration>,
     /// The pass shown, so that the message changes once per pass.
     pass: AtomicU32,
+    /// When the render started, for the ETA.
+    start: Instant,
+    /// The ETA shown ([`eta`]), as text.
+    eta: Arc<Mutex<String>>,
 }
 
 impl Bar {
     /// A bar on standard error when it is a terminal and `quiet` is off; `limit` is the
-    /// time limit of a progressive render.
+    /// time limit of a progressive render. The bar takes what is left of the
+    /// terminal's width (`{wide_bar}`), so the line fits it.
     pub fn new(quiet: bool, limit: Option<Duration>) -> Bar {
         let failed = Arc::new(Mutex::new(None));
-        let bar = (!quiet && io::stderr().is_terminal()).then(|| {
-            let term = Guarded {
-                inner: console::Term::buffered_stderr(),
-                failed: Arc::clone(&failed),
-            };
-            let target = ProgressDrawTarget::term_like_with_hz(Box::new(term), REFRESH_HZ);
-            let bar = ProgressBar::with_draw_target(None, target);
+        let eta = Arc::new(Mutex::new(String::from("eta –")));
+        let bar = drawn(quiet, &failed);
+        if let Some(bar) = &bar {
+            let shown = Arc::clone(&eta);
             bar.set_style(
                 ProgressStyle::with_template(
-                    "{spinner} rendering {msg}[{bar:40}] {percent:>3}% {elapsed_precise} (eta {eta})",
+                    "{spinner} rendering {msg}[{wide_bar}] {percent:>3}% {elapsed_precise} ({eta_honest})",
                 )
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .with_key(
+                    "eta_honest",
+                    move |_: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = w.write_str(&lock(&shown));
+                    },
+                )
                 .progress_chars("=> "),
             );
-            bar
-        });
+        }
         Bar {
             bar,
             failed,
             limit,
             pass: AtomicU32::new(0),
+            start: Instant::now(),
+            eta,
         }
     }
 
     /// Shows `p`: the tiles of the pass in the bar and, for a render of several
     /// passes, the pass (`pass 2/8`, or `pass 2, limit 10 s`) before it; the elapsed
-    /// time is the whole render's.
+    /// time is the whole render's, and the ETA the whole render's too ([`eta`]).
     pub fn update(&self, p: Progress) {
         if let Some(bar) = &self.bar {
             if self.pass.swap(p.pass, Ordering::Relaxed) != p.pass {
                 bar.set_message(pass_message(p, self.limit));
             }
+            let text = match eta(self.start.elapsed(), p, self.limit) {
+                Some(d) => format!("eta {}", clock(d)),
+                None => "eta –".to_owned(),
+            };
+            *lock(&self.eta) = text;
             bar.set_length(p.tiles_total as u64);
             bar.set_position(p.tiles_done as u64);
         }
@@ -72,14 +162,59 @@ impl Bar {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
-        match lock(&self.failed).take() {
-            Some(error) => Err(StreamError {
-                stream: Stream::Stderr,
-                error,
-            }),
-            None => Ok(()),
-        }
+        take_error(&self.failed)
     }
+}
+
+fn take_error(failed: &Mutex<Option<io::Error>>) -> Result<(), StreamError> {
+    match lock(failed).take() {
+        Some(error) => Err(StreamError {
+            stream: Stream::Stderr,
+            error,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The least of the work done before an ETA is shown, and the least time: before
+/// either, the rate of the first tiles (the sky, or the costliest objects) says little
+/// about the rest.
+const ETA_MIN_WORK: f64 = 0.05;
+const ETA_MIN_TIME: Duration = Duration::from_secs(2);
+
+/// The time left of a render `elapsed` into it at `p`, from the work *done*: tiles
+/// finished (not started), counted over all passes when their number is known,
+/// extrapolated at the mean rate so far; with a time limit, at most the time left to
+/// it (and only that when the number of passes is not known). Until at least a tile
+/// is done and [`ETA_MIN_WORK`] of the work or [`ETA_MIN_TIME`] has passed, only the
+/// time left to the limit, or `None` without one.
+fn eta(elapsed: Duration, p: Progress, limit: Option<Duration>) -> Option<Duration> {
+    let to_limit = limit.map(|l| l.saturating_sub(elapsed));
+    let Some(passes) = p.passes else {
+        return to_limit;
+    };
+    if p.tiles_total == 0 || passes == 0 {
+        return to_limit;
+    }
+    let done = (f64::from(p.pass.saturating_sub(1)) + p.tiles_done as f64 / p.tiles_total as f64)
+        / f64::from(passes);
+    let tile = 1.0 / (p.tiles_total as f64 * f64::from(passes));
+    if done < tile || (done < ETA_MIN_WORK && elapsed < ETA_MIN_TIME) {
+        return to_limit;
+    }
+    let left = Duration::from_secs_f64(elapsed.as_secs_f64() * (1.0 - done).max(0.0) / done);
+    Some(match to_limit {
+        Some(t) => left.min(t),
+        None => left,
+    })
+}
+
+/// `d` as `H:MM:SS`, rounded up to the second (an ETA of 0.4 s is not 0).
+fn clock(d: Duration) -> String {
+    let s = d.as_secs() + u64::from(d.subsec_nanos() > 0);
+    let mut out = String::new();
+    let _ = write!(out, "{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
+    out
 }
 
 /// What the bar shows before itself: nothing for a render of one pass, else the pass
@@ -232,10 +367,38 @@ mod tests {
             failed,
             limit: None,
             pass: AtomicU32::new(0),
+            start: Instant::now(),
+            eta: Arc::default(),
         };
         let e = bar.finish().expect_err("the error is reported");
         assert_eq!(e.stream, Stream::Stderr);
         assert_eq!(e.error.raw_os_error(), Some(28));
+    }
+
+    #[test]
+    fn the_eta_waits_for_work_done_and_counts_every_pass() {
+        let p = |tiles_done, pass, passes| Progress {
+            tiles_done,
+            tiles_total: 100,
+            pass,
+            passes,
+        };
+        let s = Duration::from_secs;
+        // Nothing done, or too little too soon: no ETA.
+        assert_eq!(eta(s(0), p(0, 1, Some(1)), None), None);
+        assert_eq!(eta(s(1), p(0, 1, Some(1)), None), None);
+        assert_eq!(eta(s(1), p(4, 1, Some(1)), None), None);
+        // A fifth done in 2 s: 8 s left.
+        assert_eq!(eta(s(2), p(20, 1, Some(1)), None), Some(s(8)));
+        // Past the time floor a little work is enough: 1% in 3 s, 297 s left.
+        assert_eq!(eta(s(3), p(1, 1, Some(1)), None), Some(s(297)));
+        // The second pass of four half done: 3/8 done in 6 s, 10 s left.
+        assert_eq!(eta(s(6), p(50, 2, Some(4)), None), Some(s(10)));
+        // A time limit bounds it, and is all there is without a number of passes.
+        assert_eq!(eta(s(6), p(50, 2, Some(4)), Some(s(9))), Some(s(3)));
+        assert_eq!(eta(s(6), p(50, 2, None), Some(s(10))), Some(s(4)));
+        assert_eq!(clock(Duration::from_millis(400)), "0:00:01");
+        assert_eq!(clock(s(3725)), "1:02:05");
     }
 
     #[test]

@@ -1,14 +1,14 @@
 //! `raggio render`.
 
 use crate::interrupt;
-use crate::output::Target;
-use crate::progress::Bar;
+use crate::output::{Output, Target};
+use crate::progress::{Bar, Spinner};
 use crate::stream::{self, printable};
 use crate::{Failure, Stop};
 use clap::Args;
-use raggio::film::Aov;
+use raggio::film::{Aov, ImageFormat};
 use raggio::render::{render_passes, Ended, Flow, Passes, Progress, RenderOptions};
-use raggio::scene::{check_resolution, Scene};
+use raggio::scene::{check_resolution, LoadProgress, Scene};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -18,14 +18,23 @@ const MAX_THREADS: u32 = 1024;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// The scene file (.toml, .json, or .nff for an NFF scene).
+    /// The scene file (.toml, .json, or .nff for an NFF scene); `-` reads a TOML scene
+    /// from standard input, whose relative file names resolve from the current
+    /// directory.
     scene: PathBuf,
-    /// The image to write: .png (8-bit sRGB), .pfm or .exr (linear float). It must be
-    /// a file name in an existing, writable directory, and neither the scene nor any
-    /// file the scene reads (meshes, MTLs, textures, maps); all but the last are checked
-    /// before the scene is loaded.
+    /// The image to write: .png (8-bit sRGB, or 16-bit with `[image] bit_depth = 16`),
+    /// .jpg or .jpeg (quality 90), .pfm or .exr (linear float). It must be a file name in
+    /// an existing, writable directory, and neither the scene nor any file the scene
+    /// reads (meshes, MTLs, textures, maps); all but the last are checked before the
+    /// scene is loaded. `-` writes the image to standard output (not a terminal) once it
+    /// is encoded whole; `DIR/` (with its `/`) writes DIR/STEM.png, STEM the scene's
+    /// file stem (`stdin` for `-`).
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
+    /// The image format: needed only for `-o -` (PNG without it) or `-o DIR/`; with a
+    /// file OUT it must agree with OUT's extension (it never overrides it).
+    #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
+    format: Option<ImageFormat>,
     /// Image width in pixels. Keeps the view window's width and rescales the pixel size;
     /// without --height, the height follows the window's aspect ratio.
     #[arg(long, value_name = "W", value_parser = clap::value_parser!(u32).range(1..))]
@@ -64,9 +73,16 @@ pub struct RenderArgs {
 pub fn run(args: &RenderArgs) -> Result<(), Stop> {
     // Every argument is checked before the scene is loaded, so that a mistake in one
     // costs no load and no render.
-    let target = Target::new(&args.output)?;
+    let stdin = args.scene.as_os_str() == "-";
+    let stem = match stdin {
+        true => "stdin".into(),
+        false => args.scene.file_stem().unwrap_or_default().to_string_lossy(),
+    };
+    let output = Output::new(&args.output, args.format, &stem)?;
     let overrides = Overrides::new(args.width, args.height)?;
-    target.refuse_inputs([&args.scene])?;
+    if let (Output::File(t), false) = (&output, stdin) {
+        t.refuse_inputs([&args.scene])?;
+    }
     // Loading builds the acceleration structures in parallel: on as many threads as
     // the render will use.
     let pool = rayon::ThreadPoolBuilder::new()
@@ -76,11 +92,31 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
     // Loading (parsing, mesh files, acceleration structures) is part of the wait, so
     // the summary reports it apart from the render.
     let load_start = Instant::now();
-    let mut scene = pool
-        .install(|| Scene::load_with(&args.scene, &args.limits.limits()))
-        .map_err(|e| Failure(e.to_string()))?;
+    let shown_scene = match stdin {
+        true => "<stdin>".to_owned(),
+        false => args.scene.display().to_string(),
+    };
+    let spinner = Spinner::new(args.quiet, &shown_scene);
+    let report: LoadProgress = {
+        let s = spinner.clone();
+        std::sync::Arc::new(move |step| s.step(step))
+    };
+    let limits = args.limits.limits();
+    let loaded = pool.install(|| match stdin {
+        true => Scene::read_reporting(
+            std::io::stdin().lock(),
+            &shown_scene,
+            &limits,
+            Some(&report),
+        ),
+        false => Scene::load_reporting(&args.scene, &limits, Some(&report)),
+    });
+    spinner.finish()?;
+    let mut scene = loaded.map_err(|e| Failure(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();
-    target.refuse_inputs(&scene.inputs)?;
+    if let Output::File(t) = &output {
+        t.refuse_inputs(&scene.inputs)?;
+    }
     if let Some(o) = &overrides {
         o.apply(&mut scene)?;
     }
@@ -89,8 +125,11 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
             .set_samples(n)
             .map_err(|m| Failure(format!("--samples: {m}")))?;
     }
-    // The AOVs' files beside a PNG or PFM (an EXR has them inside), checked as OUT is.
-    let extra = aov_targets(&target, &scene)?;
+    // After --width and --height: a JPEG's size limit is the film's.
+    check_format(&output, &scene)?;
+    // The AOVs' files beside a PNG, JPEG or PFM (an EXR has them inside), checked as
+    // OUT is.
+    let extra = aov_targets(&output, &scene)?;
     for (_, t) in &extra {
         t.refuse_inputs([&args.scene])?;
         t.refuse_inputs(&scene.inputs)?;
@@ -140,7 +179,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
     // writes none; then the AOV files, and OUT last: each is put in place whole.
     let bytes = rendered
         .film
-        .encode(target.format, &scene.encoding)
+        .encode(output.format(), &scene.encoding)
         .map_err(|e| Failure(e.to_string()))?;
     let mut extra_bytes = Vec::with_capacity(extra.len());
     for (aov, t) in &extra {
@@ -160,8 +199,16 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
             return Err(Stop::Signal(signal));
         }
     }
-    let out = target.path.clone();
-    target.write(&bytes)?;
+    let out = match &output {
+        Output::File(t) => t.path.display().to_string(),
+        Output::Stdout(_) => "standard output".to_owned(),
+    };
+    match output {
+        Output::File(t) => t.write(&bytes)?,
+        // The image is complete in memory: one write, so a reader sees it whole or,
+        // if it stops early, a prefix of a complete image, never a half-encoded one.
+        Output::Stdout(_) => stream::out_bytes(&bytes)?,
+    }
     if let Some(signal) = interrupt::pending() {
         return Err(Stop::Signal(signal));
     }
@@ -187,8 +234,8 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
         let line = format!(
             "{} → {}: {}×{}, {} spp, loaded in {:.3} s, rendered in {:.3} s; \
              rays: {} primary, {} secondary, {} shadow; {:.1} Mrays/s\n",
-            printable(&args.scene.display().to_string()),
-            printable(&out.display().to_string()),
+            printable(&shown_scene),
+            printable(&out),
             scene.image.width,
             scene.image.height,
             spp,
@@ -200,6 +247,53 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
             mrays
         );
         stream::err(&line)?;
+    }
+    Ok(())
+}
+
+/// `--format`: a format's name, as [`ImageFormat::name`] gives it (`jpg` too).
+fn parse_format(s: &str) -> Result<ImageFormat, String> {
+    let s = s.to_ascii_lowercase();
+    ImageFormat::ALL
+        .into_iter()
+        .find(|f| f.name() == s || f.extension() == s)
+        .ok_or_else(|| "expected one of png, jpeg, pfm, exr".to_owned())
+}
+
+/// What only the loaded scene tells about OUT's format: a JPEG has 8 bits and at most
+/// 65535 pixels a side, and standard output cannot take the AOVs' files beside OUT.
+fn check_format(output: &Output, scene: &Scene) -> Result<(), Failure> {
+    let format = output.format();
+    let shown = match output {
+        Output::File(t) => t.path.display().to_string(),
+        Output::Stdout(_) => "-".to_owned(),
+    };
+    let fail = |m: String| Failure(format!("--output {shown}: {m}"));
+    if format == ImageFormat::Jpeg {
+        if scene.encoding.bit_depth != 8 {
+            return Err(fail(format!(
+                "a JPEG has 8 bits a channel, and the scene asks for [image] bit_depth = {}; \
+                 write a PNG",
+                scene.encoding.bit_depth
+            )));
+        }
+        let (w, h) = scene.film_size();
+        let max = raggio::film::JPEG_MAX_SIDE;
+        if w > max || h > max {
+            return Err(fail(format!(
+                "a JPEG is at most {max} pixels a side, and the image is {w}×{h}"
+            )));
+        }
+    }
+    if matches!(output, Output::Stdout(_))
+        && format != ImageFormat::Exr
+        && !scene.image.aovs.is_empty()
+    {
+        return Err(fail(
+            "the scene's aovs are written to files beside OUT, which standard output \
+             has not; use --format exr (they are layers in it) or a file OUT"
+                .to_owned(),
+        ));
     }
     Ok(())
 }
@@ -219,11 +313,14 @@ fn parse_seconds(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-/// The file of each of the scene's AOVs beside a PNG or PFM OUT:
+/// The file of each of the scene's AOVs beside a PNG, JPEG or PFM OUT:
 /// `STEM.NAME.EXT` in OUT's directory (`out.png` → `out.albedo.png`); none for an EXR,
-/// which has them as layers.
-fn aov_targets(target: &Target, scene: &Scene) -> Result<Vec<(Aov, Target)>, Failure> {
-    if target.format == raggio::film::ImageFormat::Exr {
+/// which has them as layers, or for standard output ([`check_format`]).
+fn aov_targets(output: &Output, scene: &Scene) -> Result<Vec<(Aov, Target)>, Failure> {
+    let Output::File(target) = output else {
+        return Ok(Vec::new());
+    };
+    if target.format == ImageFormat::Exr {
         return Ok(Vec::new());
     }
     let mut out = Vec::new();

@@ -61,6 +61,17 @@ pub fn out(text: &str) -> Result<(), StreamError> {
         })
 }
 
+/// Writes `bytes` (an encoded image) to standard output in one call and flushes it.
+pub fn out_bytes(bytes: &[u8]) -> Result<(), StreamError> {
+    let mut s = io::stdout().lock();
+    s.write_all(bytes)
+        .and_then(|()| s.flush())
+        .map_err(|error| StreamError {
+            stream: Stream::Stdout,
+            error,
+        })
+}
+
 /// Writes `text` to standard error (which is not buffered).
 pub fn err(text: &str) -> Result<(), StreamError> {
     let mut s = io::stderr().lock();

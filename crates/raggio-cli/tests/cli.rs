@@ -92,6 +92,10 @@ fn check_failure(what: &str, run: &Run, needles: &[&str]) -> Result<(), String> 
     if !run.stderr.starts_with("error: ") {
         problems.push("stderr does not start with `error: `".to_owned());
     }
+    // One line, as the README promises: clap's usage block and tips are folded in.
+    if run.stderr.lines().count() != 1 {
+        problems.push("stderr is not one line".to_owned());
+    }
     if run.stderr.contains("panicked") || run.stderr.contains("RUST_BACKTRACE") {
         problems.push("it panicked".to_owned());
     }
@@ -253,8 +257,8 @@ fn bad_arguments_fail_cleanly_naming_the_argument() {
     let scene = scene.to_str().expect("a UTF-8 path");
     let cases: &[(&[&str], &[&str])] = &[
         (
-            &[scene, "-o", "{dir}/out.jpg"],
-            &["--output", "unknown image format", "`.jpg`"],
+            &[scene, "-o", "{dir}/out.gif"],
+            &["--output", "unknown image format", "`.gif`", ".jpg"],
         ),
         (
             &[scene, "-o", "{dir}/out"],

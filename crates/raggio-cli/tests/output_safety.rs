@@ -76,7 +76,7 @@ fn out_and_the_resolution_flags_are_checked_before_the_scene_loads() {
         (&["-o", "x.png/"], &["--output x.png/", "not a file name"]),
         (&["-o", "x.png//"], &["not a file name"]),
         (&["-o", "x.png/."], &["not a file name"]),
-        (&["-o", "sub/.."], &["not a file name"]),
+        (&["-o", "nodir/.."], &["not a file name"]),
         (&["-o", "nodir/x.png"], &["directory nodir does not exist"]),
         (&["-o", "file.txt/x.png"], &["file.txt is not a directory"]),
         (&["-o", "sub"], &["unknown image format"]),

@@ -124,7 +124,7 @@ fn a_failure_is_exit_2_when_stderr_cannot_be_written() {
     let cases: Vec<Vec<std::ffi::OsString>> = vec![
         vec!["check".into(), missing.clone()],
         vec!["render".into(), missing, "-o".into(), out],
-        vec!["render".into(), check_scene(), "-o".into(), "x.jpg".into()],
+        vec!["render".into(), check_scene(), "-o".into(), "x.gif".into()],
         vec!["--bogus".into()],
     ];
     for args in cases {
