@@ -13,9 +13,11 @@ pub enum Tonemap {
     /// Reinhard et al. 2002, "Photographic Tone Reproduction for Digital Images", eq. 3
     /// (the simple global operator), per channel: `x / (1 + x)`.
     Reinhard,
-    /// Narkowicz 2015, "ACES Filmic Tone Mapping Curve": the fit
-    /// `x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)` of the ACES reference rendering
-    /// and output transforms, per channel, clamped to 1.
+    /// Krzysztof Narkowicz, "ACES Filmic Tone Mapping Curve" (blog post, 2016-01-06):
+    /// the fit `x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)` of ACES's
+    /// `ODT(RRT(x))` (Rec. 709 output without its 2.4 gamma), pre-exposed so that 1
+    /// maps to about 0.8, per channel and clamped to `[0, 1]` (HLSL's `saturate`) as
+    /// in the post.
     Aces,
 }
 
