@@ -58,6 +58,34 @@ impl Output {
         Ok(Output::File(target))
     }
 
+    /// Refuses an output that is one of `inputs` ([`Target::refuse_inputs`]); for
+    /// standard output, when it is redirected to one of them (`>> mesh.ply`).
+    pub fn refuse_inputs<I>(&self, inputs: I) -> Result<(), Failure>
+    where
+        I: IntoIterator,
+        I::Item: AsRef<Path>,
+    {
+        match self {
+            Output::File(t) => t.refuse_inputs(inputs),
+            Output::Stdout(_) => {
+                let Some(out) = stdout_identity() else {
+                    return Ok(());
+                };
+                for input in inputs {
+                    let input = input.as_ref();
+                    if identity(input).as_ref() == Some(&out) {
+                        return Err(Failure(format!(
+                            "--output -: standard output is {}, which this render reads; \
+                             redirect it elsewhere",
+                            input.display()
+                        )));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// The image format.
     pub fn format(&self) -> ImageFormat {
         match self {
@@ -206,6 +234,18 @@ fn identity(path: &Path) -> Option<(u64, u64)> {
 #[cfg(not(unix))]
 fn identity(path: &Path) -> Option<PathBuf> {
     std::fs::canonicalize(path).ok()
+}
+
+/// The identity of the file standard output is ([`identity`]), if it is one.
+#[cfg(unix)]
+fn stdout_identity() -> Option<(u64, u64)> {
+    let st = rustix::fs::fstat(io::stdout()).ok()?;
+    Some((st.st_dev as u64, st.st_ino as u64))
+}
+
+#[cfg(not(unix))]
+fn stdout_identity() -> Option<PathBuf> {
+    None
 }
 
 #[cfg(test)]

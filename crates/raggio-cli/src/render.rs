@@ -80,8 +80,8 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
     };
     let output = Output::new(&args.output, args.format, &stem)?;
     let overrides = Overrides::new(args.width, args.height)?;
-    if let (Output::File(t), false) = (&output, stdin) {
-        t.refuse_inputs([&args.scene])?;
+    if !stdin {
+        output.refuse_inputs([&args.scene])?;
     }
     // Loading builds the acceleration structures in parallel: on as many threads as
     // the render will use.
@@ -114,9 +114,7 @@ pub fn run(args: &RenderArgs) -> Result<(), Stop> {
     spinner.finish()?;
     let mut scene = loaded.map_err(|e| Failure(e.to_string()))?;
     let load_seconds = load_start.elapsed().as_secs_f64();
-    if let Output::File(t) = &output {
-        t.refuse_inputs(&scene.inputs)?;
-    }
+    output.refuse_inputs(&scene.inputs)?;
     if let Some(o) = &overrides {
         o.apply(&mut scene)?;
     }

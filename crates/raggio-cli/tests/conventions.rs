@@ -75,6 +75,27 @@ fn dash_out_writes_the_whole_image_to_stdout() {
         assert!(run.stdout.starts_with(magic), "{format}");
     }
     assert_eq!(listing(dir.path()), ["file.png"]);
+    // Standard output appended to the scene itself is refused before anything is
+    // written to it.
+    let copy = dir.path().join("copy.toml");
+    std::fs::copy(&scene, &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    let append = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&copy)
+        .unwrap();
+    let mut c = command(&["render", "copy.toml", "-o", "-"]);
+    c.current_dir(dir.path())
+        .stdout(append)
+        .stderr(Stdio::piped());
+    let run = exec(c);
+    assert_failure(
+        "stdout is the scene",
+        &run,
+        &["--output -", "copy.toml", "which this render reads"],
+    );
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+    std::fs::remove_file(&copy).unwrap();
     // AOV files have no place beside standard output, except as an EXR's layers.
     let aovs = std::fs::read_to_string(&scene)
         .unwrap()
