@@ -128,7 +128,19 @@ fn summary(path: &Path, scene: &Scene) -> String {
         OutOfGamut::Clamp => "clamp",
         OutOfGamut::Scale => "scale",
     };
-    out += &format!("  encoding    {transfer}, out-of-gamut colours {gamut}\n");
+    // The display keys of issue 15 only when set, so that older scenes' summaries stay.
+    let e = &scene.encoding;
+    let mut display = String::new();
+    if e.exposure != 0.0 {
+        display += &format!(", exposure {} stops", e.exposure);
+    }
+    if e.tonemap != raggio::film::Tonemap::Clamp {
+        display += &format!(", tonemap {}", e.tonemap.name());
+    }
+    if e.bit_depth != 8 {
+        display += &format!(", {}-bit PNG", e.bit_depth);
+    }
+    out += &format!("  encoding    {transfer}, out-of-gamut colours {gamut}{display}\n");
     match &scene.camera {
         AnyCamera::Orthographic(o) => {
             out += &format!(
