@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 
 mod check;
+mod explain;
 mod interrupt;
 mod limits;
 mod output;
@@ -48,6 +49,10 @@ enum Command {
     /// reports the load and the render time apart, the rays cast by kind and the speed
     /// in Mrays/s.
     Render(render::RenderArgs),
+    /// Explain one pixel: the seed's algorithm step by step (the primary ray, every
+    /// object's roots, the nearest hit, each light's terms and shadow ray, the reflected
+    /// rays), and with --svg the scene's cross-section through the ray.
+    Explain(explain::ExplainArgs),
     /// Validate a scene and print a one-screen summary of it.
     Check {
         /// The scene file (.toml, .json, or .nff for an NFF scene).
@@ -91,6 +96,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Check { scene, limits } => check::run(&scene, &limits.limits()),
+        Command::Explain(args) => explain::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

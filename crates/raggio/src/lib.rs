@@ -45,6 +45,7 @@ pub mod accel;
 pub mod bsdf;
 pub mod camera;
 pub mod color;
+pub mod explain;
 pub mod film;
 pub mod filter;
 pub mod geometry;

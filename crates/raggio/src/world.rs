@@ -1031,7 +1031,7 @@ impl World {
     /// The shadow ray of [`World::visible`]: the ray, its segment's end, and the object
     /// it does not test (`u32::MAX` for none).
     #[inline(always)]
-    fn shadow_ray(
+    pub(crate) fn shadow_ray(
         &self,
         surface: &SurfacePoint,
         object: usize,

@@ -1,6 +1,6 @@
 //! The orthographic camera: parallel rays from the view plane (seed §4; RTFGU ch. 3).
 
-use super::{Camera, CameraSample, ViewPlane};
+use super::{Camera, CameraSample, Frame, ViewPlane};
 use crate::math::lanes::Lanes;
 use crate::math::{Point3, Vec3};
 use crate::ray::{Ray, RayLanes};
@@ -38,6 +38,17 @@ impl Orthographic {
     /// The direction every ray travels in.
     pub fn direction(&self) -> Vec3 {
         self.direction
+    }
+
+    /// The camera's frame: the view plane's centre `eye`, `u` right and `v` up in the
+    /// image, `w` opposite to the rays.
+    pub fn frame(&self) -> Frame {
+        Frame {
+            eye: self.eye,
+            u: self.u,
+            v: self.v,
+            w: -self.direction,
+        }
     }
 }
 

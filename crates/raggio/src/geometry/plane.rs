@@ -27,6 +27,17 @@ impl Plane {
 }
 
 impl Plane {
+    /// The one root `t = (a − o)·n / d·n` of the plane equation along `ray`, wherever
+    /// it lies (behind the origin too), or `None` when there is none: a parallel ray, or
+    /// a non-finite `t`. The kernel of [`PlaneLanes::hit`] over the whole line, so the
+    /// value is the renderer's to the bit (`explain` lists it).
+    pub fn root(&self, ray: &Ray) -> Option<f64> {
+        let (hit, t) = self
+            .lanes::<f64>()
+            .hit(&ray.into(), f64::NEG_INFINITY, f64::INFINITY);
+        hit.then_some(t)
+    }
+
     /// This plane in every lane, for its kernels ([`PlaneLanes`]).
     #[inline(always)]
     pub fn lanes<V: Lanes>(&self) -> PlaneLanes<V> {
