@@ -26,8 +26,9 @@ pub struct ExplainArgs {
     scene: PathBuf,
     /// The pixel, as `X,Y`: X counts columns from the left, Y rows from the top (0,0 is
     /// the top-left pixel, as image viewers count).
-    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
-    pixel: (u32, u32),
+    // Parsed in `run`, not by clap, so that a bad pixel is the usual one-line error.
+    #[arg(long, value_name = "X,Y")]
+    pixel: String,
     /// Also draw the scene's cross-section through the primary ray (the plane of the
     /// ray and the camera's up vector) to FILE, as SVG: the camera, the view plane, the
     /// rays, the objects the plane cuts and the hit points. FILE is written whole or
@@ -40,13 +41,15 @@ pub struct ExplainArgs {
 
 /// `X,Y` as two pixel indices.
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a pixel: expected X,Y with whole numbers ≥ 0, as 100,50");
+    let bad =
+        || format!("--pixel {s}: not a pixel; expected X,Y, two whole numbers ≥ 0, as 100,50");
     let (x, y) = s.split_once(',').ok_or_else(bad)?;
     let n = |v: &str| v.trim().parse::<u32>().map_err(|_| bad());
     Ok((n(x)?, n(y)?))
 }
 
 pub fn run(args: &ExplainArgs) -> Result<(), Stop> {
+    let (x, y) = parse_pixel(&args.pixel).map_err(Failure)?;
     // The SVG's directory is checked (a temporary file is made in it) before the load.
     let svg = match &args.svg {
         Some(path) => Some(SvgTarget::new(path)?),
@@ -54,7 +57,6 @@ pub fn run(args: &ExplainArgs) -> Result<(), Stop> {
     };
     let scene =
         Scene::load_with(&args.scene, &args.limits.limits()).map_err(|e| Failure(e.to_string()))?;
-    let (x, y) = args.pixel;
     let e = explain(&scene, x, y).map_err(|e| Failure(format!("--pixel {x},{y}: {e}")))?;
     let mut text = format!(
         "{}: pixel ({x}, {y}) (column {x} from the left, row {y} from the top)\n",
@@ -433,7 +435,7 @@ fn shadow_ray(out: &mut String, pad: &str, s: &Shadow) {
     for (k, t) in &s.blockers {
         let _ = writeln!(out, "{pad}        blocked by object {k} at t = {}", n(*t));
     }
-    if s.blocked != !s.blockers.is_empty() {
+    if s.blocked == s.blockers.is_empty() {
         let _ = writeln!(
             out,
             "{pad}        (the renderer's shadow test says {}: a rounding case)",

@@ -26,7 +26,7 @@ use stream::{Stream, StreamError};
     name = "raggio",
     version,
     propagate_version = true,
-    after_help = "Examples:\n  raggio render scenes/seed/multiple-objects.toml -o out.png\n  raggio render scenes/seed/resolution.toml -o small.png --width 12 --height 8\n  raggio render scenes/seed/multiple-objects-lit.toml -o lit.exr --samples 64 --seed 7\n  raggio check scenes/seed/single-sphere.toml\n\nExit status:\n  0    done (also when standard output is a pipe closed early, as in `| head`)\n  1    standard output or standard error could not be written\n  2    a bad scene or argument: one line `error: …` on standard error\n  130  interrupted by SIGINT (the process dies by the signal; 143 for SIGTERM)"
+    after_help = "Examples:\n  raggio render scenes/seed/multiple-objects.toml -o out.png\n  raggio render scenes/seed/resolution.toml -o small.png --width 12 --height 8\n  raggio render scenes/seed/multiple-objects-lit.toml -o lit.exr --samples 64 --seed 7\n  raggio check scenes/seed/single-sphere.toml\n  raggio explain scenes/seed/multiple-objects-lit.toml --pixel 40,150 --svg section.svg\n\nExit status:\n  0    done (also when standard output is a pipe closed early, as in `| head`)\n  1    standard output or standard error could not be written\n  2    a bad scene or argument: one line `error: …` on standard error\n  130  interrupted by SIGINT (the process dies by the signal; 143 for SIGTERM)"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -52,6 +52,13 @@ enum Command {
     /// Explain one pixel: the seed's algorithm step by step (the primary ray, every
     /// object's roots, the nearest hit, each light's terms and shadow ray, the reflected
     /// rays), and with --svg the scene's cross-section through the ray.
+    ///
+    /// One sample, at the pixel centre. Every number is the renderer's own (the shapes'
+    /// intersection code, the shadow rays, the materials' terms); the last line is the
+    /// renderer's radiance for that sample. What goes beyond the seed (meshes, textures,
+    /// area and environment lights, refraction, the path and direct integrators) is
+    /// tested and found but marked "not explained in detail". See README.md, "Explaining
+    /// one pixel".
     Explain(explain::ExplainArgs),
     /// Validate a scene and print a one-screen summary of it.
     Check {
