@@ -479,8 +479,16 @@ impl SvgTarget {
     /// Writes `bytes` through the staging file and puts them in place as the SVG:
     /// readers see the old file or the whole new one (staging.rs).
     fn write(self, bytes: &[u8]) -> Result<(), Stop> {
+        // The permissions of the file replaced, or the usual 0644 (as output.rs).
+        #[cfg(unix)]
+        let mode = {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::metadata(&self.path).map_or(0o644, |m| m.permissions().mode() & 0o7777)
+        };
+        #[cfg(not(unix))]
+        let mode = 0o644;
         self.staging
-            .commit(&self.dir, &self.path, 0o644, bytes)
+            .commit(&self.dir, &self.path, mode, bytes)
             .map_err(|e| match e {
                 WriteError::Interrupted(signal) => Stop::Signal(signal),
                 WriteError::Io(e) => Stop::Failure(Failure(format!(
@@ -553,7 +561,20 @@ fn draw(scene: &Scene, e: &Explanation) -> String {
             Some(dist) => f.eye + f.u * e.view_point.0 + f.v * y - f.w * dist,
             None => primary.ray.origin,
         };
-        let (p0, p1) = (s.xy(q + f.v * (-half - y)), s.xy(q + f.v * (half - y)));
+        let (mut p0, mut p1) = (s.xy(q + f.v * (-half - y)), s.xy(q + f.v * (half - y)));
+        // A pinhole's view plane is often far larger than the scene (its distance is in
+        // pixel units): drawn nearer the eye by similar triangles, it cuts the same rays.
+        if let (Some(dist), Some(h)) = (e.view_distance, primary.nearest.as_ref()) {
+            let k = (0.25 * h.t / dist).min(1.0);
+            if k < 1.0 {
+                let (ex, ey) = s.xy(f.eye);
+                let scale = |(x, y): (f64, f64)| (ex + (x - ex) * k, ey + (y - ey) * k);
+                (p0, p1) = (scale(p0), scale(p1));
+                notes.push(
+                    "the view plane is drawn nearer the eye, scaled down by similar triangles",
+                );
+            }
+        }
         d.extent.extend([p0, p1]);
         let _ = writeln!(
             d.body,
@@ -651,13 +672,14 @@ fn draw(scene: &Scene, e: &Explanation) -> String {
         .replace("{H}", &(-0.008 * size).to_string());
     notes.sort_unstable();
     notes.dedup();
-    for note in notes {
+    // The notes, one line each, upwards from the bottom-left corner.
+    for (i, note) in notes.iter().enumerate() {
         let _ = writeln!(body, "<!-- note: {note} -->");
         let _ = writeln!(
             body,
             "<text class=\"note\" x=\"{}\" y=\"{}\" font-size=\"{}\">{note}</text>",
             x0 + margin * 0.2,
-            -y0 - margin * 0.3,
+            -y0 - margin * 0.3 - 0.03 * size * i as f64,
             0.025 * size
         );
     }

@@ -252,3 +252,47 @@ fn the_cross_section_is_well_formed_svg_with_the_seed_objects() {
     assert_eq!(attr(class("hit")[0], "data-object"), Some("1"));
     assert_eq!(class("ray shadow").len(), 1);
 }
+
+#[test]
+fn scenes_beyond_the_seed_degrade_to_notes() {
+    let d = tmp();
+    let svg = d.path().join("shapes.svg");
+    let scene = support::repo().join("scenes/book/geometry-shapes.toml");
+    let r = run(&[
+        "explain",
+        scene.to_str().unwrap(),
+        "--pixel",
+        "200,150",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code(), Some(0), "{}", r.describe());
+    assert!(
+        r.stdout().contains("roots not explained in detail"),
+        "{}",
+        r.stdout()
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    elements(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert!(text.contains("only spheres and planes are cut"), "{text}");
+    // A pinhole camera: its eye and view plane are drawn.
+    let scene = support::repo().join("scenes/book/cameras-pinhole.toml");
+    let r = run(&[
+        "explain",
+        scene.to_str().unwrap(),
+        "--pixel",
+        "200,150",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code(), Some(0), "{}", r.describe());
+    assert!(r.stdout().contains("camera: pinhole at"), "{}", r.stdout());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let els = elements(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    for class in ["eye", "view-plane", "ray primary", "hit"] {
+        assert!(
+            els.iter().any(|e| attr(e, "class") == Some(class)),
+            "no {class} in\n{text}"
+        );
+    }
+}

@@ -255,3 +255,47 @@ fn whitted_mirrors_give_a_tree_as_deep_as_max_depth() {
     }
     assert_eq!(depth, 2);
 }
+
+#[test]
+fn book_scenes_with_highlights_and_mirrors_are_explained_as_rendered() {
+    let mut highlights = 0;
+    let mut reflected = 0;
+    for name in ["materials-phong.toml", "materials-reflective.toml"] {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenes/book")
+            .join(name);
+        let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let (w, h) = scene.film_size();
+        for row in (0..h).step_by(15) {
+            for col in (0..w).step_by(15) {
+                let e = explain(&scene, col, row).unwrap();
+                let t = e.primary.as_ref().unwrap();
+                assert_eq!(t.radiance, Some(e.rendered), "{name} {col},{row}");
+                let Some(Shading::Lit { lights, mirror, .. }) =
+                    t.nearest.as_ref().map(|h| &h.shading)
+                else {
+                    continue;
+                };
+                for l in lights {
+                    if let LightOutcome::Lit {
+                        specular: Some(s),
+                        diffuse,
+                        term,
+                        ..
+                    } = &l.outcome
+                    {
+                        if s.r > 1e-3 {
+                            highlights += 1;
+                        }
+                        // The parts add up to the term (to rounding).
+                        assert!(close(diffuse.r + s.r, term.r), "{diffuse:?} {s:?} {term:?}");
+                    }
+                }
+                if mirror.as_ref().is_some_and(|m| m.trace.is_some()) {
+                    reflected += 1;
+                }
+            }
+        }
+    }
+    assert!(highlights > 0 && reflected > 0, "{highlights} {reflected}");
+}
