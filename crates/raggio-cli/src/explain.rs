@@ -20,6 +20,18 @@ use raggio::texture::Texture;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_are_short_but_tiny_ones_are_not_zero() {
+        assert_eq!(super::n(149.5), "149.5");
+        assert_eq!(super::n(-0.0), "0");
+        assert_eq!(super::n(1.0 / 3.0), "0.333333");
+        assert_eq!(super::n(-1.5e-10), "-1.5e-10");
+        assert_eq!(super::n(f64::INFINITY), "∞");
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct ExplainArgs {
     /// The scene file (.toml, .json, or .nff for an NFF scene).
@@ -74,7 +86,9 @@ pub fn run(args: &ExplainArgs) -> Result<(), Stop> {
     Ok(())
 }
 
-/// A number as the text shows it: at most 6 decimals, trailing zeros dropped, no `-0`.
+/// A number as the text shows it: at most 6 decimals, trailing zeros dropped, no `-0`;
+/// a tiny non-zero number in scientific notation, so that a root just behind the ray's
+/// origin does not read as 0.
 fn n(x: f64) -> String {
     if x.is_infinite() {
         return if x > 0.0 {
@@ -82,6 +96,12 @@ fn n(x: f64) -> String {
         } else {
             "−∞".into()
         };
+    }
+    if x != 0.0 && x.abs() < 1e-4 {
+        let s = format!("{x:.6e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
     }
     let s = format!("{:.6}", x + 0.0);
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -195,6 +215,7 @@ fn trace(out: &mut String, scene: &Scene, e: &Explanation, t: &Trace, level: usi
     let what = match t.kind {
         TraceKind::Primary => "primary ray".to_owned(),
         TraceKind::Reflected => format!("reflected ray (depth {})", t.depth),
+        TraceKind::Transmitted => format!("transmitted ray (depth {})", t.depth),
     };
     let _ = writeln!(
         out,
@@ -303,7 +324,7 @@ fn nearest(out: &mut String, scene: &Scene, e: &Explanation, h: &Nearest, t: &Tr
             la,
             ambient,
             lights,
-            mirror,
+            secondary,
         } => {
             let _ = writeln!(
                 out,
@@ -319,10 +340,17 @@ fn nearest(out: &mut String, scene: &Scene, e: &Explanation, h: &Nearest, t: &Tr
             for l in lights {
                 light(out, &pad, l.light, l.kind, &l.outcome);
             }
-            if let Some(m) = mirror {
+            for m in secondary {
+                let what = match m.kind {
+                    TraceKind::Transmitted => "transmitted",
+                    _ => "reflected",
+                };
+                let attenuation = m.attenuation.map_or(String::new(), |a| {
+                    format!(", Beer–Lambert attenuation {}", c(a))
+                });
                 let _ = writeln!(
                     out,
-                    "{pad}    mirror: kr·cr = {} times the reflected ray",
+                    "{pad}    {what}: weight {}{attenuation}, times the radiance of the {what} ray",
                     c(m.weight)
                 );
                 match &m.trace {
@@ -330,7 +358,8 @@ fn nearest(out: &mut String, scene: &Scene, e: &Explanation, h: &Nearest, t: &Tr
                     None => {
                         let _ = writeln!(
                             out,
-                            "{pad}      not traced: beyond max_depth = {} (black)",
+                            "{pad}      not traced: beyond max_depth = {} or the sample's \
+                             budget of secondary rays (black)",
                             e.max_depth
                         );
                     }
@@ -693,6 +722,7 @@ fn rays(d: &mut Drawing, s: &Section, t: &Trace, notes: &mut Vec<&'static str>) 
     let class = match t.kind {
         TraceKind::Primary => "ray primary",
         TraceKind::Reflected => "ray reflected",
+        TraceKind::Transmitted => "ray transmitted",
     };
     match &t.nearest {
         Some(h) => {
@@ -708,7 +738,10 @@ fn rays(d: &mut Drawing, s: &Section, t: &Trace, notes: &mut Vec<&'static str>) 
                 "<circle class=\"hit\" data-object=\"{}\" cx=\"{hx}\" cy=\"{}\" r=\"{{R}}\" fill=\"#000\"/>",
                 h.object, -hy
             );
-            if let Shading::Lit { lights, mirror, .. } = &h.shading {
+            if let Shading::Lit {
+                lights, secondary, ..
+            } = &h.shading
+            {
                 for l in lights {
                     let shadow = match &l.outcome {
                         LightOutcome::Lit {
@@ -732,7 +765,7 @@ fn rays(d: &mut Drawing, s: &Section, t: &Trace, notes: &mut Vec<&'static str>) 
                         l.light, -hy, -ey
                     );
                 }
-                if let Some(child) = mirror.as_ref().and_then(|m| m.trace.as_deref()) {
+                for child in secondary.iter().filter_map(|m| m.trace.as_deref()) {
                     if child.ray.direction.dot(s.m).abs() > 1e-9 {
                         notes.push("secondary rays off the section are drawn projected onto it");
                     }

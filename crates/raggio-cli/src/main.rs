@@ -50,14 +50,15 @@ enum Command {
     /// in Mrays/s.
     Render(render::RenderArgs),
     /// Explain one pixel: the seed's algorithm step by step (the primary ray, every
-    /// object's roots, the nearest hit, each light's terms and shadow ray, the reflected
+    /// object's roots, the nearest hit, each light's terms and shadow ray, the secondary
     /// rays), and with --svg the scene's cross-section through the ray.
     ///
     /// One sample, at the pixel centre. Every number is the renderer's own (the shapes'
     /// intersection code, the shadow rays, the materials' terms); the last line is the
-    /// renderer's radiance for that sample. What goes beyond the seed (meshes, textures,
-    /// area and environment lights, refraction, the path and direct integrators) is
-    /// tested and found but marked "not explained in detail". See README.md, "Explaining
+    /// renderer's radiance for that sample. What goes beyond the seed and the book's
+    /// Whitted materials (the roots of other shapes, area and environment lights, the
+    /// path and direct integrators) is tested and found but marked "not explained in
+    /// detail". See README.md, "Explaining
     /// one pixel".
     Explain(explain::ExplainArgs),
     /// Validate a scene and print a one-screen summary of it.

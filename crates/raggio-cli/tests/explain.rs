@@ -295,4 +295,32 @@ fn scenes_beyond_the_seed_degrade_to_notes() {
             "no {class} in\n{text}"
         );
     }
+    // Glass under Whitted tracing: the tree of reflected and transmitted rays.
+    let scene = support::repo().join("scenes/book/materials-transparent.toml");
+    let r = run(&[
+        "explain",
+        scene.to_str().unwrap(),
+        "--pixel",
+        "200,150",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code(), Some(0), "{}", r.describe());
+    let out = r.stdout();
+    assert!(
+        out.contains("    transmitted ray (depth 1): origin"),
+        "{out}"
+    );
+    assert!(
+        out.contains("      reflected ray (depth 2): origin"),
+        "{out}"
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let els = elements(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    for class in ["ray reflected", "ray transmitted"] {
+        assert!(
+            els.iter().any(|e| attr(e, "class") == Some(class)),
+            "no {class} in\n{text}"
+        );
+    }
 }

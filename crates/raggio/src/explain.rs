@@ -11,10 +11,11 @@
 //! the lights' `sample_li`, the BRDFs), so the `t` values are the renderer's to the bit;
 //! [`Explanation::rendered`] is the renderer's radiance along the same ray, to compare.
 //!
-//! What is not the seed's (meshes, textures beyond a constant, area and environment
-//! lights, other integrators, refraction) is still tested and found, but its shading
+//! What is not the seed's (meshes, area and environment lights, other integrators,
+//! emission, ambient occlusion) is still tested and found, but its shading
 //! is marked [`Shading::NotExplained`] rather than guessed.
 
+use crate::bsdf::Interface;
 use crate::camera::{AnyCamera, Camera, CameraSample, Frame};
 use crate::color::Color;
 use crate::geometry::Geometry;
@@ -70,6 +71,8 @@ pub enum TraceKind {
     Primary,
     /// The mirror reflection at the parent's hit (RTFGU ch. 24).
     Reflected,
+    /// The refracted ray through the parent's surface (RTFGU ch. 27–28).
+    Transmitted,
 }
 
 /// One ray of the tree: what it tested, what it hit and the light it brings back.
@@ -167,8 +170,8 @@ pub enum Shading {
         /// The colour.
         color: Color,
     },
-    /// Ambient plus direct lighting (matte, phong and the phong part of reflective),
-    /// plus the mirror term of a reflective material.
+    /// Ambient plus direct lighting (matte, and the phong part of phong, reflective,
+    /// transparent and dielectric), plus the secondary rays of the last three.
     Lit {
         /// The diffuse colour `cd` at the point.
         cd: Color,
@@ -180,8 +183,8 @@ pub enum Shading {
         ambient: Color,
         /// One entry per light other than ambient ones, in scene order.
         lights: Vec<LightTerm>,
-        /// The mirror reflection, if the material has one and it is traced.
-        mirror: Option<Mirror>,
+        /// The reflected and transmitted rays, in the order the renderer traces them.
+        secondary: Vec<Secondary>,
     },
     /// Not explained in detail: the material (or the integrator, or an emission)
     /// is beyond the seed; the reason says which.
@@ -191,12 +194,19 @@ pub enum Shading {
     },
 }
 
-/// A reflective material's mirror term `kr·cr·Li(r)`.
+/// A secondary ray's term: `weight · Li` (reflective `kr·cr·Li(r)`, transparent
+/// `kr·cr·Li(r) + kt/η²·Li(t)`, dielectric `F·Li(r) + (1 − F)/η²·Li(t)`, each with its
+/// Beer–Lambert attenuation along the ray).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Mirror {
-    /// The weight `kr·cr`.
+pub struct Secondary {
+    /// Reflected or transmitted.
+    pub kind: TraceKind,
+    /// The lobe's weight.
     pub weight: Color,
-    /// The reflected ray, or `None` when it is not traced (beyond `max_depth`: black).
+    /// The dielectric's Beer–Lambert attenuation `cf^d` over the ray's length `d`.
+    pub attenuation: Option<Color>,
+    /// The ray, or `None` when it is not traced (beyond `max_depth`, or beyond the
+    /// sample's budget of secondary rays): black.
     pub trace: Option<Box<Trace>>,
 }
 
@@ -329,6 +339,7 @@ pub fn explain(scene: &Scene, col: u32, row: u32) -> Result<Explanation, Explain
             let ctx = Context {
                 world,
                 integrator: scene.integrator,
+                left: std::cell::Cell::new(crate::integrator::MAX_SECONDARY_RAYS),
             };
             let trace = ctx.trace(&ray, TraceKind::Primary, 0);
             // The renderer's own answer for the same ray (the seed and stream of a
@@ -359,6 +370,8 @@ pub fn explain(scene: &Scene, col: u32, row: u32) -> Result<Explanation, Explain
 struct Context<'a> {
     world: &'a World,
     integrator: Integrator,
+    /// The secondary rays the sample may still cast, as the tracer counts them.
+    left: std::cell::Cell<u32>,
 }
 
 impl Context<'_> {
@@ -432,7 +445,7 @@ impl Context<'_> {
             return not("an emitting object's shading is not explained in detail".into());
         }
         let material = &world.materials[hit.material];
-        let (phong, mirror) = match material {
+        let (phong, bounce) = match material {
             Material::Flat(m) => {
                 let color = m.color.eval(&hit.surface);
                 return (Shading::Flat { color }, Some(color));
@@ -444,10 +457,12 @@ impl Context<'_> {
                     specular: None,
                     kd: m.kd,
                 },
-                None,
+                Bounce::None,
             ),
-            Material::Phong(p) => (Lit::phong(p), None),
-            Material::Reflective(r) => (Lit::phong(&r.phong), Some(r)),
+            Material::Phong(p) => (Lit::phong(p), Bounce::None),
+            Material::Reflective(r) => (Lit::phong(&r.phong), Bounce::Mirror(r)),
+            Material::Transparent(t) => (Lit::phong(&t.phong), Bounce::Transparent(t)),
+            Material::Dielectric(d) => (Lit::phong(&d.phong), Bounce::Dielectric(d)),
             other => {
                 return not(format!(
                     "the {} material is not explained in detail",
@@ -534,33 +549,90 @@ impl Context<'_> {
             });
         }
         let mut radiance = ambient + direct;
-        // reflective.rs: the mirror lobe `kr·cr` along `r`, traced one bounce deeper.
-        let mirror = match mirror {
-            Some(r) if r.kr > 0.0 => {
-                let weight = r.cr.eval(&hit.surface) * r.kr;
-                let lobe = crate::bsdf::Interface::Mirror { r: weight }
-                    .deltas_at(n, wo)
-                    .0;
-                lobe.map(|m| {
-                    let traced = depth < self.integrator.max_depth();
-                    let trace = traced.then(|| {
-                        let reflected = Ray::new(offset_ray_origin(&hit.surface, m.wi), m.wi);
-                        Box::new(self.trace(&reflected, TraceKind::Reflected, depth + 1))
-                    });
-                    match trace.as_ref().map(|t| t.radiance) {
-                        Some(Some(li)) => radiance += m.weight * li,
-                        Some(None) => explained = false,
-                        // Beyond the depth the renderer adds black.
-                        None => radiance += m.weight * Color::BLACK,
-                    }
-                    Mirror {
-                        weight: m.weight,
-                        trace,
-                    }
-                })
-            }
-            _ => None,
+        let mut secondary = Vec::new();
+        let mut li_of = |s: &Secondary| match s.trace.as_deref() {
+            None => Color::BLACK,
+            Some(t) => t.radiance.unwrap_or_else(|| {
+                explained = false;
+                Color::BLACK
+            }),
         };
+        match bounce {
+            Bounce::None => {}
+            // reflective.rs: the mirror lobe `kr·cr` along `r`, about the facing normal.
+            Bounce::Mirror(r) if r.kr > 0.0 => {
+                let weight = r.cr.eval(&hit.surface) * r.kr;
+                if let (Some(m), _) = (Interface::Mirror { r: weight }).deltas_at(n, wo) {
+                    let s = self.follow(hit, m.wi, TraceKind::Reflected, depth, m.weight, None);
+                    radiance += m.weight * li_of(&s);
+                    secondary.push(s);
+                }
+            }
+            Bounce::Mirror(_) => {}
+            // transparent.rs: the fixed lobes about the outward normal; nothing is built
+            // beyond the last bounce.
+            Bounce::Transparent(tr) if depth < self.integrator.max_depth() => {
+                let interface = Interface::Fixed {
+                    r: Color::BLACK,
+                    kt: tr.kt,
+                    ior: tr.ior,
+                };
+                if let (Some(m), transmitted) = interface.deltas_at(hit.normal(), wo) {
+                    let reflected = TraceKind::Reflected;
+                    match transmitted {
+                        // Total internal reflection: the mirror's weight is 1.
+                        None => {
+                            let s = self.follow(hit, m.wi, reflected, depth, Color::WHITE, None);
+                            radiance += li_of(&s);
+                            secondary.push(s);
+                        }
+                        Some(t) => {
+                            if tr.kr > 0.0 {
+                                let cr = tr.cr.eval(&hit.surface);
+                                let w = cr * tr.kr;
+                                let s = self.follow(hit, m.wi, reflected, depth, w, None);
+                                radiance += cr * tr.kr * li_of(&s);
+                                secondary.push(s);
+                            }
+                            if t.weight.r > 0.0 {
+                                let kind = TraceKind::Transmitted;
+                                let s = self.follow(hit, t.wi, kind, depth, t.weight, None);
+                                radiance += li_of(&s) * t.weight;
+                                secondary.push(s);
+                            }
+                        }
+                    }
+                }
+            }
+            Bounce::Transparent(_) => {}
+            // dielectric.rs: Fresnel's lobes, each attenuated by Beer–Lambert over the
+            // length of its ray in the medium it travels in.
+            Bounce::Dielectric(di) if depth < self.integrator.max_depth() => {
+                let outward = hit.normal();
+                let (cf_here, cf_there) = if outward.dot(wo) >= 0.0 {
+                    (di.cf_out, di.cf_in)
+                } else {
+                    (di.cf_in, di.cf_out)
+                };
+                let interface = Interface::Fresnel {
+                    ior: di.ior,
+                    ior_out: di.ior_out,
+                };
+                if let (Some(m), transmitted) = interface.deltas_at(outward, wo) {
+                    let kind = TraceKind::Reflected;
+                    let s = self.follow(hit, m.wi, kind, depth, m.weight, Some(cf_here));
+                    radiance += s.attenuation.unwrap_or(Color::WHITE) * li_of(&s) * m.weight;
+                    secondary.push(s);
+                    if let Some(t) = transmitted {
+                        let kind = TraceKind::Transmitted;
+                        let s = self.follow(hit, t.wi, kind, depth, t.weight, Some(cf_there));
+                        radiance += s.attenuation.unwrap_or(Color::WHITE) * li_of(&s) * t.weight;
+                        secondary.push(s);
+                    }
+                }
+            }
+            Bounce::Dielectric(_) => {}
+        }
         (
             Shading::Lit {
                 cd,
@@ -568,10 +640,41 @@ impl Context<'_> {
                 la,
                 ambient,
                 lights,
-                mirror,
+                secondary,
             },
             explained.then_some(radiance),
         )
+    }
+
+    /// The secondary ray from `hit` along `wi` at `depth`, traced as
+    /// `Tracer::trace_secondary` does (offset off the surface; not beyond `max_depth`
+    /// nor the sample's budget), with the Beer–Lambert attenuation `cf^d` over its
+    /// length `d` (infinite on a miss or when not traced) for a medium `cf`.
+    fn follow(
+        &self,
+        hit: &Hit,
+        wi: Vec3,
+        kind: TraceKind,
+        depth: u32,
+        weight: Color,
+        cf: Option<Color>,
+    ) -> Secondary {
+        let left = self.left.get();
+        let trace = (depth < self.integrator.max_depth() && left > 0).then(|| {
+            self.left.set(left - 1);
+            let ray = Ray::new(offset_ray_origin(&hit.surface, wi), wi);
+            Box::new(self.trace(&ray, kind, depth + 1))
+        });
+        let distance = trace
+            .as_ref()
+            .and_then(|t| t.nearest.as_ref())
+            .map_or(f64::INFINITY, |h| h.t);
+        Secondary {
+            kind,
+            weight,
+            attenuation: cf.map(|cf| crate::material::beer_lambert(cf, distance)),
+            trace,
+        }
     }
 
     /// The shadow ray of [`World::visible`] and every object hit on its segment.
@@ -605,6 +708,14 @@ impl Context<'_> {
             blocked,
         }
     }
+}
+
+/// The secondary rays a lit material casts.
+enum Bounce<'a> {
+    None,
+    Mirror(&'a crate::material::Reflective),
+    Transparent(&'a crate::material::Transparent),
+    Dielectric(&'a crate::material::Dielectric),
 }
 
 /// The parts of the lit materials that shading reads.

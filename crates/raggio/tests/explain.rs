@@ -240,10 +240,11 @@ fn whitted_mirrors_give_a_tree_as_deep_as_max_depth() {
     let mut depth = 0;
     let mut node = &t;
     loop {
-        let Some(Shading::Lit { mirror, .. }) = node.nearest.as_ref().map(|h| &h.shading) else {
+        let Some(Shading::Lit { secondary, .. }) = node.nearest.as_ref().map(|h| &h.shading) else {
             panic!("{node:?}");
         };
-        match mirror.as_ref().unwrap().trace.as_deref() {
+        assert_eq!(secondary.len(), 1);
+        match secondary[0].trace.as_deref() {
             Some(child) => {
                 assert_eq!(child.kind, TraceKind::Reflected);
                 assert_eq!(child.depth, depth + 1);
@@ -260,7 +261,11 @@ fn whitted_mirrors_give_a_tree_as_deep_as_max_depth() {
 fn book_scenes_with_highlights_and_mirrors_are_explained_as_rendered() {
     let mut highlights = 0;
     let mut reflected = 0;
-    for name in ["materials-phong.toml", "materials-reflective.toml"] {
+    for name in [
+        "materials-phong.toml",
+        "materials-reflective.toml",
+        "materials-transparent.toml",
+    ] {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
             .join("../../scenes/book")
             .join(name);
@@ -271,8 +276,9 @@ fn book_scenes_with_highlights_and_mirrors_are_explained_as_rendered() {
                 let e = explain(&scene, col, row).unwrap();
                 let t = e.primary.as_ref().unwrap();
                 assert_eq!(t.radiance, Some(e.rendered), "{name} {col},{row}");
-                let Some(Shading::Lit { lights, mirror, .. }) =
-                    t.nearest.as_ref().map(|h| &h.shading)
+                let Some(Shading::Lit {
+                    lights, secondary, ..
+                }) = t.nearest.as_ref().map(|h| &h.shading)
                 else {
                     continue;
                 };
@@ -291,7 +297,7 @@ fn book_scenes_with_highlights_and_mirrors_are_explained_as_rendered() {
                         assert!(close(diffuse.r + s.r, term.r), "{diffuse:?} {s:?} {term:?}");
                     }
                 }
-                if mirror.as_ref().is_some_and(|m| m.trace.is_some()) {
+                if secondary.iter().any(|m| m.trace.is_some()) {
                     reflected += 1;
                 }
             }
