@@ -166,15 +166,21 @@ fn describe(scene: &Scene, e: &Explanation) -> String {
         "  image: {w}×{h} pixels of {}; one sample, at the pixel centre",
         n(scene.image.pixel_size)
     );
-    let (x, y) = e.view_point;
-    let _ = writeln!(
-        out,
-        "  view plane: (x, y) = ({}, {}) from the window's centre, +y up \
-         (x = s·(c − hres/2 + 0.5), y = s·(r − vres/2 + 0.5), r = {} counted from the bottom)",
-        n(x),
-        n(y),
-        h - 1 - e.row
-    );
+    match e.view_point {
+        Some((x, y)) => {
+            let _ = writeln!(
+                out,
+                "  view plane: (x, y) = ({}, {}) from the window's centre, +y up \
+                 (x = s·(c − hres/2 + 0.5), y = s·(r − vres/2 + 0.5), r = {} counted from the bottom)",
+                n(x),
+                n(y),
+                h - 1 - e.row
+            );
+        }
+        None => {
+            let _ = writeln!(out, "  view plane: not explained in detail (a stereo pair)");
+        }
+    }
     let camera = match (&e.frame, e.orthographic, e.view_distance) {
         (Some(f), true, _) => format!(
             "orthographic, view plane through {} facing {}: parallel rays",
@@ -581,16 +587,8 @@ fn draw(scene: &Scene, e: &Explanation) -> String {
     let mut d = Drawing::default();
     let mut notes = Vec::new();
     // The camera and the view plane.
-    if let Some(f) = e.frame {
-        let (_, y) = e.view_point;
-        let half = 0.5 * scene.view_plane().window_height();
-        // The view plane's cut: the pixel's view-plane point moved along v over the
-        // window's height.
-        let q = match e.view_distance {
-            Some(dist) => f.eye + f.u * e.view_point.0 + f.v * y - f.w * dist,
-            None => primary.ray.origin,
-        };
-        let (mut p0, mut p1) = (s.xy(q + f.v * (-half - y)), s.xy(q + f.v * (half - y)));
+    if let (Some(f), Some((top, bottom))) = (e.frame, e.view_plane_column) {
+        let (mut p0, mut p1) = (s.xy(top), s.xy(bottom));
         // A pinhole's view plane is often far larger than the scene (its distance is in
         // pixel units): drawn nearer the eye by similar triangles, it cuts the same rays.
         if let (Some(dist), Some(h)) = (e.view_distance, primary.nearest.as_ref()) {

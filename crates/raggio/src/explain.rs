@@ -40,8 +40,13 @@ pub struct Explanation {
     pub row: u32,
     /// The view-plane point of the pixel centre, `(x, y)` in world units from the
     /// window's centre (+y up): the seed's `x = s (c − hres/2 + 0.5)`,
-    /// `y = s (r − vres/2 + 0.5)` with `r` counted from the bottom.
-    pub view_point: (f64, f64),
+    /// `y = s (r − vres/2 + 0.5)` with `r` counted from the bottom. `None` for a
+    /// stereo pair, whose film holds two view planes.
+    pub view_point: Option<(f64, f64)>,
+    /// The view plane's window along the pixel's column: the world points of its top
+    /// and bottom edges there, for the cameras that have a planar window in the world
+    /// (orthographic and pinhole).
+    pub view_plane_column: Option<(Point3, Point3)>,
     /// The view-plane distance `d` of a pinhole camera (`None` for the others).
     pub view_distance: Option<f64>,
     /// The camera's frame, when it has one that the cross-section can draw
@@ -323,13 +328,31 @@ pub fn explain(scene: &Scene, col: u32, row: u32) -> Result<Explanation, Explain
         offset: [0.5, 0.5],
         lens: [0.5, 0.5],
     };
-    let (frame, orthographic, view_distance) = match &scene.camera {
-        AnyCamera::Orthographic(c) => (Some(c.frame()), true, None),
-        AnyCamera::Pinhole(c) => {
-            let (_, _, d) = c.projection().view_point(&vp, &sample);
-            (Some(*c.frame()), false, Some(d))
+    // The window's top and bottom edges in the pixel's column.
+    let edge = |row, sy| CameraSample {
+        row,
+        offset: [0.5, sy],
+        ..sample
+    };
+    let (top, bottom) = (edge(0, 0.0), edge(vp.height - 1, 1.0));
+    let (frame, orthographic, view_distance, column) = match &scene.camera {
+        AnyCamera::Orthographic(c) => {
+            let at = |s: &CameraSample| {
+                let (x, y) = vp.point(s.col, s.row, s.offset[0], s.offset[1]);
+                c.ray_through(x, y).origin
+            };
+            (Some(c.frame()), true, None, Some((at(&top), at(&bottom))))
         }
-        _ => (None, false, None),
+        AnyCamera::Pinhole(c) => {
+            let f = c.frame();
+            let at = |s: &CameraSample| {
+                let (x, y, d) = c.projection().view_point(&vp, s);
+                f.eye + f.to_world(x, y, -d)
+            };
+            let (_, _, d) = c.projection().view_point(&vp, &sample);
+            (Some(*f), false, Some(d), Some((at(&top), at(&bottom))))
+        }
+        _ => (None, false, None, None),
     };
     let world = &scene.world;
     let ray = scene.camera.generate_ray(&vp, &sample);
@@ -354,7 +377,9 @@ pub fn explain(scene: &Scene, col: u32, row: u32) -> Result<Explanation, Explain
     Ok(Explanation {
         col,
         row,
-        view_point: vp.point(col, row, 0.5, 0.5),
+        view_point: (!matches!(scene.camera, AnyCamera::Stereo(_)))
+            .then(|| vp.point(col, row, 0.5, 0.5)),
+        view_plane_column: column,
         view_distance,
         frame,
         orthographic,

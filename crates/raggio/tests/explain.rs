@@ -42,7 +42,12 @@ fn a_seed_pixel_has_the_analytic_roots_and_the_rendered_colour() {
     let scene = seed("multiple-objects-lit.toml");
     // Column 100, row 50 from the top: x = 100 − 100 + 0.5, y = (199 − 50) − 100 + 0.5.
     let e = explain(&scene, 100, 50).unwrap();
-    assert_eq!(e.view_point, (0.5, 49.5));
+    assert_eq!(e.view_point, Some((0.5, 49.5)));
+    // The window's column: from y = 100 down to y = −100 at x = 0.5, on z = 100.
+    assert_eq!(
+        e.view_plane_column,
+        Some((Vec3::new(0.5, 100.0, 100.0), Vec3::new(0.5, -100.0, 100.0)))
+    );
     let t = e
         .primary
         .as_ref()
