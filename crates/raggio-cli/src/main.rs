@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 
 mod check;
+mod explain;
 mod interrupt;
 mod limits;
 mod output;
@@ -17,7 +18,7 @@ use std::process::ExitCode;
 use stream::{Stream, StreamError};
 
 /// The end of `raggio --help` (before the docs' path, [`docs_help`]).
-const AFTER_HELP: &str = "Examples:\n  raggio render scenes/seed/multiple-objects.toml -o out.png\n  raggio render scenes/seed/resolution.toml -o small.png --width 12 --height 8\n  raggio render scenes/seed/multiple-objects-lit.toml -o lit.exr --samples 64 --seed 7\n  raggio check scenes/seed/single-sphere.toml\n  raggio render - -o - < scene.toml > image.png\n  raggio render scenes/book/textures-image.toml -o renders/ --format jpeg\n\nExit status:\n  0    done (also when standard output is a pipe closed early, as in `| head`)\n  1    standard output or standard error could not be written\n  2    a bad scene or argument: one line `error: …` on standard error\n  130  interrupted by SIGINT (the process dies by the signal; 143 for SIGTERM)";
+const AFTER_HELP: &str = "Examples:\n  raggio render scenes/seed/multiple-objects.toml -o out.png\n  raggio render scenes/seed/resolution.toml -o small.png --width 12 --height 8\n  raggio render scenes/seed/multiple-objects-lit.toml -o lit.exr --samples 64 --seed 7\n  raggio check scenes/seed/single-sphere.toml\n  raggio explain scenes/seed/multiple-objects-lit.toml --pixel 40,150 --svg section.svg\n  raggio render - -o - < scene.toml > image.png\n  raggio render scenes/book/textures-image.toml -o renders/ --format jpeg\n\nExit status:\n  0    done (also when standard output is a pipe closed early, as in `| head`)\n  1    standard output or standard error could not be written\n  2    a bad scene or argument: one line `error: …` on standard error\n  130  interrupted by SIGINT (the process dies by the signal; 143 for SIGTERM)";
 
 /// raggio, a ray tracer that is correct to the last ulp.
 ///
@@ -57,6 +58,18 @@ enum Command {
         #[arg(value_enum)]
         shell: clap_complete::Shell,
     },
+    /// Explain one pixel: the seed's algorithm step by step (the primary ray, every
+    /// object's roots, the nearest hit, each light's terms and shadow ray, the secondary
+    /// rays), and with --svg the scene's cross-section through the ray.
+    ///
+    /// One sample, at the pixel centre. Every number is the renderer's own (the shapes'
+    /// intersection code, the shadow rays, the materials' terms); the last line is the
+    /// renderer's radiance for that sample. What goes beyond the seed and the book's
+    /// Whitted materials (the roots of other shapes, area and environment lights, the
+    /// path and direct integrators) is tested and found but marked "not explained in
+    /// detail". See README.md, "Explaining
+    /// one pixel".
+    Explain(explain::ExplainArgs),
     /// Validate a scene and print a one-screen summary of it.
     Check {
         /// The scene file (.toml, .json, or .nff for an NFF scene).
@@ -137,6 +150,7 @@ fn main() -> ExitCode {
         Command::Completions { shell } => completions(shell),
         Command::Render(args) => render::run(&args),
         Command::Check { scene, limits } => check::run(&scene, &limits.limits()),
+        Command::Explain(args) => explain::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
