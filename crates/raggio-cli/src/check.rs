@@ -16,8 +16,16 @@ use raggio::scene::{Limits, Scene, Warning};
 use std::path::Path;
 
 pub fn run(path: &Path, limits: &Limits) -> Result<(), Stop> {
-    let scene = Scene::load_with(path, limits).map_err(|e| Failure(e.to_string()))?;
-    stream::out(&summary(path, &scene))?;
+    // `-` is standard input, named `<stdin>` as `render` names it.
+    let (scene, shown) = if path.as_os_str() == "-" {
+        let name = "<stdin>";
+        let scene = Scene::read_reporting(std::io::stdin().lock(), name, limits, None);
+        (scene, Path::new(name))
+    } else {
+        (Scene::load_with(path, limits), path)
+    };
+    let scene = scene.map_err(|e| Failure(e.to_string()))?;
+    stream::out(&summary(shown, &scene))?;
     warn(&scene.warnings)?;
     Ok(())
 }

@@ -72,7 +72,8 @@ enum Command {
     Explain(explain::ExplainArgs),
     /// Validate a scene and print a one-screen summary of it.
     Check {
-        /// The scene file (.toml, .json, or .nff for an NFF scene).
+        /// The scene file (.toml, .json, or .nff for an NFF scene); `-` reads a TOML
+        /// scene from standard input, as `render` does.
         scene: PathBuf,
         #[command(flatten)]
         limits: limits::LimitArgs,

@@ -426,3 +426,36 @@ fn exposure_tonemap_jpeg_and_sixteen_bits() {
     );
     assert!(!dir.path().join("deep.jpg").exists() && !dir.path().join("bad.png").exists());
 }
+
+/// `raggio check -` reads the scene from standard input, as `render -` does: the same
+/// summary as for the file, under the name `<stdin>`, and errors that name it.
+#[test]
+fn check_reads_a_dash_scene_from_stdin() {
+    let dir = tmp();
+    let scene = single_sphere();
+    let text = std::fs::read(&scene).unwrap();
+    let file = run_in(dir.path(), &["check", &scene], None);
+    ok("check FILE", &file);
+    let piped = run_in(dir.path(), &["check", "-"], Some(text));
+    ok("check -", &piped);
+    let shown = piped.stdout();
+    assert!(shown.starts_with("<stdin>: ok"), "{shown}");
+    // Past the first line (the scene's name), the summaries agree.
+    let rest = |s: &str| {
+        s.split_once('\n')
+            .map(|(_, r)| r.to_owned())
+            .unwrap_or_default()
+    };
+    assert_eq!(rest(&shown), rest(&file.stdout()));
+    let bad = run_in(
+        dir.path(),
+        &["check", "-"],
+        Some(b"[image]\nwidth = -3\n".to_vec()),
+    );
+    assert_eq!(bad.code(), Some(2), "{}", bad.stderr());
+    assert!(
+        bad.stderr().starts_with("error: <stdin>:2:"),
+        "{}",
+        bad.stderr()
+    );
+}
