@@ -3,7 +3,7 @@
 //! cross-section through the primary ray, as an SVG file.
 
 use crate::interrupt;
-use crate::staging::{Staging, WriteError};
+use crate::staging::Staging;
 use crate::stream::{self, printable};
 use crate::{Failure, Stop};
 use clap::Args;
@@ -514,23 +514,7 @@ impl SvgTarget {
     /// Writes `bytes` through the staging file and puts them in place as the SVG:
     /// readers see the old file or the whole new one (staging.rs).
     fn write(self, bytes: &[u8]) -> Result<(), Stop> {
-        // The permissions of the file replaced, or the usual 0644 (as output.rs).
-        #[cfg(unix)]
-        let mode = {
-            use std::os::unix::fs::PermissionsExt;
-            std::fs::metadata(&self.path).map_or(0o644, |m| m.permissions().mode() & 0o7777)
-        };
-        #[cfg(not(unix))]
-        let mode = 0o644;
-        self.staging
-            .commit(&self.dir, &self.path, mode, bytes)
-            .map_err(|e| match e {
-                WriteError::Interrupted(signal) => Stop::Signal(signal),
-                WriteError::Io(e) => Stop::Failure(Failure(format!(
-                    "cannot write {}: {e}",
-                    self.path.display()
-                ))),
-            })
+        crate::output::put_in_place(self.staging, &self.dir, &self.path, bytes)
     }
 }
 

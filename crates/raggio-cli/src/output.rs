@@ -182,24 +182,7 @@ impl Target {
     /// readers see the old file or the whole new one, never a part. A SIGINT or SIGTERM
     /// meanwhile leaves the target as it was and no temporary file.
     pub fn write(self, bytes: &[u8]) -> Result<(), Stop> {
-        // An image gets the permissions of the file it replaces, or the usual 0644 when
-        // it is new (a temporary file is private, 0600).
-        #[cfg(unix)]
-        let mode = {
-            use std::os::unix::fs::PermissionsExt;
-            std::fs::metadata(&self.path).map_or(0o644, |m| m.permissions().mode() & 0o7777)
-        };
-        #[cfg(not(unix))]
-        let mode = 0o644;
-        self.staging
-            .commit(&self.dir, &self.path, mode, bytes)
-            .map_err(|e| match e {
-                WriteError::Interrupted(signal) => Stop::Signal(signal),
-                WriteError::Io(e) => Stop::Failure(Failure(format!(
-                    "cannot write {}: {e}",
-                    self.path.display()
-                ))),
-            })
+        put_in_place(self.staging, &self.dir, &self.path, bytes)
     }
 }
 
@@ -246,6 +229,27 @@ fn stdout_identity() -> Option<(u64, u64)> {
 #[cfg(not(unix))]
 fn stdout_identity() -> Option<PathBuf> {
     None
+}
+
+/// Writes `bytes` through `staging` (a temporary file in `dir`) and puts them in place
+/// at `path`: readers see the old file or the whole new one, never a part, and a SIGINT
+/// or SIGTERM meanwhile leaves `path` as it was and no temporary file. The file gets the
+/// permissions of the one it replaces, or the usual 0644 when it is new (a temporary
+/// file is private, 0600). For the image and `explain`'s SVG alike.
+pub fn put_in_place(staging: Staging, dir: &Path, path: &Path, bytes: &[u8]) -> Result<(), Stop> {
+    #[cfg(unix)]
+    let mode = {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::metadata(path).map_or(0o644, |m| m.permissions().mode() & 0o7777)
+    };
+    #[cfg(not(unix))]
+    let mode = 0o644;
+    staging.commit(dir, path, mode, bytes).map_err(|e| match e {
+        WriteError::Interrupted(signal) => Stop::Signal(signal),
+        WriteError::Io(e) => {
+            Stop::Failure(Failure(format!("cannot write {}: {e}", path.display())))
+        }
+    })
 }
 
 #[cfg(test)]
