@@ -1,5 +1,7 @@
-//! The book's lobes: reciprocity, `sample` against `pdf` and `eval`, energy, and a χ²
-//! test of the glossy lobe's sampling.
+//! The book's lobes where they are the book's: `sample` against `pdf`, `eval` and the
+//! delta lobes' weights, energy in the power measure of transmission, and the delta
+//! lobes' formulas. Reciprocity, the pdf's integral and the χ² test of sampling are
+//! the shared harness's, over every lobe (`bsdf/validate.rs`).
 
 use super::*;
 use crate::bsdf::BxdfKind;
@@ -73,22 +75,6 @@ fn close(a: Color, b: Color, rel: f64) -> bool {
         .max((a.g - b.g).abs())
         .max((a.b - b.b).abs());
     d <= rel * a.max_channel().abs().max(b.max_channel().abs()).max(1e-300)
-}
-
-/// `f(wo, wi) = f(wi, wo)`: the book's lobes are symmetric (`r(wo)·wi = r(wi)·wo`).
-#[test]
-fn reflection_lobes_are_reciprocal() {
-    let mut rng = Pcg32::new(1, 2);
-    for (name, b) in all() {
-        let mut nonzero = 0;
-        for _ in 0..20_000 {
-            let (wo, wi) = (random_dir(&mut rng), random_dir(&mut rng));
-            let (a, c) = (b.eval(wo, wi), b.eval(wi, wo));
-            assert!(close(a, c, 1e-12), "{name}: {wo:?} {wi:?}: {a:?} vs {c:?}");
-            nonzero += usize::from(!a.is_black());
-        }
-        assert!(nonzero > 3000, "{name}: only {nonzero} non-zero values");
-    }
 }
 
 /// A non-delta sample's pdf is `pdf(wo, wi)` and its `f` is `eval(wo, wi)`; a delta
@@ -249,125 +235,6 @@ fn glass_like() -> SpecularBxdf {
             lobes: [GlossyLobe::NONE; 2],
         },
         interface: Interface::Mirror { r: Color::BLACK },
-    }
-}
-
-/// The pdf over the sphere, by the midpoint rule in (cos θ, φ) (equal solid angles).
-fn integrate_pdf(b: &BxdfKind, wo: Vec3, n: usize) -> f64 {
-    let mut sum = 0.0;
-    for i in 0..n {
-        let z = -1.0 + (i as f64 + 0.5) * 2.0 / n as f64;
-        let r = (1.0 - z * z).sqrt();
-        for j in 0..2 * n {
-            let phi = (j as f64 + 0.5) * PI / n as f64;
-            sum += b.pdf(wo, Vec3::new(r * phi.cos(), r * phi.sin(), z));
-        }
-    }
-    sum * (2.0 / n as f64) * (PI / n as f64)
-}
-
-/// The pdf integrates to the chance that `sample` returns a non-delta direction: 1 at
-/// normal incidence for the Phong lobes (the glossy lobe about n stays above the
-/// surface), less at grazing angles where glossy samples fall below it.
-#[test]
-fn pdf_integrates_to_the_chance_of_a_sample() {
-    for (name, b) in all() {
-        for theta in [0.0, 45.0, 75.0] {
-            let wo = dir(theta);
-            let integral = integrate_pdf(&b, wo, 400);
-            let mut rng = Pcg32::new(11, 12);
-            let n = 100_000;
-            let hits = (0..n)
-                .filter(|_| {
-                    let (uc, u) = (rng.next_f64(), [rng.next_f64(), rng.next_f64()]);
-                    b.sample(wo, uc, u).is_some_and(|s| !s.flags.is_specular())
-                })
-                .count();
-            let p = hits as f64 / n as f64;
-            let se = (p * (1.0 - p) / n as f64).sqrt();
-            assert!(
-                (integral - p).abs() < 4.0 * se + 2e-3,
-                "{name} at {theta}°: ∫pdf = {integral}, P(sample) = {p} ± {se}"
-            );
-            if theta == 0.0 && matches!(b, BxdfKind::Phong(_)) {
-                assert!((integral - 1.0).abs() < 2e-3, "{name}: {integral}");
-            }
-        }
-    }
-}
-
-/// The upper tail quantile of χ² with `k` degrees of freedom at the normal quantile
-/// `z` (Wilson and Hilferty, 1931), accurate to well under a percent for `k` ≥ 30.
-fn chi2_quantile(k: f64, z: f64) -> f64 {
-    let a = 2.0 / (9.0 * k);
-    k * (1.0 - a + z * a.sqrt()).powi(3)
-}
-
-/// Pearson's χ² of the glossy sampling against its pdf over a (cos θ, φ) grid of equal
-/// solid angles, cells with fewer than 5 expected samples pooled (Mitsuba 3's
-/// `mitsuba.chi2` in miniature). Rejected at significance 10⁻³ (z = 3.09); the seeds
-/// are fixed, so the test is deterministic.
-#[test]
-fn glossy_sampling_passes_chi2() {
-    let cases = [
-        ("glossy lobe", phong(0.0, 1.0, 10.0), dir(40.0)),
-        ("phong mix", phong(0.5, 0.4, 20.0), dir(60.0)),
-        ("glossy reflector", glossy_reflector(), dir(20.0)),
-    ];
-    for (name, b, wo) in cases {
-        let b = BxdfKind::Phong(b);
-        let (nt, np, sub) = (20usize, 40usize, 8usize);
-        let n = 400_000u32;
-        let mut counts = vec![0u32; nt * np];
-        let mut rng = Pcg32::new(21, 22);
-        for _ in 0..n {
-            let (uc, u) = (rng.next_f64(), [rng.next_f64(), rng.next_f64()]);
-            if let Some(s) = b.sample(wo, uc, u) {
-                let i = ((s.wi.z.clamp(0.0, 1.0) * nt as f64) as usize).min(nt - 1);
-                let phi = s.wi.y.atan2(s.wi.x).rem_euclid(2.0 * PI);
-                let j = ((phi / (2.0 * PI) * np as f64) as usize).min(np - 1);
-                counts[i * np + j] += 1;
-            }
-        }
-        // Expected counts: the pdf integrated over each cell by an 8×8 midpoint rule.
-        let (dz, dphi) = (1.0 / nt as f64, 2.0 * PI / np as f64);
-        let mut expected = vec![0.0; nt * np];
-        for i in 0..nt {
-            for j in 0..np {
-                let mut s = 0.0;
-                for a in 0..sub {
-                    let z = (i as f64 + (a as f64 + 0.5) / sub as f64) * dz;
-                    let r = (1.0 - z * z).max(0.0).sqrt();
-                    for c in 0..sub {
-                        let phi = (j as f64 + (c as f64 + 0.5) / sub as f64) * dphi;
-                        s += b.pdf(wo, Vec3::new(r * phi.cos(), r * phi.sin(), z));
-                    }
-                }
-                expected[i * np + j] = s * dz * dphi / (sub * sub) as f64 * f64::from(n);
-            }
-        }
-        let (mut chi2, mut dof) = (0.0, 0usize);
-        let (mut pool_o, mut pool_e) = (0.0, 0.0);
-        for (o, e) in counts.iter().zip(&expected) {
-            if *e < 5.0 {
-                pool_o += f64::from(*o);
-                pool_e += e;
-            } else {
-                let d = f64::from(*o) - e;
-                chi2 += d * d / e;
-                dof += 1;
-            }
-        }
-        if pool_e >= 5.0 {
-            chi2 += (pool_o - pool_e).powi(2) / pool_e;
-            dof += 1;
-        }
-        let limit = chi2_quantile((dof - 1) as f64, 3.09);
-        assert!(dof > 50, "{name}: {dof} cells");
-        assert!(
-            chi2 < limit,
-            "{name}: χ² = {chi2} over {dof} cells, limit {limit}"
-        );
     }
 }
 
