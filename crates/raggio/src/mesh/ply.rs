@@ -662,8 +662,8 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
 
     /// A random ascii PLY file: random vertex properties and types, faces of 0–6
     /// vertices, an element raggio skips, blanks, tabs and CRLF, with a few bytes now
-    /// and then changed to something the grammar may refuse.
-    fn random_ascii(seed: u64) -> Vec<u8> {
+    /// and then changed to something the grammar may refuse; and whether no byte was.
+    fn random_ascii(seed: u64) -> (Vec<u8>, bool) {
         let mut r = Lcg(seed);
         let nv = r.below(12) as usize + 3;
         let nf = r.below(12) as usize;
@@ -761,23 +761,28 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
                 bytes.pop();
             }
         }
+        let mut intact = true;
         for _ in 0..r.below(3) {
             if r.below(3) == 0 && !bytes.is_empty() {
                 let at = r.below(bytes.len() as u64) as usize;
                 bytes[at] = *r.pick(b"x-.e+9 \t\r\n\xff");
+                intact = false;
             }
         }
-        bytes
+        (bytes, intact)
     }
 
     /// The parallel decoders and the sequential reader agree on `bytes`: the same mesh
     /// and report, or the same error (message and line), for chunks of `chunk` bytes on
-    /// pools of one and three threads.
-    fn agree(bytes: &[u8], chunk: usize) {
+    /// pools of one and three threads. With `generated`, the file is one the generators
+    /// wrote as they meant to (no byte changed afterwards).
+    fn agree(bytes: &[u8], chunk: usize, generated: bool) {
         let want = read_sequential(&mut &bytes[..], 1000);
         // Every layout the generators make is one the decoders take: a file the
-        // sequential reader accepts must not have been left to it.
-        if want.is_ok() {
+        // sequential reader accepts must not have been left to it. A changed byte may
+        // make a layout the decoders leave on purpose (a misspelt `vertex_indices` in a
+        // header of no faces, which the sequential reader accepts).
+        if generated && want.is_ok() {
             assert!(
                 decode(bytes, 1000, chunk).is_some(),
                 "left to the sequential reader: {}",
@@ -805,16 +810,17 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n"
         /// Random ascii files, valid and broken, in chunks of one byte to a few lines.
         #[test]
         fn ascii_decoder_is_the_sequential_reader(seed in proptest::num::u64::ANY, chunk in 1usize..200) {
-            agree(&random_ascii(seed), chunk);
+            let (bytes, intact) = random_ascii(seed);
+            agree(&bytes, chunk, intact);
         }
 
         /// Random binary files of either byte order, whole or cut short anywhere.
         #[test]
         fn binary_decoder_is_the_sequential_reader(seed in proptest::num::u64::ANY) {
             let b = random_binary(seed);
-            agree(&b, 64);
+            agree(&b, 64, true);
             let cut = (seed as usize) % (b.len() + 1);
-            agree(&b[..cut], 64);
+            agree(&b[..cut], 64, true);
         }
     }
 
