@@ -25,6 +25,8 @@ pub struct Strata {
     key: u64,
     /// The next dimension.
     dim: u32,
+    /// `m` when `count = m²` (2D dimensions are then `m × m` grids), else 0.
+    side: u32,
 }
 
 /// The largest `f64` below 1, so that a jittered value stays in `[0, 1)`.
@@ -40,6 +42,7 @@ impl Strata {
             index: 0,
             key: rng.fingerprint(),
             dim: 0,
+            side: square_root(count),
         }
     }
 
@@ -88,9 +91,8 @@ impl Strata {
             return j;
         }
         let h = self.next_hash();
-        let n = self.count;
-        let m = (f64::from(n).sqrt().round()) as u32;
-        let (sx, sy, strata) = if m * m == n {
+        let (n, m) = (self.count, self.side);
+        let (sx, sy, strata) = if m > 0 {
             let s = permutation_element(self.index, n, h as u32);
             (s % m, s / m, m)
         } else {
@@ -105,6 +107,16 @@ impl Strata {
             ((f64::from(sx) + j[0]) / d).min(ONE_MINUS_EPSILON),
             ((f64::from(sy) + j[1]) / d).min(ONE_MINUS_EPSILON),
         ]
+    }
+}
+
+/// `m` when `n = m²`, else 0.
+fn square_root(n: u32) -> u32 {
+    let m = (f64::from(n).sqrt().round()) as u32;
+    if u64::from(m) * u64::from(m) == u64::from(n) {
+        m
+    } else {
+        0
     }
 }
 
@@ -155,13 +167,35 @@ pub fn permutation_element(i: u32, l: u32, p: u32) -> u32 {
             break;
         }
     }
-    // In 64 bits: pbrt's `(i + p) % l` in 32 would wrap and repeat elements.
-    ((u64::from(i) + u64::from(p)) % u64::from(l)) as u32
+    rotate(i, p, l)
+}
+
+/// `(i + p) mod l` for `i < l`: pbrt's `(i + p) % l`, which in 32 bits would wrap and
+/// repeat elements. `i + p mod l < 2l` needs one subtraction after a 32-bit remainder
+/// (a 64-bit one costs several times as many cycles, once per dimension of every
+/// sample); the sum is taken in 64 bits, where it cannot wrap.
+#[inline]
+fn rotate(i: u32, p: u32, l: u32) -> u32 {
+    let (r, l) = (u64::from(i) + u64::from(p % l), u64::from(l));
+    (if r >= l { r - l } else { r }) as u32
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The rotation is `(i + p) mod l` in exact arithmetic, up to the largest sizes.
+    #[test]
+    fn rotate_is_the_sum_modulo_l() {
+        for l in [1u32, 2, 3, 255, 256, 1000, 1 << 31, (1 << 31) + 1, u32::MAX] {
+            for i in [0, 1, l / 2, l - 1].into_iter().filter(|&i| i < l) {
+                for p in [0u32, 1, 0xdead_beef, u32::MAX, l - 1] {
+                    let want = ((u64::from(i) + u64::from(p)) % u64::from(l)) as u32;
+                    assert_eq!(rotate(i, p, l), want, "i {i} p {p} l {l}");
+                }
+            }
+        }
+    }
 
     /// The hashed permutation is one: every element once, for sizes around powers of
     /// two and keys of every kind.
