@@ -48,6 +48,14 @@ const BINS: usize = 16;
 /// bin in parallel); below it a single thread builds the whole subtree in place.
 const PARALLEL_MIN: usize = 8 * 1024;
 
+/// Builds of at most this many primitives bin all three axes at every node, as Embree
+/// does; larger ones only the axis of largest centroid extent, as pbrt-v4 does. A
+/// small scene's few large primitives (a room's walls, the boxes on its floor) need the
+/// other axes to be told apart, and its build takes milliseconds either way; a large
+/// mesh's fine triangles are split well enough along one, and binning three would make
+/// its build, most of its load time, half as slow again (`docs/bvh.md`).
+const ALL_AXES_MAX: usize = 1 << 16;
+
 /// The SAH's cost of visiting a node, relative to one primitive test (pbrt-v4 §7.3.2
 /// uses ½).
 const TRAVERSAL_COST: f64 = 1.0;
@@ -357,46 +365,89 @@ impl Extent {
     }
 }
 
-/// SAH bins along one axis: how many centroids fall in each and their boxes.
+/// SAH bins along each of the three axes: how many centroids fall in each bin and
+/// their boxes (an axis that is not binned keeps empty bins).
 #[derive(Clone, Copy)]
 struct Bins {
-    count: [u32; BINS],
-    extent: [Extent; BINS],
+    count: [[u32; BINS]; 3],
+    extent: [[Extent; BINS]; 3],
 }
 
 impl Bins {
     const EMPTY: Bins = Bins {
-        count: [0; BINS],
-        extent: [Extent::EMPTY; BINS],
+        count: [[0; BINS]; 3],
+        extent: [[Extent::EMPTY; BINS]; 3],
     };
 
-    fn of(refs: &[PrimRef], binner: &Binner) -> Bins {
+    /// One pass over `refs` for every axis that has a binner.
+    fn of(refs: &[PrimRef], binners: &[Option<Binner>; 3]) -> Bins {
         let mut b = Bins::EMPTY;
         for r in refs {
-            let i = binner.bin(r);
-            b.count[i] += 1;
-            b.extent[i].add(r);
+            for (a, binner) in binners.iter().enumerate() {
+                if let Some(binner) = binner {
+                    let i = binner.bin(r);
+                    b.count[a][i] += 1;
+                    b.extent[a][i].add(r);
+                }
+            }
         }
         b
     }
 
     fn merge(mut self, o: Bins) -> Bins {
-        for i in 0..BINS {
-            self.count[i] += o.count[i];
-            self.extent[i] = self.extent[i].merge(o.extent[i]);
+        for a in 0..3 {
+            for i in 0..BINS {
+                self.count[a][i] += o.count[a][i];
+                self.extent[a][i] = self.extent[a][i].merge(o.extent[a][i]);
+            }
         }
         self
     }
 
     /// Integer counts and exact `min`/`max`: independent of how the work was split.
-    fn of_par(refs: &[PrimRef], binner: &Binner) -> Bins {
+    fn of_par(refs: &[PrimRef], binners: &[Option<Binner>; 3]) -> Bins {
         use rayon::prelude::*;
         if refs.len() < PARALLEL_MIN {
-            return Bins::of(refs, binner);
+            return Bins::of(refs, binners);
         }
         refs.par_chunks(PARALLEL_MIN / 2)
-            .map(|c| Bins::of(c, binner))
+            .map(|c| Bins::of(c, binners))
             .reduce(|| Bins::EMPTY, Bins::merge)
+    }
+
+    /// The cheapest boundary of axis `a` by the SAH: `(Σ count · half area, bin)`,
+    /// the boundary after `bin`; an infinite cost when no boundary has primitives on
+    /// both sides.
+    fn best_boundary(&self, a: usize) -> (f64, usize) {
+        let (count, extent) = (&self.count[a], &self.extent[a]);
+        // Sweep from the right for the boxes and counts above each boundary.
+        let mut above_area = [0.0f64; BINS];
+        let mut above_count = [0u32; BINS];
+        let mut acc = Box32::EMPTY;
+        let mut cnt = 0;
+        for i in (1..BINS).rev() {
+            acc = acc.union(&extent[i].bounds);
+            cnt += count[i];
+            above_area[i] = acc.half_area();
+            above_count[i] = cnt;
+        }
+        let mut best = (f64::INFINITY, 0);
+        let mut acc = Box32::EMPTY;
+        let mut cnt = 0;
+        for i in 0..BINS - 1 {
+            acc = acc.union(&extent[i].bounds);
+            cnt += count[i];
+            let (ca, cb) = (cnt, above_count[i + 1]);
+            if ca == 0 || cb == 0 {
+                continue;
+            }
+            let cost = f64::from(ca) * acc.half_area() + f64::from(cb) * above_area[i + 1];
+            // `<` is false for NaN (infinite boxes): such boundaries are never chosen.
+            if cost < best.0 {
+                best = (cost, i);
+            }
+        }
+        best
     }
 }
 
@@ -440,72 +491,63 @@ fn median_split(refs: &mut [PrimRef], axis: usize) -> Split {
     }
 }
 
-/// Chooses how to split a node (pbrt-v4 §7.3.2): the axis of largest centroid extent,
-/// [`BINS`] buckets, the cheapest of the `BINS − 1` bucket boundaries by the SAH, or a
-/// leaf when that is cheaper and small enough. Falls back to the median when the
-/// centroids cannot be binned (all equal, or spread over an infinite range) or past
+/// Chooses how to split a node (pbrt-v4 §7.3.2): [`BINS`] buckets on the axis of
+/// largest centroid extent, or with `all_axes` on every axis along which the centroids
+/// spread (Embree's way, see [`ALL_AXES_MAX`]), the cheapest of the bucket boundaries
+/// by the SAH, or a leaf when that is cheaper and small enough. The widest axis alone
+/// cannot separate a room's floor from the boxes standing on it (the floor is wide,
+/// the split it needs is vertical): such leaves mix far-apart primitives that every
+/// ray then tests. Falls back to the median when the centroids
+/// cannot be binned (all equal, or spread over an infinite range) or past
 /// [`SAH_DEPTH`].
-fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
+fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: bool) -> Split {
     let n = refs.len();
     if n <= MIN_LEAF_SIZE {
         return Split::Leaf;
     }
     let (cmin, cmax) = (extent.centroids.min(), extent.centroids.max());
     let spread: [f64; 3] = std::array::from_fn(|a| f64::from(cmax[a]) - f64::from(cmin[a]));
-    let mut axis = 0;
+    let mut widest = 0;
     for a in 1..3 {
-        if spread[a] > spread[axis] {
-            axis = a;
+        if spread[a] > spread[widest] {
+            widest = a;
         }
     }
-    let scale = BINS as f64 / spread[axis];
-    if !(spread[axis] > 0.0 && scale.is_finite() && scale > 0.0) {
+    let binners: [Option<Binner>; 3] = std::array::from_fn(|axis| {
+        let scale = BINS as f64 / spread[axis];
+        let binned = all_axes || axis == widest;
+        (binned && spread[axis] > 0.0 && scale.is_finite() && scale > 0.0).then(|| Binner {
+            axis,
+            min: f64::from(cmin[axis]),
+            scale,
+        })
+    });
+    if binners[widest].is_none() {
         // Every centroid is the same point (or the spread is infinite): no plane
         // separates them. Small sets make a leaf, larger ones halve by count so the
         // depth stays logarithmic.
         return if n <= MAX_LEAF_SIZE {
             Split::Leaf
         } else {
-            median_split(refs, axis)
+            median_split(refs, widest)
         };
     }
     if depth >= SAH_DEPTH {
-        return median_split(refs, axis);
+        return median_split(refs, widest);
     }
-    let binner = Binner {
-        axis,
-        min: f64::from(cmin[axis]),
-        scale,
-    };
-    let bins = Bins::of_par(refs, &binner);
-
-    // Sweep from the right for the boxes and counts above each boundary.
-    let mut above_area = [0.0f64; BINS];
-    let mut above_count = [0u32; BINS];
-    let mut acc = Box32::EMPTY;
-    let mut cnt = 0;
-    for i in (1..BINS).rev() {
-        acc = acc.union(&bins.extent[i].bounds);
-        cnt += bins.count[i];
-        above_area[i] = acc.half_area();
-        above_count[i] = cnt;
-    }
+    let bins = Bins::of_par(refs, &binners);
+    // The cheapest boundary of any axis; on a tie the lower axis.
     let mut best = (f64::INFINITY, 0);
-    let mut acc = Box32::EMPTY;
-    let mut cnt = 0;
-    for i in 0..BINS - 1 {
-        acc = acc.union(&bins.extent[i].bounds);
-        cnt += bins.count[i];
-        let (ca, cb) = (cnt, above_count[i + 1]);
-        if ca == 0 || cb == 0 {
-            continue;
-        }
-        let cost = f64::from(ca) * acc.half_area() + f64::from(cb) * above_area[i + 1];
-        // `<` is false for NaN (infinite boxes): such boundaries are never chosen.
-        if cost < best.0 {
-            best = (cost, i);
+    let mut axis = widest;
+    for (a, binner) in binners.iter().enumerate() {
+        if binner.is_some() {
+            let b = bins.best_boundary(a);
+            if b.0 < best.0 {
+                (best, axis) = (b, a);
+            }
         }
     }
+    let binner = binners[axis].as_ref().expect("a binned axis");
     let parent_area = extent.bounds.half_area();
     let split_cost = TRAVERSAL_COST + best.0 / parent_area;
     if n <= MAX_LEAF_SIZE && !(split_cost < n as f64) {
@@ -532,7 +574,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32) -> Split {
         return median_split(refs, axis);
     }
     let (mut below, mut above) = (Extent::EMPTY, Extent::EMPTY);
-    for (k, e) in bins.extent.iter().enumerate() {
+    for (k, e) in bins.extent[axis].iter().enumerate() {
         if k <= split_bin {
             below = below.merge(*e);
         } else {
@@ -571,10 +613,11 @@ fn build_serial(
     extent: Option<Extent>,
     base: usize,
     depth: u32,
+    all_axes: bool,
     out: &mut Vec<Node>,
 ) {
     let extent = extent.unwrap_or_else(|| Extent::of(refs));
-    match choose_split(refs, &extent, depth) {
+    match choose_split(refs, &extent, depth, all_axes) {
         Split::Leaf => out.push(leaf(&extent.bounds, base, refs.len())),
         Split::At {
             mid,
@@ -585,9 +628,9 @@ fn build_serial(
             out.push(interior(&extent.bounds, 0, axis));
             let (a, b) = refs.split_at_mut(mid);
             let (ea, eb) = children.unzip();
-            build_serial(a, ea, base, depth + 1, out);
+            build_serial(a, ea, base, depth + 1, all_axes, out);
             let second = out.len();
-            build_serial(b, eb, base + mid, depth + 1, out);
+            build_serial(b, eb, base + mid, depth + 1, all_axes, out);
             out[me].offset = second as u32;
         }
     }
@@ -611,15 +654,16 @@ fn build_parallel(
     extent: Option<Extent>,
     base: usize,
     depth: u32,
+    all_axes: bool,
 ) -> Subtree {
     let n = refs.len();
     if n < PARALLEL_MIN {
         let mut out = Vec::with_capacity(n);
-        build_serial(refs, extent, base, depth, &mut out);
+        build_serial(refs, extent, base, depth, all_axes, &mut out);
         return Subtree::Flat(out);
     }
     let extent = extent.unwrap_or_else(|| Extent::of_par(refs));
-    match choose_split(refs, &extent, depth) {
+    match choose_split(refs, &extent, depth, all_axes) {
         Split::Leaf => Subtree::Flat(vec![leaf(&extent.bounds, base, n)]),
         Split::At {
             mid,
@@ -629,8 +673,8 @@ fn build_parallel(
             let (a, b) = refs.split_at_mut(mid);
             let (ea, eb) = children.unzip();
             let pair = rayon::join(
-                || build_parallel(a, ea, base, depth + 1),
-                || build_parallel(b, eb, base + mid, depth + 1),
+                || build_parallel(a, ea, base, depth + 1, all_axes),
+                || build_parallel(b, eb, base + mid, depth + 1, all_axes),
             );
             Subtree::Split(interior(&extent.bounds, 0, axis), Box::new(pair))
         }
@@ -708,7 +752,8 @@ impl Bvh {
                 }
             })
             .collect();
-        let tree = build_parallel(&mut refs, None, 0, 0);
+        let all_axes = refs.len() <= ALL_AXES_MAX;
+        let tree = build_parallel(&mut refs, None, 0, 0, all_axes);
         let mut nodes = Vec::with_capacity(count(&tree));
         flatten(tree, &mut nodes);
         let indices = refs.iter().map(PrimRef::index).collect();

@@ -1259,17 +1259,25 @@ fn avx2_available() -> bool {
     }
 }
 /// The most triangles a leaf of the wide tree holds: a binary subtree with this many
-/// or fewer becomes one leaf (its triangles are contiguous in leaf order), which fills
-/// the wide nodes and cuts their number (memory, and cache misses while tracing).
+/// or fewer becomes one leaf (its triangles are contiguous in leaf order) unless its
+/// parts lie far apart ([`Collapse::new`]), which fills the wide nodes and cuts
+/// their number (memory, and cache misses while tracing).
 /// At most 85, so that a leaf's vertices have byte indices.
 pub const LEAF_MAX: u32 = 8;
 
+/// How much larger than its parts' boxes together a subtree's box may be and still
+/// become one leaf ([`Collapse::new`]). A fine mesh's neighbouring leaves, bent along
+/// its surface, have a union box a little larger than their sum; a room's walls, far
+/// apart, one much larger (`docs/bvh.md`, *Leaves of the wide tree*, has the figures).
+const MERGE_SLACK: f32 = 1.2;
+
 /// What the collapse needs per binary node: its subtree's primitive count and first
-/// leaf slot.
+/// leaf slot, and whether it becomes a leaf of the wide tree.
 struct Collapse<'a> {
     bin: &'a [Node],
     count: Vec<u32>,
     first: Vec<u32>,
+    leaf: Vec<bool>,
     /// The binary BVH's primitive numbers in leaf order.
     order: &'a [u32],
     src: &'a Source<'a>,
@@ -1289,21 +1297,40 @@ impl<'a> Collapse<'a> {
     fn new(bin: &'a [Node], order: &'a [u32], src: &'a Source<'a>) -> Collapse<'a> {
         let mut count = vec![0; bin.len()];
         let mut first = vec![0; bin.len()];
+        let mut leaf = vec![false; bin.len()];
+        // Per node, the summed half areas of the wide leaves its subtree becomes: the
+        // SAH's cost of the subtree with every leaf test costing the same and the
+        // nodes nothing (pbrt-v4 §7.3.2).
+        let mut cost = vec![0f32; bin.len()];
         // Children come after their parent (depth-first order), so one backward pass.
         for i in (0..bin.len()).rev() {
             let n = &bin[i];
+            let area = half_area(n);
             if n.is_leaf() {
                 count[i] = n.meta;
                 first[i] = n.offset;
+                leaf[i] = true;
+                cost[i] = area;
             } else {
-                count[i] = count[i + 1] + count[n.offset as usize];
-                first[i] = first[i + 1];
+                let (a, b) = (i + 1, n.offset as usize);
+                count[i] = count[a] + count[b];
+                first[i] = first[a];
+                // A subtree of at most LEAF_MAX primitives becomes one leaf, unless its
+                // box is clearly larger than the leaves it would replace together (the
+                // SAH says a ray would then test it more often than them): a fine
+                // mesh's neighbouring triangles share a box (one test instead of a
+                // few, and fewer nodes), but the walls of a room would otherwise meet
+                // in one leaf that every ray inside the room tests.
+                let parts = cost[a] + cost[b];
+                leaf[i] = count[i] <= LEAF_MAX && area <= parts * MERGE_SLACK;
+                cost[i] = if leaf[i] { area } else { parts };
             }
         }
         Collapse {
             bin,
             count,
             first,
+            leaf,
             order,
             src,
             leaves: Vec::with_capacity(order.len() * 6),
@@ -1414,7 +1441,7 @@ impl<'a> Collapse<'a> {
 
     /// Whether binary node `i` becomes a leaf of the wide tree.
     fn is_leaf(&self, i: usize) -> bool {
-        self.count[i] <= LEAF_MAX
+        self.leaf[i]
     }
 
     /// Puts binary node `c` into slot `i` of `n`: a leaf child, or interior child
@@ -1616,6 +1643,100 @@ mod tests {
             fast += usize::from(ray.origin.is_finite() && t_min >= 0.0);
         }
         assert!(fast > 50_000);
+    }
+
+    /// The vertices and triangles of a quad.
+    type QuadMesh = (Vec<[f32; 3]>, Vec<[u32; 3]>);
+
+    /// The meshes of a room as the Cornell box has it: five walls of two triangles
+    /// each (the floor 556 × 559, in millimetres) and two blocks of ten, sharing no
+    /// vertex.
+    fn room() -> Vec<TriangleMesh> {
+        let quad = |o: [f32; 3], a: [f32; 3], b: [f32; 3]| -> QuadMesh {
+            let p = |s: f32, t: f32| std::array::from_fn(|k| o[k] + s * a[k] + t * b[k]);
+            (
+                vec![p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)],
+                vec![[0, 1, 2], [0, 2, 3]],
+            )
+        };
+        let mesh = |parts: Vec<QuadMesh>| {
+            let (mut pos, mut idx) = (Vec::new(), Vec::new());
+            for (p, i) in parts {
+                let base = pos.len() as u32;
+                idx.extend(i.iter().map(|t| t.map(|v| v + base)));
+                pos.extend(p);
+            }
+            TriangleMesh::new(pos, None, None, idx).unwrap().0
+        };
+        let (w, h, d) = (556.0, 548.8, 559.2);
+        let block = |x: f32, z: f32, s: f32, top: f32| {
+            mesh(vec![
+                quad([x, top, z], [s, 0.0, 0.0], [0.0, 0.0, s]),
+                quad([x, 0.0, z], [s, 0.0, 0.0], [0.0, top, 0.0]),
+                quad([x, 0.0, z + s], [s, 0.0, 0.0], [0.0, top, 0.0]),
+                quad([x, 0.0, z], [0.0, 0.0, s], [0.0, top, 0.0]),
+                quad([x + s, 0.0, z], [0.0, 0.0, s], [0.0, top, 0.0]),
+            ])
+        };
+        vec![
+            mesh(vec![quad([0.0; 3], [w, 0.0, 0.0], [0.0, 0.0, d])]),
+            mesh(vec![quad([0.0, h, 0.0], [w, 0.0, 0.0], [0.0, 0.0, d])]),
+            mesh(vec![quad([0.0, 0.0, d], [w, 0.0, 0.0], [0.0, h, 0.0])]),
+            mesh(vec![quad([0.0; 3], [0.0, 0.0, d], [0.0, h, 0.0])]),
+            mesh(vec![quad([w, 0.0, 0.0], [0.0, 0.0, d], [0.0, h, 0.0])]),
+            block(130.0, 65.0, 160.0, 165.0),
+            block(265.0, 296.0, 160.0, 330.0),
+        ]
+    }
+
+    /// The key ranges of the room's meshes in a scene accelerator, and the leaves.
+    fn leaves_of(acc: &MeshAccel) -> Vec<Vec<u32>> {
+        let mut out = Vec::new();
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let n = &acc.nodes[i];
+            for c in 0..WIDTH {
+                if n.child[c] == EMPTY {
+                    continue;
+                }
+                if n.count[c] == 0 {
+                    stack.push(n.child[c] as usize);
+                } else {
+                    out.push(acc.leaf_triangles(n.child[c], n.count[c]).collect());
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_room_s_walls_get_leaves_apart_from_each_other_and_from_the_blocks() {
+        let room = room();
+        let mut key = 0;
+        let parts: Vec<MeshPart> = room
+            .iter()
+            .map(|m| {
+                let part = MeshPart { mesh: m, key };
+                key += m.triangle_count() as u32;
+                part
+            })
+            .collect();
+        let (acc, _) = MeshAccel::build_scene(&parts, &[]);
+        // Keys 0–9 are the walls (two each, the floor first), 10–29 the blocks.
+        let wall = |t: u32| (t < 10).then_some(t / 2);
+        for leaf in leaves_of(&acc) {
+            let mut walls: Vec<u32> = leaf.iter().filter_map(|&t| wall(t)).collect();
+            walls.dedup();
+            assert!(walls.len() <= 1, "walls {walls:?} share a leaf: {leaf:?}");
+            if walls == [0] {
+                assert_eq!(leaf.len(), 2, "the floor shares a leaf: {leaf:?}");
+            }
+        }
+        // Before the collapse asked the SAH (and the build binned every axis) the
+        // floor shared a leaf with block faces, and the left wall with the back wall.
+        let mut all: Vec<u32> = leaves_of(&acc).concat();
+        all.sort_unstable();
+        assert_eq!(all, (0..30).collect::<Vec<_>>());
     }
 
     #[test]
