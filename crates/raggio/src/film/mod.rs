@@ -213,6 +213,27 @@ impl Film {
         })
     }
 
+    /// A film of `pixels` (row by row from the top), without AOV layers: an image made
+    /// elsewhere (the Python package's arrays), to be encoded as a render's is.
+    pub fn from_pixels(width: u32, height: u32, pixels: Vec<[f32; 3]>) -> Result<Film, FilmError> {
+        let n = u64::from(width) * u64::from(height);
+        if n > MAX_PIXELS {
+            return Err(FilmError::TooLarge { width, height });
+        }
+        if pixels.len() as u64 != n {
+            return Err(FilmError::Encode(format!(
+                "{} pixels for an image of {width}×{height}",
+                pixels.len()
+            )));
+        }
+        Ok(Film {
+            width,
+            height,
+            pixels,
+            layers: Vec::new(),
+        })
+    }
+
     /// A black film with a zeroed layer for each of `aovs`, in that order.
     pub fn with_aovs(width: u32, height: u32, aovs: &[Aov]) -> Result<Film, FilmError> {
         let mut film = Film::new(width, height)?;

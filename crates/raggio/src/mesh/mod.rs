@@ -40,6 +40,23 @@ pub struct MeshError {
     pub line: Option<usize>,
     /// What is wrong.
     pub message: String,
+    /// Which of [`TriangleMesh::new`]'s arrays is at fault, when it is one of them: a
+    /// caller that took the arrays from separate keys (the Python package's numpy
+    /// meshes) names the key from it.
+    pub array: Option<MeshArray>,
+}
+
+/// One of the arrays a [`TriangleMesh`] is built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshArray {
+    /// The vertex positions.
+    Positions,
+    /// The vertex normals.
+    Normals,
+    /// The vertex uvs.
+    Uvs,
+    /// The triangles' vertex indices.
+    Indices,
 }
 
 impl MeshError {
@@ -48,6 +65,15 @@ impl MeshError {
         MeshError {
             line: None,
             message: message.into(),
+            array: None,
+        }
+    }
+
+    /// An error in the array `array` of [`TriangleMesh::new`].
+    fn in_array(array: MeshArray, message: impl Into<String>) -> MeshError {
+        MeshError {
+            array: Some(array),
+            ..MeshError::new(message)
         }
     }
 }
@@ -123,40 +149,47 @@ impl TriangleMesh {
     ) -> Result<(TriangleMesh, MeshReport), MeshError> {
         use rayon::prelude::*;
         if u32::try_from(positions.len()).is_err() {
-            return Err(MeshError::new("more than 2^32 − 1 vertices"));
+            return Err(MeshError::in_array(
+                MeshArray::Positions,
+                "more than 2^32 − 1 vertices",
+            ));
         }
         // Each check finds the first fault in order (`position_first`), so the message
         // is the same for any number of threads.
         let finite = |p: &[f32]| p.iter().all(|c| c.is_finite());
         if let Some(i) = positions.par_iter().position_first(|p| !finite(p)) {
             // A file's 1e300 is finite, but infinite once rounded to f32.
-            return Err(MeshError::new(format!(
+            return Err(MeshError::in_array(MeshArray::Positions, format!(
                 "vertex {i}: position is not finite (vertices are 32-bit floats, at most {:e} in magnitude)",
                 f32::MAX
             )));
         }
         if let Some(n) = &normals {
             if n.len() != positions.len() {
-                return Err(MeshError::new(format!(
-                    "{} normals for {} vertices",
-                    n.len(),
-                    positions.len()
-                )));
+                return Err(MeshError::in_array(
+                    MeshArray::Normals,
+                    format!("{} normals for {} vertices", n.len(), positions.len()),
+                ));
             }
             if let Some(i) = n.par_iter().position_first(|p| !finite(p)) {
-                return Err(MeshError::new(format!("vertex {i}: normal is not finite")));
+                return Err(MeshError::in_array(
+                    MeshArray::Normals,
+                    format!("vertex {i}: normal is not finite"),
+                ));
             }
         }
         if let Some(t) = &uvs {
             if t.len() != positions.len() {
-                return Err(MeshError::new(format!(
-                    "{} uvs for {} vertices",
-                    t.len(),
-                    positions.len()
-                )));
+                return Err(MeshError::in_array(
+                    MeshArray::Uvs,
+                    format!("{} uvs for {} vertices", t.len(), positions.len()),
+                ));
             }
             if let Some(i) = t.par_iter().position_first(|p| !finite(p)) {
-                return Err(MeshError::new(format!("vertex {i}: uv is not finite")));
+                return Err(MeshError::in_array(
+                    MeshArray::Uvs,
+                    format!("vertex {i}: uv is not finite"),
+                ));
             }
         }
         let n = positions.len();
@@ -196,9 +229,12 @@ impl TriangleMesh {
                         .find(|&&i| i as usize >= n)
                         .copied()
                         .unwrap_or(0);
-                    return Err(MeshError::new(format!(
+                    return Err(MeshError::in_array(
+                        MeshArray::Indices,
+                        format!(
                         "triangle {f}: vertex index {bad} out of range (there are {n} vertices)"
-                    )));
+                    ),
+                    ));
                 }
             }
         }
@@ -373,7 +409,10 @@ impl TriangleMesh {
     /// them.
     pub(crate) fn append(&mut self, other: TriangleMesh) -> Result<(), MeshError> {
         if u32::try_from(self.positions.len() + other.positions.len()).is_err() {
-            return Err(MeshError::new("more than 2^32 − 1 vertices"));
+            return Err(MeshError::in_array(
+                MeshArray::Positions,
+                "more than 2^32 − 1 vertices",
+            ));
         }
         let base = self.positions.len() as u32;
         self.positions.extend_from_slice(&other.positions);

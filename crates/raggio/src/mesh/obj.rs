@@ -276,18 +276,21 @@ pub fn read_obj_within<R: BufRead>(
         return Err(MeshError {
             line,
             message: over,
+            array: None,
         });
     }
     if let Some(e) = reader.failed {
         return Err(MeshError {
             line,
             message: e.to_string(),
+            array: None,
         });
     }
     let (models, materials) = loaded.map_err(|e| MeshError {
         // The failing line has been consumed, newline included (unless it is the last).
         line,
         message: format!("invalid OBJ: {e}"),
+        array: None,
     })?;
     let (materials, mtl_error) = match materials {
         Ok(m) => (m, None),

@@ -319,6 +319,7 @@ fn invalid(e: ply_rs_bw::parser::ParseError) -> MeshError {
     MeshError {
         line: e.line(),
         message: format!("invalid PLY: {message}"),
+        array: None,
     }
 }
 

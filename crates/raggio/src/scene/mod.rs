@@ -3,6 +3,7 @@
 //! The schema is documented key by key in `docs/scene-format.md`. Every error names the
 //! file, the line and the key (see [`SceneError`]); unknown keys are errors.
 
+mod doc;
 mod echo;
 mod error;
 mod json;
@@ -12,14 +13,17 @@ mod load;
 mod nff;
 mod node;
 mod reader;
+mod summary;
 mod toml;
 mod warning;
 
+pub use doc::{Doc, Matrix, NumKind};
 pub use echo::escape_controls;
 pub use error::{Pos, SceneError};
 pub use limits::{Limits, DEFAULT_TEXELS, DEFAULT_TRIANGLES};
 pub use nff::NFF_MAX_DEPTH;
 pub use reader::{MAX_MAGNITUDE, MIN_MAGNITUDE};
+pub use summary::summary;
 pub use warning::Warning;
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
@@ -222,18 +226,23 @@ impl Scene {
 
     /// Parses and validates scene text from `source` (within its limits).
     pub fn parse_source(text: &str, syntax: Syntax, source: &Source) -> Result<Scene, SceneError> {
-        let mut scene = match syntax {
+        let scene = match syntax {
             Syntax::Toml => load::scene(&toml::parse(text, source)?, source)?,
             Syntax::Json => load::scene(&json::parse(text, source)?, source)?,
             Syntax::Nff => nff::scene(text, source)?,
         };
+        Ok(scene.with_usage(source))
+    }
+
+    /// The scene with what its load read and warned about, from `source`'s budget.
+    fn with_usage(mut self, source: &Source) -> Scene {
         let usage = source.budget.usage.borrow();
-        scene.inputs = usage.inputs.clone();
+        self.inputs = usage.inputs.clone();
         // The readers' warnings (found while loading) before the scene's (found after).
         let mut warnings = usage.warnings.clone();
-        warnings.append(&mut scene.warnings);
-        scene.warnings = warnings;
-        Ok(scene)
+        warnings.append(&mut self.warnings);
+        self.warnings = warnings;
+        self
     }
 
     /// The view plane the image settings describe.

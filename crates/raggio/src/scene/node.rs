@@ -1,7 +1,9 @@
 //! The parsed document, format-independent: every value with its position, so that the
 //! loader can say which line a wrong value is on, whether it came from TOML or JSON.
 
+use super::doc::Matrix;
 use super::error::Pos;
+use std::sync::Arc;
 
 /// A value of the document.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,6 +22,26 @@ pub(crate) enum Value {
     Bool(bool),
     /// JSON's null.
     Null,
+    /// A numeric array given in memory (a numpy array from the Python package): only a
+    /// document built by [`Scene::from_doc`](super::Scene::from_doc) has them.
+    Matrix(Shared),
+}
+
+/// A [`Matrix`] in a [`Value`]: equal only to itself, as the loader never compares
+/// values (the document is `PartialEq` for the readers' tests).
+#[derive(Clone)]
+pub(crate) struct Shared(pub(crate) Arc<dyn Matrix>);
+
+impl PartialEq for Shared {
+    fn eq(&self, other: &Shared) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl std::fmt::Debug for Shared {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Matrix({:?} {})", self.0.shape(), self.0.dtype())
+    }
 }
 
 impl Value {
@@ -33,6 +55,7 @@ impl Value {
             Value::Str(_) => "a string",
             Value::Bool(_) => "a boolean",
             Value::Null => "null",
+            Value::Matrix(_) => "a numeric array",
         }
     }
 }

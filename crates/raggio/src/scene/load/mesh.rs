@@ -9,16 +9,30 @@ use crate::mesh::grid::grid;
 use crate::mesh::icosphere::icosphere;
 use crate::mesh::obj::load_obj_within;
 use crate::mesh::ply::load_ply_within;
-use crate::mesh::{MeshError, TriangleMesh};
+use crate::mesh::{MeshArray, MeshError, TriangleMesh};
+use crate::scene::doc::{Matrix, NumKind};
 use crate::scene::limits::Budget;
-use crate::scene::node::{Node, Value};
+use crate::scene::node::{Node, Shared, Value};
 use crate::scene::reader::Fields;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The keys of a mesh object (besides `name`, `material` and `transform`).
-pub(super) const KEYS: &[&str] = &["type", "file", "icosphere", "grid", "smooth"];
+pub(super) const KEYS: &[&str] = &[
+    "type",
+    "file",
+    "icosphere",
+    "grid",
+    "vertices",
+    "faces",
+    "normals",
+    "uv",
+    "smooth",
+];
+
+/// The keys of a mesh given by its arrays, besides `vertices`.
+const ARRAY_KEYS: [&str; 3] = ["faces", "normals", "uv"];
 
 /// The deepest icosphere a scene may ask for: level 10 has 20 971 520 triangles
 /// (≈ 1.3 GB with its hierarchy). Levels 9 and 10 are above the default triangle
@@ -36,6 +50,8 @@ enum Key {
     File(PathBuf),
     Icosphere(u32),
     Grid(u32, u32),
+    /// The n-th mesh given by its arrays: each is a mesh of its own, never shared.
+    Arrays(usize),
 }
 
 /// One part of a loaded mesh: an OBJ material group, or the whole of any other mesh.
@@ -55,13 +71,15 @@ pub(super) struct MeshCache {
     loaded: HashMap<Key, Vec<Part>>,
     /// The flat (`smooth = false`) variants, sharing the smooth ones' hierarchies.
     flat: HashMap<(Key, usize), Arc<Mesh>>,
+    /// The meshes given by their arrays so far.
+    arrays: usize,
 }
 
 /// Reads the source keys of a mesh object and returns its parts, loading (or reusing)
 /// the mesh. `smooth = false` gives parts that shade with the geometric normal.
 pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Vec<Part>> {
     let at = |key: &str| f.get(key).unwrap_or(node);
-    let given: Vec<&str> = ["file", "icosphere", "grid"]
+    let given: Vec<&str> = ["file", "icosphere", "grid", "vertices"]
         .into_iter()
         .filter(|k| f.get(k).is_some())
         .collect();
@@ -71,7 +89,7 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
             return Err(f.error(
                 "file",
                 node,
-                "missing key: a mesh needs one of `file`, `icosphere` or `grid`",
+                "missing key: a mesh needs one of `file`, `icosphere`, `grid` or `vertices`",
             ))
         }
         [_, second, ..] => {
@@ -79,7 +97,7 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
                 second,
                 at(second),
                 format!(
-                    "give exactly one of `file`, `icosphere` or `grid`, not {}",
+                    "give exactly one of `file`, `icosphere`, `grid` or `vertices`, not {}",
                     given
                         .iter()
                         .map(|k| format!("`{k}`"))
@@ -89,9 +107,22 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
             ))
         }
     };
+    if source != "vertices" {
+        if let Some(k) = ARRAY_KEYS.into_iter().find(|k| f.get(k).is_some()) {
+            return Err(f.error(
+                k,
+                at(k),
+                format!("`{k}` goes with `vertices`, not with `{source}`"),
+            ));
+        }
+    }
     let smooth = f.bool("smooth")?.unwrap_or(true);
     let mut written = "";
     let key = match source {
+        "vertices" => {
+            cache.arrays += 1;
+            Key::Arrays(cache.arrays)
+        }
         "file" => {
             written = f.required("file", f.str("file")?)?;
             // Canonical, so that `a.ply` and `./a.ply` are one source (a file that
@@ -108,6 +139,11 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
     let budget = f.file.budget();
     if source == "file" {
         budget.read(f.file.resolve(written));
+    }
+    if let Key::Arrays(_) = key {
+        let loaded = arrays(f, node, budget)?;
+        budget.use_triangles(loaded.mesh.triangles().triangle_count() as u64);
+        cache.loaded.insert(key.clone(), vec![loaded]);
     }
     if !cache.loaded.contains_key(&key) {
         let (loaded, warning) = load(&key, written, budget).map_err(|m| {
@@ -144,6 +180,108 @@ pub(super) fn parts(f: &Fields, node: &Node, cache: &mut MeshCache) -> Result<Ve
             ..p.clone()
         })
         .collect())
+}
+
+/// The array of `key`, checked to be of floats or integers (`kind`) with `columns`
+/// columns; its rows are read by the caller.
+fn matrix<'a>(
+    f: &Fields<'a>,
+    key: &str,
+    kind: NumKind,
+    columns: usize,
+) -> Result<Option<&'a Arc<dyn Matrix>>> {
+    let Some(node) = f.get(key) else {
+        return Ok(None);
+    };
+    let (what, dtypes) = match kind {
+        NumKind::Float => ("N", "float32 or float64"),
+        _ => ("M", "integers"),
+    };
+    let expected = format!("expected an ({what}, {columns}) array of {dtypes}");
+    let Value::Matrix(Shared(m)) = &node.value else {
+        return Err(f.error(
+            key,
+            node,
+            format!(
+                "{expected} (a numpy array), found {}",
+                node.value.type_name()
+            ),
+        ));
+    };
+    if m.kind() != kind {
+        return Err(f.error(key, node, format!("{expected}, found {}", m.dtype())));
+    }
+    let shape = m.shape();
+    if shape.len() != 2 || shape[1] != columns {
+        let shown: Vec<String> = shape.iter().map(usize::to_string).collect();
+        let shown = match shown.len() {
+            1 => format!("({},)", shown[0]),
+            _ => format!("({})", shown.join(", ")),
+        };
+        return Err(f.error(key, node, format!("{expected}, found shape {shown}")));
+    }
+    Ok(Some(m))
+}
+
+/// A mesh given by its arrays (`vertices`, `faces`, and optionally `normals` and `uv`):
+/// each read once into the mesh's own arrays, validated by [`TriangleMesh::new`] as a
+/// mesh file's are, and the fault named by its key.
+fn arrays(f: &Fields, node: &Node, budget: &Budget) -> Result<Part> {
+    let vertices = matrix(f, "vertices", NumKind::Float, 3)?;
+    let faces = matrix(f, "faces", NumKind::Integer, 3)?;
+    let normals = matrix(f, "normals", NumKind::Float, 3)?;
+    let uv = matrix(f, "uv", NumKind::Float, 2)?;
+    let (Some(vertices), Some(faces)) = (vertices, faces) else {
+        return Err(f.error(
+            "faces",
+            node,
+            "missing key: a mesh with `vertices` needs `faces`",
+        ));
+    };
+    let at = |key: &str| f.get(key).unwrap_or(node);
+    let triangles = faces.shape()[0] as u64;
+    let left = budget.triangles_left();
+    if triangles > left {
+        return Err(f.error(
+            "faces",
+            at("faces"),
+            format!(
+                "{triangles} triangles, over the triangle budget ({left}); {}",
+                budget.triangle_advice()
+            ),
+        ));
+    }
+    let n = vertices.shape()[0];
+    let indices = faces.rows3_u32().map_err(|(row, v)| {
+        f.error(
+            "faces",
+            at("faces"),
+            format!("triangle {row}: vertex index {v} out of range (there are {n} vertices)"),
+        )
+    })?;
+    let mesh = TriangleMesh::new(
+        vertices.rows3_f32(),
+        normals.map(|m| m.rows3_f32()),
+        uv.map(|m| m.rows2_f32()),
+        indices,
+    );
+    let (mesh, _) = mesh.map_err(|e| {
+        let key = match e.array {
+            Some(MeshArray::Normals) => "normals",
+            Some(MeshArray::Uvs) => "uv",
+            Some(MeshArray::Indices) => "faces",
+            _ => "vertices",
+        };
+        f.error(key, at(key), e.to_string())
+    })?;
+    if mesh.triangle_count() == 0 {
+        return Err(f.error(
+            "faces",
+            at("faces"),
+            "the mesh has no triangles (every one is degenerate)",
+        ));
+    }
+    part(mesh, None, None).map_err(|m| f.error("vertices", at("vertices"), m))
 }
 
 /// `grid = [nx, ny]`: two positive integers.
@@ -207,6 +345,8 @@ fn load(
             generated(&format!("a grid of {nx}×{ny} cells"), n, left)?;
             whole(grid(*nx, *ny))
         }
+        // Built by `arrays` before any lookup.
+        Key::Arrays(_) => Err("a mesh given by its arrays is not loaded".to_owned()),
         Key::File(path) => {
             let shown = written;
             // The readers' messages (ply-rs's span several lines) on one line, with the
