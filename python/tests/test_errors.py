@@ -91,7 +91,7 @@ def test_load_dict_mirrors_the_file_schema(root):
             # Python int is refused as TOML's is: tested in test_bad_dicts.
             continue
         assert g.key == f.key, path
-        assert g.file == "<dict>" and g.line is None and g.column is None
+        assert g.file is None and g.line is None and g.column is None
         where = f.file if f.line is None else f"{f.file}:{f.line}:{f.column}"
         tail = str(f)[len(where) + 2:]
         assert str(g) == "<dict>: " + tail, path
@@ -118,7 +118,7 @@ def test_missing_file(tmp_path):
 def test_load_string_errors_have_positions(text, fmt, key, line):
     with pytest.raises(raggio.SceneError) as e:
         raggio.load_string(text, fmt)
-    assert e.value.file == "<string>"
+    assert e.value.file is None  # "<string>" names it in the message; it is no file
     assert e.value.key == key
     assert e.value.line == line
     assert e.value.column is not None
@@ -157,7 +157,7 @@ def test_bad_dicts(d, key, message):
         raggio.load_dict(d)
     assert e.value.key == key
     assert message in str(e.value)
-    assert e.value.file == "<dict>" and e.value.line is None and e.value.column is None
+    assert e.value.file is None and e.value.line is None and e.value.column is None
 
 
 def test_a_dict_holding_itself_is_refused():

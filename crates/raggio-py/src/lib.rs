@@ -39,11 +39,12 @@ fn scene_error(py: Python<'_>, e: &raggio::scene::SceneError) -> PyErr {
             .into_pyobject(py)
             .map_or_else(|_| py.None(), |o| o.into_any().unbind()),
     );
+    // A scene from a dict or a string has no file: its name in messages (`<dict>`,
+    // `<string>`, Python's convention for code without one) is not a path.
+    let file = Some(e.file.clone()).filter(|f| !(f.starts_with('<') && f.ends_with('>')));
     set(
         "file",
-        e.file
-            .clone()
-            .into_pyobject(py)
+        file.into_pyobject(py)
             .map(|o| o.into_any().unbind())
             .unwrap_or_else(|_| py.None()),
     );
