@@ -365,47 +365,45 @@ impl Extent {
     }
 }
 
-/// SAH bins along each of the three axes: how many centroids fall in each bin and
-/// their boxes (an axis that is not binned keeps empty bins).
+/// SAH bins along `A` axes (one, or all three): how many centroids fall in each bin
+/// and their boxes.
 #[derive(Clone, Copy)]
-struct Bins {
-    count: [[u32; BINS]; 3],
-    extent: [[Extent; BINS]; 3],
+struct Bins<const A: usize> {
+    count: [[u32; BINS]; A],
+    extent: [[Extent; BINS]; A],
 }
 
-impl Bins {
-    const EMPTY: Bins = Bins {
-        count: [[0; BINS]; 3],
-        extent: [[Extent::EMPTY; BINS]; 3],
+impl<const A: usize> Bins<A> {
+    const EMPTY: Bins<A> = Bins {
+        count: [[0; BINS]; A],
+        extent: [[Extent::EMPTY; BINS]; A],
     };
 
-    /// One pass over `refs` for every axis that has a binner.
-    fn of(refs: &[PrimRef], binners: &[Option<Binner>; 3]) -> Bins {
+    /// One pass over `refs` for all the binners.
+    fn of(refs: &[PrimRef], binners: &[Binner; A]) -> Bins<A> {
         let mut b = Bins::EMPTY;
         for r in refs {
-            for (a, binner) in binners.iter().enumerate() {
-                if let Some(binner) = binner {
-                    let i = binner.bin(r);
-                    b.count[a][i] += 1;
-                    b.extent[a][i].add(r);
-                }
+            for (k, binner) in binners.iter().enumerate() {
+                let i = binner.bin(r);
+                b.count[k][i] += 1;
+                b.extent[k][i].add(r);
             }
         }
         b
     }
 
-    fn merge(mut self, o: Bins) -> Bins {
-        for a in 0..3 {
+    fn merge(mut self, o: Bins<A>) -> Bins<A> {
+        for k in 0..A {
             for i in 0..BINS {
-                self.count[a][i] += o.count[a][i];
-                self.extent[a][i] = self.extent[a][i].merge(o.extent[a][i]);
+                self.count[k][i] += o.count[k][i];
+                self.extent[k][i] = self.extent[k][i].merge(o.extent[k][i]);
             }
         }
         self
     }
 
     /// Integer counts and exact `min`/`max`: independent of how the work was split.
-    fn of_par(refs: &[PrimRef], binners: &[Option<Binner>; 3]) -> Bins {
+    fn of_par(refs: &[PrimRef], binners: &[Binner; A]) -> Bins<A> {
         use rayon::prelude::*;
         if refs.len() < PARALLEL_MIN {
             return Bins::of(refs, binners);
@@ -415,11 +413,31 @@ impl Bins {
             .reduce(|| Bins::EMPTY, Bins::merge)
     }
 
-    /// The cheapest boundary of axis `a` by the SAH: `(Σ count · half area, bin)`,
-    /// the boundary after `bin`; an infinite cost when no boundary has primitives on
-    /// both sides.
-    fn best_boundary(&self, a: usize) -> (f64, usize) {
-        let (count, extent) = (&self.count[a], &self.extent[a]);
+    /// The cheapest boundary of any binner's axis: its `(cost, bin)`
+    /// ([`Bins::best_boundary`]), binner and bins' extents; on a tie the earlier
+    /// binner, and binner `first` when no boundary has primitives on both sides.
+    fn best(
+        refs: &[PrimRef],
+        binners: [Binner; A],
+        first: usize,
+    ) -> ((f64, usize), Binner, [Extent; BINS]) {
+        let bins = Bins::of_par(refs, &binners);
+        let mut best = ((f64::INFINITY, 0), first);
+        for k in 0..A {
+            let b = bins.best_boundary(k);
+            if b.0 < best.0 .0 {
+                best = (b, k);
+            }
+        }
+        let (cost, k) = best;
+        (cost, binners[k], bins.extent[k])
+    }
+
+    /// The cheapest boundary of binner `k`'s axis by the SAH: `(Σ count · half area,
+    /// bin)`, the boundary after `bin`; an infinite cost when no boundary has
+    /// primitives on both sides.
+    fn best_boundary(&self, k: usize) -> (f64, usize) {
+        let (count, extent) = (&self.count[k], &self.extent[k]);
         // Sweep from the right for the boxes and counts above each boundary.
         let mut above_area = [0.0f64; BINS];
         let mut above_count = [0u32; BINS];
@@ -452,6 +470,7 @@ impl Bins {
 }
 
 /// Maps a centroid coordinate to its bin (pbrt-v4 §7.3.2's bucket formula).
+#[derive(Clone, Copy)]
 struct Binner {
     axis: usize,
     min: f64,
@@ -513,16 +532,25 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: boo
             widest = a;
         }
     }
-    let binners: [Option<Binner>; 3] = std::array::from_fn(|axis| {
+    // An axis along which the centroids do not spread gets a binner of scale 0: every
+    // primitive in its bin 0, so no boundary of it has primitives on both sides.
+    let binner = |axis: usize| {
         let scale = BINS as f64 / spread[axis];
-        let binned = all_axes || axis == widest;
-        (binned && spread[axis] > 0.0 && scale.is_finite() && scale > 0.0).then(|| Binner {
-            axis,
-            min: f64::from(cmin[axis]),
-            scale,
-        })
-    });
-    if binners[widest].is_none() {
+        if spread[axis] > 0.0 && scale.is_finite() && scale > 0.0 {
+            Binner {
+                axis,
+                min: f64::from(cmin[axis]),
+                scale,
+            }
+        } else {
+            Binner {
+                axis,
+                min: 0.0,
+                scale: 0.0,
+            }
+        }
+    };
+    if binner(widest).scale == 0.0 {
         // Every centroid is the same point (or the spread is infinite): no plane
         // separates them. Small sets make a leaf, larger ones halve by count so the
         // depth stays logarithmic.
@@ -535,19 +563,12 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: boo
     if depth >= SAH_DEPTH {
         return median_split(refs, widest);
     }
-    let bins = Bins::of_par(refs, &binners);
-    // The cheapest boundary of any axis; on a tie the lower axis.
-    let mut best = (f64::INFINITY, 0);
-    let mut axis = widest;
-    for (a, binner) in binners.iter().enumerate() {
-        if binner.is_some() {
-            let b = bins.best_boundary(a);
-            if b.0 < best.0 {
-                (best, axis) = (b, a);
-            }
-        }
-    }
-    let binner = binners[axis].as_ref().expect("a binned axis");
+    let (best, binner, bins) = if all_axes {
+        Bins::best(refs, [0, 1, 2].map(binner), widest)
+    } else {
+        Bins::best(refs, [binner(widest)], 0)
+    };
+    let axis = binner.axis;
     let parent_area = extent.bounds.half_area();
     let split_cost = TRAVERSAL_COST + best.0 / parent_area;
     if n <= MAX_LEAF_SIZE && !(split_cost < n as f64) {
@@ -574,7 +595,7 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: boo
         return median_split(refs, axis);
     }
     let (mut below, mut above) = (Extent::EMPTY, Extent::EMPTY);
-    for (k, e) in bins.extent[axis].iter().enumerate() {
+    for (k, e) in bins.iter().enumerate() {
         if k <= split_bin {
             below = below.merge(*e);
         } else {
