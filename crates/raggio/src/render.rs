@@ -361,10 +361,8 @@ fn lens_tile<C: Camera>(
     lenses: &mut Vec<[f64; 2]>,
 ) -> RayStats {
     let vp = scene.view_plane();
-    let spp = samples.len();
     let pixels = PixelSamples::new(scene, at.seed, at.pass);
-    let filter = pixels.filter;
-    let weighted = pixels.spread && !filter.equal_weights();
+    let weights = pixels.weights();
     let mut stats = RayStats::default();
     let mut i = 0;
     for row in at.tile.y0..at.tile.y1 {
@@ -372,8 +370,7 @@ fn lens_tile<C: Camera>(
             let mut rng = pixels.fill(col, row, samples);
             let mut tracer = Tracer::new(&scene.world, scene.integrator, &mut rng, &mut stats)
                 .stratified(samples.len());
-            let mut sum = Color::BLACK;
-            let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
+            let mut sum = PixelSum::default();
             for &offset in samples.iter() {
                 let sample = CameraSample {
                     col,
@@ -387,21 +384,9 @@ fn lens_tile<C: Camera>(
                     None => scene.world.background,
                 };
                 debug_check_sample([l.r, l.g, l.b], col, row);
-                sum += l;
-                if weighted {
-                    let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
-                    weighted_sum += l * w;
-                    weight_sum += w;
-                }
+                sum.add(l, offset, weights);
             }
-            // As `TileOp::run` combines the samples.
-            let c = if spp == 1 {
-                sum
-            } else if weighted && weight_sum > 0.0 {
-                weighted_sum / weight_sum
-            } else {
-                sum / spp as f64
-            };
+            let c = sum.value(samples.len(), weights);
             at.out[i] = to_film([c.r, c.g, c.b]);
             i += 1;
         }
@@ -440,8 +425,7 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
         let vp = scene.view_plane();
         let spp = samples.len();
         let pixels = PixelSamples::new(scene, seed, pass);
-        let filter = pixels.filter;
-        let weighted = pixels.spread && !filter.equal_weights();
+        let weights = pixels.weights();
         let uses_lens = camera.uses_lens();
         let mut radiance = vec![Color::BLACK; spp];
         let mut stats = RayStats::default();
@@ -480,28 +464,12 @@ impl<C: Camera> WithLanes for TileOp<'_, C> {
                         &mut radiance,
                     );
                 }
-                let mut sum = Color::BLACK;
-                let (mut weighted_sum, mut weight_sum) = (Color::BLACK, 0.0);
-                for (&l, offset) in radiance.iter().zip(samples.iter()) {
+                let mut sum = PixelSum::default();
+                for (&l, &offset) in radiance.iter().zip(samples.iter()) {
                     debug_check_sample([l.r, l.g, l.b], col, row);
-                    sum += l;
-                    if weighted {
-                        let w = filter.weight([offset[0] - 0.5, offset[1] - 0.5]);
-                        weighted_sum += l * w;
-                        weight_sum += w;
-                    }
+                    sum.add(l, offset, weights);
                 }
-                // The box filter: the mean of the pixel's samples (RTFGU §4.1). A
-                // weighted filter: Σ wᵢ Lᵢ / Σ wᵢ (pbrt-v4 §8.8.1), falling back to the
-                // mean in the rare case that negative lobes (Mitchell) leave no positive
-                // total weight.
-                let c = if spp == 1 {
-                    sum
-                } else if weighted && weight_sum > 0.0 {
-                    weighted_sum / weight_sum
-                } else {
-                    sum / spp as f64
-                };
+                let c = sum.value(spp, weights);
                 out[i] = to_film([c.r, c.g, c.b]);
                 i += 1;
             }
@@ -536,8 +504,7 @@ impl AovTile<'_> {
     ) {
         let vp = scene.view_plane();
         let pixels = PixelSamples::new(scene, self.seed, self.pass);
-        let weighted = pixels.spread && !pixels.filter.equal_weights();
-        let weights = weighted.then_some(&pixels.filter);
+        let weights = pixels.weights();
         let spp = samples.len();
         let mut aov = AovPixel::new(self.list);
         let n = aov.channels;
@@ -610,7 +577,7 @@ impl<'a> AovPixel<'a> {
                 offset,
                 lens: lenses.get(k).copied().unwrap_or([0.5; 2]),
             };
-            let w = weights.map(|f| f.weight([offset[0] - 0.5, offset[1] - 0.5]));
+            let w = weights.map(|f| sample_weight(f, offset));
             weight_sum += w.unwrap_or(0.0);
             let hit = camera.generate_ray(px.vp, &sample).and_then(|ray| {
                 let (t, object, part) = world.nearest_t(&ray, f64::INFINITY)?;
@@ -645,19 +612,58 @@ impl<'a> AovPixel<'a> {
                 j += aov.channels();
             }
         }
-        // As the colour: one sample as it is, the weighted mean where the weights sum
-        // to more than 0, the mean otherwise.
+        // As the colour.
         let spp = samples.len();
         for (o, (&s, &ws)) in out.iter_mut().zip(self.sum.iter().zip(&self.weighted)) {
-            let v = if spp == 1 {
-                s
-            } else if weights.is_some() && weight_sum > 0.0 {
-                ws / weight_sum
-            } else {
-                s / spp as f64
-            };
+            let v = combine(s, weights.map(|_| (ws, weight_sum)), spp);
             *o = to_film([v, 0.0, 0.0])[0];
         }
+    }
+}
+
+/// The filter's weight of a sample at `offset` in its pixel (`[0, 1)²`).
+#[inline(always)]
+fn sample_weight(filter: &Filter, offset: [f64; 2]) -> f64 {
+    filter.weight([offset[0] - 0.5, offset[1] - 0.5])
+}
+
+/// A pixel's value from its `spp` samples' `sum` and, under a weighing filter, their
+/// filter-weighted sum and total weight. The box filter: the mean of the samples
+/// (RTFGU §4.1); one sample as it is. A weighted filter: Σ wᵢ Lᵢ / Σ wᵢ (pbrt-v4
+/// §8.8.1), falling back to the mean in the rare case that negative lobes (Mitchell)
+/// leave no positive total weight. The colour and every AOV channel combine so.
+#[inline(always)]
+fn combine<T: std::ops::Div<f64, Output = T>>(sum: T, weighted: Option<(T, f64)>, spp: usize) -> T {
+    match weighted {
+        _ if spp == 1 => sum,
+        Some((ws, w)) if w > 0.0 => ws / w,
+        _ => sum / spp as f64,
+    }
+}
+
+/// A pixel's colour samples summed for [`combine`]: plainly, and weighted by the
+/// filter when it weighs them.
+#[derive(Clone, Copy, Default)]
+struct PixelSum {
+    sum: Color,
+    weighted: Color,
+    weight: f64,
+}
+
+impl PixelSum {
+    #[inline(always)]
+    fn add(&mut self, l: Color, offset: [f64; 2], weights: Option<&Filter>) {
+        self.sum += l;
+        if let Some(f) = weights {
+            let w = sample_weight(f, offset);
+            self.weighted += l * w;
+            self.weight += w;
+        }
+    }
+
+    #[inline(always)]
+    fn value(&self, spp: usize, weights: Option<&Filter>) -> Color {
+        combine(self.sum, weights.map(|_| (self.weighted, self.weight)), spp)
     }
 }
 
@@ -714,6 +720,13 @@ impl PixelSamples {
             // (see `crate::filter`).
             spread: scene.image.samples > 1 && !filter.is_pixel_box(),
         }
+    }
+
+    /// The filter, when it weighs its samples (it spreads them and is not sampled in
+    /// proportion to itself); `None` when the mean is the pixel's value.
+    #[inline]
+    fn weights(&self) -> Option<&Filter> {
+        (self.spread && !self.filter.equal_weights()).then_some(&self.filter)
     }
 
     /// Fills `samples` with pixel `(col, row)`'s sample positions and returns its
