@@ -46,15 +46,28 @@ impl SceneError {
 /// key path, which may hold a 10 MB key, is cut short (see [`escape_controls`](super::escape_controls)).
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", echo::escape_controls(&self.file))?;
-        if let Some(p) = self.pos {
-            write!(f, ":{}:{}", p.line, p.column)?;
-        }
-        if let Some(k) = &self.key {
-            write!(f, ": key `{}`", echo::plain(k))?;
-        }
-        write!(f, ": {}", echo::escape_controls(&self.message))
+        write_located(f, &self.file, self.pos, self.key.as_deref(), &self.message)
     }
+}
+
+/// `file:line:column: key `k`: message` on one line, each part from the scene escaped
+/// so that no control character or forged line reaches the terminal: the form of
+/// errors and of warnings ([`super::Warning`]).
+pub(crate) fn write_located(
+    f: &mut fmt::Formatter<'_>,
+    file: &str,
+    pos: Option<Pos>,
+    key: Option<&str>,
+    message: &str,
+) -> fmt::Result {
+    write!(f, "{}", echo::escape_controls(file))?;
+    if let Some(p) = pos {
+        write!(f, ":{}:{}", p.line, p.column)?;
+    }
+    if let Some(k) = key {
+        write!(f, ": key `{}`", echo::plain(k))?;
+    }
+    write!(f, ": {}", echo::escape_controls(message))
 }
 
 impl std::error::Error for SceneError {}

@@ -2,8 +2,7 @@
 //! will render black. The loader collects them in [`Scene::warnings`](super::Scene);
 //! the library never prints them (the `raggio` command does, to stderr).
 
-use super::echo;
-use super::error::{Pos, SceneError};
+use super::error::{write_located, Pos, SceneError};
 use std::fmt;
 
 /// Something in a scene that loads but is probably not what was meant, and where.
@@ -47,13 +46,6 @@ impl From<SceneError> for Warning {
 /// One line, escaped as [`SceneError`]'s is.
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", echo::escape_controls(&self.file))?;
-        if let Some(p) = self.pos {
-            write!(f, ":{}:{}", p.line, p.column)?;
-        }
-        if let Some(k) = &self.key {
-            write!(f, ": key `{}`", echo::plain(k))?;
-        }
-        write!(f, ": {}", echo::escape_controls(&self.message))
+        write_located(f, &self.file, self.pos, self.key.as_deref(), &self.message)
     }
 }
