@@ -11,6 +11,7 @@ use raggio::render::Progress;
 use raggio::scene::LoadStep;
 use std::fmt::Write as _;
 use std::io::{self, IsTerminal};
+use std::path::Path;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
@@ -53,7 +54,7 @@ impl Spinner {
                 ProgressStyle::with_template("{spinner} {elapsed} {wide_msg}")
                     .unwrap_or_else(|_| ProgressStyle::default_spinner()),
             );
-            bar.set_message(format!("loading {}", crate::stream::printable(scene)));
+            bar.set_message(format!("loading {}", name_first(Path::new(scene))));
             bar.enable_steady_tick(SPIN);
         }
         Spinner { bar, failed }
@@ -78,16 +79,26 @@ impl Spinner {
 /// What the spinner says for a step.
 fn step_message(step: LoadStep<'_>) -> String {
     match step {
-        LoadStep::Reading(p) => format!(
-            "reading {}",
-            crate::stream::printable(&p.display().to_string())
-        ),
+        LoadStep::Reading(p) => format!("reading {}", name_first(p)),
         LoadStep::Indexing { objects } => {
             format!(
                 "indexing {objects} object{}",
                 if objects == 1 { "" } else { "s" }
             )
         }
+    }
+}
+
+/// A path as the spinner shows it: the file's name, then the folder it is in.
+/// `{wide_msg}` cuts a message at the terminal's right edge, and a long folder would
+/// otherwise push out the one part that changes from step to step.
+fn name_first(path: &Path) -> String {
+    let shown = |p: &Path| crate::stream::printable(&p.display().to_string()).into_owned();
+    match (path.file_name(), path.parent()) {
+        (Some(name), Some(dir)) if !dir.as_os_str().is_empty() => {
+            format!("{} in {}", shown(Path::new(name)), shown(dir))
+        }
+        _ => shown(path),
     }
 }
 
@@ -290,6 +301,23 @@ impl<T: TermLike> TermLike for Guarded<T> {
 mod tests {
     use super::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
+
+    #[test]
+    fn the_spinner_names_the_file_before_its_folder() {
+        let deep = Path::new("/a/very/long/checkout/path/scenes/mesh/data/knot.ply");
+        assert_eq!(
+            step_message(LoadStep::Reading(deep)),
+            "reading knot.ply in /a/very/long/checkout/path/scenes/mesh/data"
+        );
+        assert_eq!(
+            step_message(LoadStep::Reading(Path::new("knot.ply"))),
+            "reading knot.ply"
+        );
+        let forged = Path::new("/tmp/bad\nname/x\u{1b}.ply");
+        assert!(!step_message(LoadStep::Reading(forged))
+            .chars()
+            .any(char::is_control));
+    }
 
     /// A terminal whose writes fail after the first `ok` calls.
     #[derive(Debug)]

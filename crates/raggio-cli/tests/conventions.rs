@@ -314,11 +314,9 @@ fn the_spinner_and_the_bar_fit_a_terminal() {
     let run = exec(c);
     ok("script", &run);
     let shown = run.stdout();
-    assert!(shown.contains("reading "), "{shown}");
-    assert!(
-        shown.contains("knot.ply") || shown.contains("knot."),
-        "{shown}"
-    );
+    // The file's name comes before its folder, so that it shows whatever the length
+    // of the checkout's path.
+    assert!(shown.contains("reading knot.ply"), "{shown}");
     assert!(shown.contains("rendering ["), "{shown}");
     assert!(shown.contains("(eta "), "{shown}");
     for frame in shown.split(['\r', '\n']) {
