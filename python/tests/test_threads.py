@@ -1,6 +1,7 @@
 """The GIL is released while rendering; renders in threads; Ctrl-C stops a render."""
 
 import _thread
+import signal
 import threading
 import time
 
@@ -85,7 +86,18 @@ def test_scenes_load_in_worker_threads(root):
     assert all(s is not None and s.width == 200 for s in out)
 
 
-def test_keyboard_interrupt_stops_a_render():
+@pytest.fixture
+def sigint_raises():
+    """SIGINT raising KeyboardInterrupt, as in an interactive Python. A shell that
+    starts a job in the background without job control (as a CI runner may) leaves
+    SIGINT ignored; Python then installs no handler of its own, and
+    `_thread.interrupt_main` does nothing (its documentation says so)."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
+def test_keyboard_interrupt_stops_a_render(sigint_raises):
     s = long_scene()
     fired = []
 
@@ -109,7 +121,7 @@ def test_keyboard_interrupt_stops_a_render():
     assert 0 < done < total, seen[-1]
 
 
-def test_interrupt_in_a_thread_render_does_not_break_the_next():
+def test_interrupt_in_a_thread_render_does_not_break_the_next(sigint_raises):
     s = long_scene()
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
