@@ -90,7 +90,9 @@ impl Accel {
     ) -> Option<(f64, u32, [f64; 2])> {
         match self {
             // Self-contained leaves: the mesh is not consulted.
-            Accel::Mesh(a) => a.nearest(ray, t_min, t_max),
+            Accel::Mesh(a) => a
+                .nearest(ray, t_min, t_max)
+                .map(|(t, tri, b)| (t, tri, [b[1], b[2]])),
             Accel::Bvh(bvh) => {
                 let rt = RayTri::new(ray)?;
                 let mut b = [0.0; 2];
@@ -213,8 +215,8 @@ fn trace(
     /// Rays per `nearest_many` call: its output stays in the caches.
     const BATCH: usize = 4096;
     let mut hits = 0usize;
-    let mut store = |i: usize, hit: Option<(f64, u32, [f64; 2])>| {
-        if let Some((t, tri, _)) = hit {
+    let mut store = |i: usize, hit: Option<(f64, u32)>| {
+        if let Some((t, tri)) = hit {
             hits += 1;
             ts[i] = t;
             tris[i] = tri;
@@ -226,13 +228,14 @@ fn trace(
             for (b, batch) in rays.chunks(BATCH).enumerate() {
                 a.nearest_many(batch, 0.0, f64::INFINITY, &mut out);
                 for (j, &hit) in out.iter().enumerate() {
-                    store(b * BATCH + j, hit);
+                    store(b * BATCH + j, hit.map(|(t, tri, _)| (t, tri)));
                 }
             }
         }
         _ => {
             for (i, ray) in rays.iter().enumerate() {
-                store(i, accel.nearest(mesh, ray, 0.0, f64::INFINITY));
+                let hit = accel.nearest(mesh, ray, 0.0, f64::INFINITY);
+                store(i, hit.map(|(t, tri, _)| (t, tri)));
             }
         }
     }

@@ -17,7 +17,7 @@ use raggio::material::{Flat, Material};
 use raggio::math::Vec3;
 use raggio::mesh::icosphere::icosphere;
 use raggio::ray::Ray;
-use raggio::world::{Object, World};
+use raggio::world::{NearestHit, Object, World};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -73,7 +73,8 @@ fn main() {
             world.nearest_many(r, f64::INFINITY, o);
         }
     });
-    let bits = |h: &Option<(f64, usize, u32)>| h.map(|(t, i, p)| (t.to_bits(), i, p));
+    let bits =
+        |h: &Option<NearestHit>| h.map(|(t, i, p)| (t.to_bits(), i, p.index, p.barycentrics));
     let same = one.iter().zip(&many).all(|(a, b)| bits(a) == bits(b));
     println!(
         "{} triangles, {n} camera rays: one by one {:.2} Mrays/s, batches {:.2} Mrays/s; \

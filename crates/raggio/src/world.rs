@@ -3,7 +3,7 @@
 
 use crate::accel::{Customs, MeshAccel, MeshPart, CUSTOM_HIT};
 use crate::color::Color;
-use crate::geometry::{Geometry, Plane, Shape, Sphere};
+use crate::geometry::{Geometry, Part, Plane, Shape, Sphere};
 use crate::hit::{Hit, SurfacePoint};
 use crate::light::{AmbientOcclusion, Emitter, Environment, Light, PowerLightSampler};
 use crate::material::Material;
@@ -297,6 +297,10 @@ impl Customs for WorldCustoms<'_> {
     }
 }
 
+/// A nearest hit without its surface data, as [`World::nearest_t`] finds it: its `t`,
+/// the object's index and the part of the object hit ([`World::hit_at`] takes them).
+pub type NearestHit = (f64, usize, Part);
+
 /// The nearest hits of the rays of a packet ([`World::nearest_lanes`]), lane by lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LaneHits {
@@ -310,8 +314,11 @@ pub struct LaneHits {
 
 impl LaneHits {
     /// Ray `k`'s hit as [`World::nearest_t`] gives it.
-    pub fn get(&self, k: usize) -> Option<(f64, usize, u32)> {
-        (self.object[k] != u32::MAX).then_some((self.t[k], self.object[k] as usize, self.part[k]))
+    pub fn get(&self, k: usize) -> Option<NearestHit> {
+        (self.object[k] != u32::MAX).then(|| {
+            let part = Part::of(self.part[k]);
+            (self.t[k], self.object[k] as usize, part)
+        })
     }
 }
 
@@ -356,7 +363,7 @@ struct NearestMany<'a> {
     world: &'a World,
     rays: &'a [Ray],
     t_max: f64,
-    out: &'a mut [Option<(f64, usize, u32)>],
+    out: &'a mut [Option<NearestHit>],
 }
 
 impl WithLanes for NearestMany<'_> {
@@ -391,7 +398,7 @@ impl WithLanes for NearestMany<'_> {
 struct Best {
     t: f64,
     object: u32,
-    part: u32,
+    part: Part,
 }
 
 impl Best {
@@ -400,7 +407,11 @@ impl Best {
     #[inline(always)]
     fn offer(&mut self, t: f64, object: u32, part: u32) -> bool {
         if t < self.t || (t == self.t && object < self.object) {
-            *self = Best { t, object, part };
+            *self = Best {
+                t,
+                object,
+                part: Part::of(part),
+            };
             true
         } else {
             false
@@ -570,13 +581,13 @@ impl World {
     /// without its surface data. The smallest `t` wins and, on an exact tie, the object
     /// that comes first in the scene.
     #[inline(always)]
-    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<(f64, usize, u32)> {
+    pub fn nearest_t(&self, ray: &Ray, t_max: f64) -> Option<NearestHit> {
         let eps = self.epsilon;
         let ix = &self.index;
         let mut best = Best {
             t: t_max,
             object: u32::MAX,
-            part: 0,
+            part: Part::of(0),
         };
         // The shapes' kernels in one lane (`geometry/sphere.rs`, `plane.rs`).
         let lane = RayLanes::from(ray);
@@ -663,13 +674,13 @@ impl World {
                 let mut best = Best {
                     t: out.t[k],
                     object: out.object[k],
-                    part: 0,
+                    part: Part::of(0),
                 };
                 match scalar {
                     Some(scalar) => self.nearest_rest(&scalar[k], &mut best),
                     None => self.nearest_rest(&rays.get(k), &mut best),
                 }
-                (out.t[k], out.object[k], out.part[k]) = (best.t, best.object, best.part);
+                (out.t[k], out.object[k], out.part[k]) = (best.t, best.object, best.part.index);
             }
         }
         out
@@ -700,11 +711,16 @@ impl World {
     }
 
     /// An accelerator hit `(t, key, b)` (nearer than `best`, or as near with a smaller
-    /// key) as the nearest hit.
+    /// key) as the nearest hit: a triangle's keeps its barycentrics, so that its
+    /// surface is built from them ([`crate::geometry::Mesh::surface_on`]).
     #[inline]
-    fn take_accel_hit(&self, (t, key, b): (f64, u32, [f64; 2]), best: &mut Best) {
+    fn take_accel_hit(&self, (t, key, b): (f64, u32, [f64; 3]), best: &mut Best) {
         let custom = b[1] == CUSTOM_HIT;
-        let (object, part) = self.index.object_of(key, b[0] as u32, custom);
+        let (object, index) = self.index.object_of(key, b[0] as u32, custom);
+        let part = Part {
+            index,
+            barycentrics: (!custom).then_some(b),
+        };
         *best = Best { t, object, part };
     }
 
@@ -720,7 +736,7 @@ impl World {
     ///
     /// # Panics
     /// If `out` is not as long as `rays`.
-    pub fn nearest_many(&self, rays: &[Ray], t_max: f64, out: &mut [Option<(f64, usize, u32)>]) {
+    pub fn nearest_many(&self, rays: &[Ray], t_max: f64, out: &mut [Option<NearestHit>]) {
         assert_eq!(rays.len(), out.len(), "one result per ray");
         let ix = &self.index;
         if ix.bvh_prims.is_empty() {
@@ -748,7 +764,7 @@ impl World {
         let mut best = [Best {
             t: t_max,
             object: u32::MAX,
-            part: 0,
+            part: Part::of(0),
         }; BATCH];
         let mut init = [(0.0, 0u32); BATCH];
         let mut hits = [None; BATCH];
@@ -759,7 +775,7 @@ impl World {
                 *b = Best {
                     t: t_max,
                     object: u32::MAX,
-                    part: 0,
+                    part: Part::of(0),
                 };
                 for (p, i) in &ix.planes {
                     if let Some(t) = p.hit_t(ray, eps, b.t) {
@@ -869,7 +885,7 @@ impl World {
     /// when the object's material reads them ([`Material::uses_uv`]). Inlined, so that
     /// the surface is built in place rather than copied into the `Hit`.
     #[inline(always)]
-    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
+    pub fn hit_at(&self, ray: &Ray, t: f64, object: usize, part: Part) -> Hit {
         let uv = self
             .materials
             .get(self.objects[object].material)
@@ -879,14 +895,14 @@ impl World {
 
     /// [`World::hit_at`] with the surface's (u, v) always computed, whatever the
     /// material reads: for the `uv` AOV.
-    pub fn hit_at_with_uv(&self, ray: &Ray, t: f64, object: usize, part: u32) -> Hit {
+    pub fn hit_at_with_uv(&self, ray: &Ray, t: f64, object: usize, part: Part) -> Hit {
         self.hit_at_uv(ray, t, object, part, true)
     }
 
     /// [`World::hit_at`], computing (u, v) where the shape skips them otherwise only
     /// when `uv` is set.
     #[inline(always)]
-    fn hit_at_uv(&self, ray: &Ray, t: f64, object: usize, part: u32, uv: bool) -> Hit {
+    fn hit_at_uv(&self, ray: &Ray, t: f64, object: usize, part: Part, uv: bool) -> Hit {
         let o = &self.objects[object];
         let material = o.material;
         // One `Hit` per arm, built in place: a surface chosen by a `match` and then moved
@@ -1211,17 +1227,17 @@ mod tests {
         let ray = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -1.0));
         assert_eq!(
             world_of(vec![a.clone(), b.clone()]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 0, 0))
+            Some((1.0, 0, Part::of(0)))
         );
         assert_eq!(
             world_of(vec![b, a.clone()]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 0, 0))
+            Some((1.0, 0, Part::of(0)))
         );
         // The second pass still finds a nearer shape behind a farther first-pass one.
         let far = Geometry::Plane(Plane::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z).unwrap());
         assert_eq!(
             world_of(vec![far, a]).nearest_t(&ray, f64::INFINITY),
-            Some((1.0, 1, 0))
+            Some((1.0, 1, Part::of(0)))
         );
     }
 

@@ -44,7 +44,7 @@ fn matches_brute(
     ray: &Ray,
     t_min: f64,
     t_max: f64,
-    got: Option<(f64, u32, [f64; 2])>,
+    got: Option<(f64, u32, [f64; 3])>,
 ) -> Result<(), String> {
     let want = m.intersect_brute(ray, t_min, t_max);
     match (want, got) {
@@ -58,7 +58,7 @@ fn matches_brute(
             let own = RayTri::new(ray)
                 .and_then(|rt| rt.intersect(p, q, r, t_min, t_max))
                 .ok_or_else(|| format!("reported triangle {tri} does not hit"))?;
-            if own.t != t || own.b[1] != b[0] || own.b[2] != b[1] {
+            if own.t != t || own.b.map(f64::to_bits) != b.map(f64::to_bits) {
                 return Err(format!("triangle {tri}: own {own:?}, reported {t} {b:?}"));
             }
         }
@@ -129,7 +129,7 @@ proptest! {
         let fast = MeshAccel::build(&m);
         let mut sse2 = fast.clone();
         prop_assert!(!sse2.set_avx2(false));
-        let bits = |h: Option<(f64, u32, [f64; 2])>| {
+        let bits = |h: Option<(f64, u32, [f64; 3])>| {
             h.map(|(t, tri, b)| (t.to_bits(), tri, b.map(f64::to_bits)))
         };
         for (o, d, t_max, t_min) in rays {
@@ -315,7 +315,7 @@ fn empty_and_tiny_meshes() {
     let r = Ray::new(Vec3::new(0.25, 0.25, 0.0), Vec3::new(0.0, 0.0, 1.0));
     assert_eq!(
         acc.nearest(&r, 0.0, f64::INFINITY),
-        Some((1.0, 0, [0.25, 0.25]))
+        Some((1.0, 0, [0.5, 0.25, 0.25]))
     );
     // A direction whose 1/d overflows f32 takes the f64 box test and still hits.
     let r = Ray::new(Vec3::new(0.25, 0.25, 0.0), Vec3::new(1e-45, 0.0, 1e-40));

@@ -6,7 +6,7 @@
 
 use raggio::camera::{AnyCamera, Camera, CameraSample, Projection};
 use raggio::color::Color;
-use raggio::geometry::{Geometry, Mesh};
+use raggio::geometry::{Geometry, Mesh, Part};
 use raggio::integrator::Integrator;
 use raggio::light::{Falloff, Light};
 use raggio::material::Material;
@@ -401,8 +401,8 @@ fn an_instanced_mesh_equals_the_mesh_transformed_and_shares_its_blas() {
         };
         hits += 1;
         assert!((ta - tb).abs() <= 1e-6 * tb, "{ta} {tb}");
-        let sa = inst.surface_at_part(&ray, ta, pa);
-        let sb = direct.surface_on(&ray, tb, pb);
+        let sa = inst.surface_at_part(&ray, ta, Part::of(pa));
+        let sb = direct.surface_on(&ray, tb, Part::of(pb));
         assert!((sa.point - sb.point).length() < 1e-5);
         assert!(
             (sa.normal - sb.normal).length() < 1e-5,

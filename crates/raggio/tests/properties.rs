@@ -7,7 +7,7 @@ use raggio::geometry::{AaBox, Geometry, Plane, Shape, Sphere, Triangle};
 use raggio::material::{Flat, Material};
 use raggio::math::Vec3;
 use raggio::ray::{Ray, RayLanes, RayStats, EPSILON};
-use raggio::world::{Object, World};
+use raggio::world::{NearestHit, Object, World};
 
 fn vec3(range: f64) -> impl Strategy<Value = Vec3> {
     (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
@@ -220,7 +220,7 @@ proptest! {
         world.nearest_many(&rays, t_max, &mut many);
         // The portable lanes; the AVX ones are checked against them in `math::lanes`
         // and on whole images in `render`.
-        let bits = |h: Option<(f64, usize, u32)>| h.map(|(t, i, p)| (t.to_bits(), i, p));
+        let bits = |h: Option<NearestHit>| h.map(|(t, i, p)| (t.to_bits(), i, p.index, p.barycentrics));
         for (k, ray) in rays.iter().enumerate() {
             let alone = bits(world.nearest_t(ray, t_max));
             prop_assert_eq!(bits(many[k]), alone, "ray {}", k);

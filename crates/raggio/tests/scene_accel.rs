@@ -5,13 +5,13 @@
 //! exact tie, and the same shadow-ray answers.
 
 use raggio::color::Color;
-use raggio::geometry::{Geometry, Instance, Mesh, Plane, Rectangle, Shape, Sphere};
+use raggio::geometry::{Geometry, Instance, Mesh, Part, Plane, Rectangle, Shape, Sphere};
 use raggio::material::{Flat, Material};
 use raggio::math::{Transform, Vec3};
 use raggio::mesh::icosphere::icosphere;
 use raggio::mesh::{RayTri, TriangleMesh};
 use raggio::ray::Ray;
-use raggio::world::{Object, World};
+use raggio::world::{NearestHit, Object, World};
 use std::sync::Arc;
 
 /// A 64-bit LCG (Knuth's MMIX constants): uniform in `[lo, hi)`.
@@ -64,12 +64,13 @@ fn world_of(geoms: Vec<Geometry>) -> World {
 }
 
 /// The nearest hit over all objects, each tested on its own (a mesh triangle by
-/// triangle): the smallest `(t, object, part)`.
-fn brute(w: &World, ray: &Ray, t_max: f64) -> Option<(f64, usize, u32)> {
+/// triangle): the smallest `(t, object, part)`, with a mesh triangle's barycentrics.
+fn brute(w: &World, ray: &Ray, t_max: f64) -> Option<NearestHit> {
     let eps = w.epsilon;
-    let mut best: Option<(f64, usize, u32)> = None;
-    let mut offer = |t: f64, i: usize, part: u32| {
-        if best.is_none_or(|(bt, bi, bp)| (t, i, part) < (bt, bi, bp)) && t <= t_max {
+    let mut best: Option<NearestHit> = None;
+    let mut offer = |t: f64, i: usize, part: Part| {
+        let key = (t, i, part.index);
+        if best.is_none_or(|(bt, bi, bp)| key < (bt, bi, bp.index)) && t <= t_max {
             best = Some((t, i, part));
         }
     };
@@ -81,13 +82,17 @@ fn brute(w: &World, ray: &Ray, t_max: f64) -> Option<(f64, usize, u32)> {
                 for tri in 0..tris.triangle_count() {
                     let [a, b, c] = tris.vertices(tri);
                     if let Some(h) = rt.intersect(a, b, c, eps, t_max) {
-                        offer(h.t, i, tri as u32);
+                        let part = Part {
+                            index: tri as u32,
+                            barycentrics: Some(h.b),
+                        };
+                        offer(h.t, i, part);
                     }
                 }
             }
             g => {
                 if let Some((t, part)) = g.hit_part(ray, eps, t_max) {
-                    offer(t, i, part);
+                    offer(t, i, Part::of(part));
                 }
             }
         }
@@ -102,8 +107,15 @@ fn brute_occluded(w: &World, ray: &Ray, t_max: f64) -> bool {
         .any(|o| o.geometry.occludes(ray, w.epsilon, t_max))
 }
 
-fn bits(h: Option<(f64, usize, u32)>) -> Option<(u64, usize, u32)> {
-    h.map(|(t, i, p)| (t.to_bits(), i, p))
+/// A hit's bits: a mesh triangle's barycentrics, which the world keeps for its
+/// surface, must be the watertight test's, bit for bit.
+type HitBits = (u64, usize, u32, Option<[u64; 3]>);
+
+fn bits(h: Option<NearestHit>) -> Option<HitBits> {
+    h.map(|(t, i, p)| {
+        let b = p.barycentrics.map(|b| b.map(f64::to_bits));
+        (t.to_bits(), i, p.index, b)
+    })
 }
 
 /// Twelve small meshes, thirty spheres, rectangles, two instances of a shared mesh,
@@ -233,6 +245,12 @@ fn agrees_with_brute_force(w: &World) {
             let blocked = brute_occluded(w, ray, t_max);
             assert_eq!(w.occluded(ray, t_max), blocked, "ray {k} {ray:?}");
             assert_eq!(shadow[k], blocked, "batch, ray {k} {ray:?}");
+            if let Some((t, i, part)) = got.filter(|(_, _, p)| p.barycentrics.is_some()) {
+                // The surface built from the barycentrics the search kept is the one
+                // the triangle's test found again gives, bit for bit.
+                let again = w.hit_at(ray, t, i, Part::of(part.index));
+                assert_eq!(w.hit_at(ray, t, i, part), again, "ray {k} {ray:?}");
+            }
             if let Some((_, i, _)) = want {
                 let kind = match &w.objects()[i].geometry {
                     Geometry::Mesh(_) => "mesh",
@@ -310,7 +328,7 @@ fn exact_ties_go_to_the_first_object() {
         // The diagonal's tie inside the mesh: triangle 0 (when a mesh wins).
         let hit = w.nearest_t(&diag, f64::INFINITY).unwrap();
         if matches!(w.objects()[hit.1].geometry, Geometry::Mesh(_)) {
-            assert_eq!(hit.2, 0);
+            assert_eq!(hit.2.index, 0);
         }
     }
 }

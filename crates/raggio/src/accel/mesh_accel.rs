@@ -158,8 +158,8 @@ const fn table_words(n: usize, nv: usize) -> usize {
     3 * n.div_ceil(QUAD_LANES) + n + 3 * nv
 }
 
-/// A hit as the queries return it: `t`, the triangle, barycentrics 1 and 2.
-type Hit = (f64, u32, [f64; 2]);
+/// A hit as the queries return it: `t`, the triangle, its barycentrics `(b0, b1, b2)`.
+type Hit = (f64, u32, [f64; 3]);
 
 /// The triangles of one mesh as [`MeshAccel::build_scene`] takes them: the mesh, in
 /// world space, and the key of its first triangle (triangle `t` gets key `key + t`).
@@ -513,7 +513,7 @@ impl MeshAccel {
                 if ANY || h.t < *t_max || id < key {
                     *t_max = h.t;
                     key = id;
-                    *best = Some((h.t, id, [h.b[1], h.b[2]]));
+                    *best = Some((h.t, id, h.b));
                     found = true;
                     if ANY {
                         return true;
@@ -542,7 +542,7 @@ impl MeshAccel {
         if ANY {
             let hit = cust.occludes(c, ray, t_min, *t_max);
             if hit {
-                *best = Some((*t_max, c, [0.0, CUSTOM_HIT]));
+                *best = Some((*t_max, c, [0.0, CUSTOM_HIT, 0.0]));
             }
             return hit;
         }
@@ -552,7 +552,7 @@ impl MeshAccel {
         let take = t < *t_max || (t == *t_max && key < best.map_or(key0, |h| h.1));
         if take {
             *t_max = t;
-            *best = Some((t, key, [f64::from(part), CUSTOM_HIT]));
+            *best = Some((t, key, [f64::from(part), CUSTOM_HIT, 0.0]));
         }
         take
     }
@@ -672,7 +672,7 @@ impl MeshAccel {
                             if ANY || h.t < tm || id < key {
                                 tm = h.t;
                                 key = id;
-                                hit = Some((h.t, id, [h.b[1], h.b[2]]));
+                                hit = Some((h.t, id, h.b));
                                 if ANY {
                                     break;
                                 }
@@ -695,22 +695,22 @@ impl MeshAccel {
         false
     }
 
-    /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b1, b2])`, the
-    /// barycentrics of vertices 1 and 2 (`b0 = 1 − b1 − b2`). `t` and the barycentrics
+    /// The nearest hit of `ray` in `[t_min, t_max]`: `(t, triangle, [b0, b1, b2])`, the
+    /// barycentrics of the triangle's three vertices. `t` and the barycentrics
     /// are those of the `f64` watertight test, bit for bit; on a tie (a ray through a
     /// shared edge) the triangle with the smallest number is reported.
     ///
     /// Near-first traversal: a node's hit children are sorted by entry distance, the
     /// farther ones pushed with it and skipped on pop once a nearer hit is known.
     #[inline]
-    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, u32, [f64; 2])> {
+    pub fn nearest(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         self.query::<NoCustoms, false>(&NoCustoms, ray, t_min, t_max, u32::MAX)
     }
 
     /// The nearest hit of `ray` in `[t_min, t_max]` among the triangles and the custom
     /// primitives `cust` that is nearer than `t_max` or at `t_max` with a key below
-    /// `key`: `(t, key, b)`, where `b` is a triangle's barycentrics 1 and 2, or for a
-    /// custom primitive its part and [`CUSTOM_HIT`]. One ray setup for the whole tree.
+    /// `key`: `(t, key, b)`, where `b` is a triangle's barycentrics, or for a custom
+    /// primitive its part, [`CUSTOM_HIT`] and 0. One ray setup for the whole tree.
     /// An exact tie in `t` goes to the smallest key.
     #[inline]
     pub fn nearest_with<C: Customs>(
@@ -1565,7 +1565,7 @@ mod tests {
                     let own = RayTri::new(&ray)
                         .and_then(|rt| rt.intersect(p, q, r, 0.0, f64::INFINITY))
                         .expect("the reported triangle is hit");
-                    assert_eq!((own.t, own.b[1], own.b[2]), (t, b[0], b[1]));
+                    assert_eq!((own.t, own.b), (t, b));
                 }
                 assert!(acc.any(&ray, 0.0, f64::INFINITY));
             }

@@ -1,7 +1,7 @@
 //! Instancing: a shared shape seen through an affine transform (RTFGU ch. 21; pbrt-v4
 //! §3.9, §6.8.4).
 
-use super::{Geometry, Shape};
+use super::{Geometry, Part, Shape};
 use crate::hit::SurfacePoint;
 use crate::math::{Aabb, Transform, Vec3};
 use crate::ray::Ray;
@@ -67,7 +67,7 @@ impl Instance {
     /// [`Geometry::surface_at_part`] through the transform.
     pub fn surface_at_part(&self, ray: &Ray, t: f64, part: u32) -> SurfacePoint {
         let (r, dt) = self.object_ray(ray);
-        let s = self.shape.surface_at_part(&r, t - dt, part);
+        let s = self.shape.surface_at_part(&r, t - dt, Part::of(part));
         self.to_world(s)
     }
 

@@ -7,7 +7,7 @@
 //! a mesh placed directly in a world is part of the world's one accelerator instead
 //! (`world.rs`), and only instanced meshes need their own (the BLAS).
 
-use super::Shape;
+use super::{Part, Shape};
 use crate::accel::MeshAccel;
 use crate::hit::SurfacePoint;
 use crate::math::Aabb;
@@ -108,22 +108,27 @@ impl Mesh {
         self.blas().any(ray, t_min, t_max)
     }
 
-    /// The surface at parameter `t` of `ray` on triangle `tri`, which [`Mesh::nearest`]
-    /// reported: point and error bound from the barycentrics (pbrt-v4 §6.8.4), uv
-    /// interpolated from the vertex uvs, the shading normal interpolated from the vertex
-    /// normals when smooth.
-    pub fn surface_on(&self, ray: &Ray, t: f64, tri: u32) -> SurfacePoint {
+    /// The surface at parameter `t` of `ray` on the triangle of `part`, which a search
+    /// ([`Mesh::nearest`], the world's) reported: point and error bound from the
+    /// barycentrics (pbrt-v4 §6.8.4), uv interpolated from the vertex uvs, the shading
+    /// normal interpolated from the vertex normals when smooth. The part's barycentrics
+    /// are used when the search kept them; otherwise the triangle is tested again.
+    pub fn surface_on(&self, ray: &Ray, t: f64, part: Part) -> SurfacePoint {
         let m = &*self.triangles;
-        let tri = tri.min(m.triangle_count().saturating_sub(1) as u32);
+        let tri = part.index.min(m.triangle_count().saturating_sub(1) as u32);
         let [a, b, c] = m.vertices(tri as usize);
-        // The same test on the same triangle and ray repeats the barycentrics of the
-        // hit bit for bit; the interval is open so that it cannot fail on `t` itself.
-        let hit = RayTri::new(ray)
-            .and_then(|rt| rt.intersect(a, b, c, f64::NEG_INFINITY, f64::INFINITY))
-            .unwrap_or(TriHit {
-                t,
-                b: [1.0 / 3.0; 3],
-            });
+        let hit = match part.barycentrics {
+            Some(b) if tri == part.index => TriHit { t, b },
+            // The same test on the same triangle and ray repeats the barycentrics of
+            // the hit bit for bit; the interval is open so that it cannot fail on `t`
+            // itself.
+            _ => RayTri::new(ray)
+                .and_then(|rt| rt.intersect(a, b, c, f64::NEG_INFINITY, f64::INFINITY))
+                .unwrap_or(TriHit {
+                    t,
+                    b: [1.0 / 3.0; 3],
+                }),
+        };
         let mut s = m.surface_at(ray, tri, &hit).surface;
         if !self.smooth {
             // Flat: the winding's normal, for both shading and offsets.
@@ -154,7 +159,7 @@ impl Shape for Mesh {
     /// `t` (the world uses [`Mesh::surface_on`] with the index it already has).
     fn surface_at(&self, ray: &Ray, t: f64) -> SurfacePoint {
         let tri = self.nearest(ray, t, t).map_or(0, |(_, tri)| tri);
-        self.surface_on(ray, t, tri)
+        self.surface_on(ray, t, Part::of(tri))
     }
 }
 
@@ -180,7 +185,7 @@ mod tests {
         let r = Ray::new(Vec3::new(0.3, 0.7, 2.0), Vec3::new(0.0, 0.0, -1.0));
         let (t, tri) = m.nearest(&r, EPSILON, f64::INFINITY).unwrap();
         assert_eq!(t, 2.0);
-        let s = m.surface_on(&r, t, tri);
+        let s = m.surface_on(&r, t, Part::of(tri));
         assert!((s.point - Vec3::new(0.3, 0.7, 0.0)).length() < 1e-15);
         assert_eq!(s.normal, Vec3::Z);
         // The grid's uv is (x, y).

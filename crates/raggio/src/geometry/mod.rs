@@ -40,6 +40,29 @@ use crate::math::Aabb;
 use crate::ray::Ray;
 use std::sync::Arc;
 
+/// Which part of a shape a nearest-hit search found: a mesh's triangle (0 for shapes of
+/// one part) and, where the search has them, the triangle's barycentrics. With them the
+/// surface is built without testing the triangle again ([`Geometry::surface_at_part`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Part {
+    /// The triangle of a mesh, also through an instance; 0 for every other shape.
+    pub index: u32,
+    /// The barycentrics `(b0, b1, b2)` of the hit on triangle `index`, exactly as the
+    /// watertight test computed them for this ray, when the search kept them.
+    pub barycentrics: Option<[f64; 3]>,
+}
+
+impl Part {
+    /// Part `index`, with no barycentrics.
+    #[inline(always)]
+    pub const fn of(index: u32) -> Part {
+        Part {
+            index,
+            barycentrics: None,
+        }
+    }
+}
+
 /// A surface that rays can hit.
 pub trait Shape: Send + Sync {
     /// The axis-aligned box enclosing the shape, or `None` when it is unbounded (a
@@ -151,30 +174,19 @@ impl Geometry {
     }
 
     /// The surface at parameter `t` of `ray` on part `part` (from
-    /// [`Geometry::hit_part`]); shapes of one part ignore it.
+    /// [`Geometry::hit_part`], or the world's search with the barycentrics); shapes of
+    /// one part ignore it.
     #[inline]
-    pub fn surface_at_part(&self, ray: &Ray, t: f64, part: u32) -> SurfacePoint {
+    pub fn surface_at_part(&self, ray: &Ray, t: f64, part: Part) -> SurfacePoint {
         match self {
             Geometry::Mesh(m) => m.surface_on(ray, t, part),
-            Geometry::Instance(i) => i.surface_at_part(ray, t, part),
+            Geometry::Instance(i) => i.surface_at_part(ray, t, part.index),
             other => other.surface_at(ray, t),
         }
     }
 }
 
 impl Geometry {
-    /// [`Geometry::surface_at_part`], leaving out the (u, v) parameters where they are
-    /// dear to compute (a sphere's) when `uv` is false; they are then NaN.
-    /// The seed's shapes inline, the others out of line.
-    #[inline(always)]
-    pub fn surface_for(&self, ray: &Ray, t: f64, part: u32, uv: bool) -> SurfacePoint {
-        match self {
-            Geometry::Sphere(s) => s.surface_point(ray, t, uv),
-            Geometry::Plane(p) => p.surface_at(ray, t),
-            g => g.surface_at_part(ray, t, part),
-        }
-    }
-
     /// [`Shape::hit_t`] for every shape but the sphere and the plane.
     #[inline(never)]
     fn hit_t_other(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {

@@ -8,7 +8,7 @@ use super::path::{escaped, light_pdf_of_object, light_sample, power_heuristic, s
 use super::Tracer;
 use crate::color::Color;
 use crate::ray::{Ray, RayKind};
-use crate::world::offset_ray_origin;
+use crate::world::{offset_ray_origin, NearestHit};
 
 /// The radiance along the camera ray `ray` with nearest hit `nearest`: what the camera
 /// sees emit, plus the direct lighting of the surface it hits.
@@ -23,7 +23,7 @@ use crate::world::offset_ray_origin;
 pub(super) fn radiance(
     tracer: &mut Tracer<'_>,
     ray: &Ray,
-    nearest: Option<(f64, usize, u32)>,
+    nearest: Option<NearestHit>,
     emitter_samples: u32,
     bsdf_samples: u32,
 ) -> Color {

@@ -15,7 +15,7 @@ use crate::ray::{Ray, RayKind, RayStats};
 use crate::sampling::mapping::hemisphere_cosine_power;
 use crate::sampling::strata::Strata;
 use crate::sampling::Pcg32;
-use crate::world::{offset_ray_origin, World};
+use crate::world::{offset_ray_origin, NearestHit, World};
 
 mod direct;
 mod lit_packets;
@@ -213,7 +213,7 @@ impl<'a> Tracer<'a> {
     /// answer) was found already, in a batch ([`Primaries`]): the same colour, and the
     /// same random numbers drawn.
     #[inline]
-    pub fn trace_primary_hit(&mut self, ray: &Ray, nearest: Option<(f64, usize, u32)>) -> Color {
+    pub fn trace_primary_hit(&mut self, ray: &Ray, nearest: Option<NearestHit>) -> Color {
         self.strata.start(self.next_sample);
         self.next_sample = self.next_sample.wrapping_add(1);
         self.depth = 0;
@@ -353,7 +353,7 @@ impl<'a> Tracer<'a> {
 
     /// The radiance along `ray` given its nearest hit, and the distance to it.
     #[inline(always)]
-    fn shade_nearest(&mut self, ray: &Ray, nearest: Option<(f64, usize, u32)>) -> (Color, f64) {
+    fn shade_nearest(&mut self, ray: &Ray, nearest: Option<NearestHit>) -> (Color, f64) {
         let world = self.world;
         let Some((t, object, part)) = nearest else {
             return (world.miss(ray), f64::INFINITY);

@@ -21,7 +21,7 @@ use crate::material::Material;
 use crate::math::{Point3, Vec3};
 use crate::ray::{Ray, RayKind};
 use crate::texture::Evaluate;
-use crate::world::{offset_ray_origin, World};
+use crate::world::{offset_ray_origin, NearestHit, World};
 
 /// The stratified dimensions a path vertex draws ([`Tracer::stratified`]): the light
 /// sample's choice and point, the BSDF sample's lobe and direction, Russian roulette.
@@ -161,7 +161,7 @@ pub(crate) fn light_sample(
 pub(super) fn radiance(
     tracer: &mut Tracer<'_>,
     camera_ray: &Ray,
-    nearest: Option<(f64, usize, u32)>,
+    nearest: Option<NearestHit>,
     max_depth: u32,
     rr_depth: u32,
 ) -> Color {

@@ -7,7 +7,7 @@ use crate::camera::{Camera, CameraSample, ViewPlane};
 use crate::color::Color;
 use crate::math::lanes::Lanes;
 use crate::ray::Ray;
-use crate::world::World;
+use crate::world::{NearestHit, World};
 
 /// How one integrator traces the camera rays of a tile's pixels: as packets in SIMD
 /// lanes where it says that they shade as its own per-ray radiance does
@@ -28,7 +28,7 @@ pub struct Primaries<'a> {
 struct Scratch {
     rays: Vec<Ray>,
     slots: Vec<usize>,
-    hits: Vec<Option<(f64, usize, u32)>>,
+    hits: Vec<Option<NearestHit>>,
 }
 
 impl<'a> Primaries<'a> {

@@ -476,7 +476,7 @@ impl MeshAccel {
                         // The single-ray rule: nearer, or as near with a smaller key.
                         if ANY || hit.t < lane.t_max || id < lane.best.map_or(lane.key0, |h| h.1) {
                             lane.t_max = hit.t;
-                            lane.best = Some((hit.t, id, [hit.b[1], hit.b[2]]));
+                            lane.best = Some((hit.t, id, hit.b));
                             found |= 1 << r;
                         }
                     }
@@ -643,7 +643,7 @@ mod tests {
         assert_eq!(got.len(), rays.len());
         for (ray, &g) in rays.iter().zip(&got) {
             let want = acc.nearest(ray, t_min, t_max);
-            let bits = |h: Option<(f64, u32, [f64; 2])>| {
+            let bits = |h: Option<(f64, u32, [f64; 3])>| {
                 h.map(|(t, _, b)| (t.to_bits(), b.map(f64::to_bits)))
             };
             if let (Some((_, a, _)), Some((t, b, bary))) = (want, g) {
@@ -652,7 +652,7 @@ mod tests {
                     let own = RayTri::new(ray)
                         .and_then(|rt| rt.intersect(p, q, r, t_min, t_max))
                         .expect("the reported triangle is hit");
-                    assert_eq!((own.t, own.b[1], own.b[2]), (t, bary[0], bary[1]));
+                    assert_eq!((own.t, own.b), (t, bary));
                     continue;
                 }
             }
