@@ -579,11 +579,10 @@ def rays_section(a, ply: Path) -> dict:
         # once through the batch query `MeshAccel::nearest_many` (packets of eight
         # coherent rays: raggio's figure), once ray by ray (`MeshAccel::nearest`, as
         # embreex's rtcIntersect1 loop).
-        modes = [("raggio", hits_dir, ["--packets"])] if a.accel == "mesh" else []
-        modes.append(("single", single_dir, []))
+        modes = [("raggio", hits_dir, ["--packets"]), ("single", single_dir, [])]
         for mode, out_dir, extra in modes:
             p = subprocess.run([str(a.trace_rays), str(ply), *map(str, paths), "--hits",
-                                str(out_dir), "--accel", a.accel, *extra],
+                                str(out_dir), *extra],
                                capture_output=True, text=True)
             if p.returncode != 0:
                 sys.exit(f"bench: trace_rays failed ({p.returncode}):\n{p.stderr}")
@@ -595,11 +594,6 @@ def rays_section(a, ply: Path) -> dict:
                 elif line.startswith("trace "):
                     res[kv["rays"]][f"{mode}_wall"].append(float(kv["wall_s"]))
                     res[kv["rays"]][f"{mode}_cpu"].append(float(kv["cpu_s"]))
-        if a.accel != "mesh":
-            for k in rays:
-                res[k]["raggio_wall"], res[k]["raggio_cpu"] = (res[k]["single_wall"],
-                                                              res[k]["single_cpu"])
-            hits_dir = single_dir
         # embreex: `run` is a plain loop over rtcIntersect1 in the calling thread (no
         # TBB inside: see bench/README.md), so its per-core rate is rays per second of
         # this thread's CPU time; the process CPU time, all threads, checks that.
@@ -785,9 +779,6 @@ def main() -> None:
     ap.add_argument("--only", choices=["renders", "rays"], help="one section only")
     ap.add_argument("--no-scalar", action="store_true", help="skip the scalar_rgb renders")
     ap.add_argument("--cases", help="the render cases to run, e.g. 456 (default: all)")
-    ap.add_argument("--accel", choices=["mesh", "bvh"], default="mesh",
-                    help="raggio's accelerator for the rays: accel::MeshAccel (default) or "
-                    "the generic accel::Bvh with the watertight test")
     a = ap.parse_args()
     a.runs = max(a.runs, 1)
 

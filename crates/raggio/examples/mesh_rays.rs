@@ -1,7 +1,7 @@
 //! Mesh rays: the 1.3 M-triangle icosphere (`icosphere(8)`) against 2 M coherent and
-//! 2 M random rays, traced with [`raggio::accel::MeshAccel`], the binary
-//! [`raggio::accel::Bvh`] and `obvhs`'s CWBVH (the `bvh` crate once, with `--bvh-crate`),
-//! all calling the same `f64` watertight triangle test.
+//! 2 M random rays, traced with [`raggio::accel::MeshAccel`] and `obvhs`'s CWBVH (the
+//! `bvh` crate once, with `--bvh-crate`), all calling the same `f64` watertight triangle
+//! test.
 //!
 //! ```text
 //! cargo run --release -p raggio --example mesh_rays -- [rounds] [--bvh-crate] [--dump DIR]
@@ -17,7 +17,7 @@
 mod cpu_time;
 use cpu_time::{median, process_cpu, thread_cpu};
 
-use raggio::accel::{Bvh, MeshAccel, Primitive};
+use raggio::accel::MeshAccel;
 use raggio::math::{Aabb, Point3, Vec3};
 use raggio::mesh::icosphere::icosphere;
 use raggio::mesh::{RayTri, TriangleMesh};
@@ -74,16 +74,6 @@ fn random_rays(n: usize, seed: u64) -> Vec<Ray> {
         .collect()
 }
 
-struct TriBox(Aabb, Point3);
-impl Primitive for TriBox {
-    fn bounds(&self) -> Aabb {
-        self.0
-    }
-    fn centroid(&self) -> Point3 {
-        self.1
-    }
-}
-
 struct ObBox(obvhs::aabb::Aabb);
 impl obvhs::Boundable for ObBox {
     fn aabb(&self) -> obvhs::aabb::Aabb {
@@ -104,7 +94,6 @@ fn ob_box(b: &Aabb) -> obvhs::aabb::Aabb {
 
 enum Accel {
     Wide(MeshAccel),
-    Binary(Bvh),
     Cwbvh(obvhs::cwbvh::CwBvh),
     BvhCrate(bvh::bvh::Bvh<f32, 3>, Vec<BvhShape>),
 }
@@ -137,17 +126,9 @@ fn boxes(mesh: &TriangleMesh) -> Vec<Aabb> {
 }
 
 fn build(which: usize, mesh: &TriangleMesh) -> Accel {
-    use rayon::prelude::*;
     match which {
         0 => Accel::Wide(MeshAccel::build(mesh)),
         1 => {
-            let prims: Vec<TriBox> = (0..mesh.triangle_count())
-                .into_par_iter()
-                .map(|t| TriBox(mesh.triangle_bounds(t), mesh.centroid(t)))
-                .collect();
-            Accel::Binary(Bvh::build(&prims))
-        }
-        2 => {
             let prims: Vec<ObBox> = boxes(mesh).iter().map(|b| ObBox(ob_box(b))).collect();
             let mut t = std::time::Duration::default();
             let params = obvhs::BvhBuildParams::medium_build();
@@ -176,12 +157,7 @@ fn build(which: usize, mesh: &TriangleMesh) -> Accel {
     }
 }
 
-const NAMES: [&str; 4] = [
-    "raggio MeshAccel (BVH8)",
-    "raggio Bvh (binary)",
-    "obvhs CWBVH",
-    "bvh 0.12",
-];
+const NAMES: [&str; 3] = ["raggio MeshAccel (BVH8)", "obvhs CWBVH", "bvh 0.12"];
 
 fn f32v(v: Vec3) -> glam::Vec3A {
     glam::Vec3A::new(v.x as f32, v.y as f32, v.z as f32)
@@ -194,14 +170,6 @@ impl Accel {
         let (t_min, t_max) = (0.0, f64::INFINITY);
         match self {
             Accel::Wide(a) => a.nearest(ray, t_min, t_max).map(|h| h.0),
-            Accel::Binary(b) => {
-                let rt = RayTri::new(ray)?;
-                b.nearest(ray, t_min, t_max, |i, _, tm| {
-                    let [p, q, r] = mesh.vertices(i as usize);
-                    rt.intersect(p, q, r, t_min, tm).map(|h| h.t)
-                })
-                .map(|h| h.1)
-            }
             Accel::Cwbvh(b) => {
                 let rt = RayTri::new(ray)?;
                 let r =
@@ -330,17 +298,24 @@ fn main() {
             .trim()
     );
     let which: Vec<usize> = match only {
-        Some(k) => vec![k],
-        None if with_bvh_crate => vec![0, 1, 2, 3],
-        None => vec![0, 1, 2],
+        Some(k) if k < NAMES.len() => vec![k],
+        Some(k) => {
+            eprintln!(
+                "mesh_rays: --only {k}: the accelerators are 0 to {}",
+                NAMES.len() - 1
+            );
+            std::process::exit(2);
+        }
+        None if with_bvh_crate => vec![0, 1, 2],
+        None => vec![0, 1],
     };
     // name → (build wall, build CPU, coherent wall, coherent CPU, random wall, random CPU)
-    let mut samples: Vec<[Vec<f64>; 6]> = (0..4).map(|_| Default::default()).collect();
-    let mut hits = [(0usize, 0usize, 0.0f64, 0.0f64); 4];
+    let mut samples: Vec<[Vec<f64>; 6]> = (0..NAMES.len()).map(|_| Default::default()).collect();
+    let mut hits = [(0usize, 0usize, 0.0f64, 0.0f64); NAMES.len()];
     for round in 0..rounds {
         for &k in &which {
             // The bvh crate's traversal is slow: one round only.
-            if k == 3 && round > 0 {
+            if k == 2 && round > 0 {
                 continue;
             }
             let (c, t) = (process_cpu(), Instant::now());

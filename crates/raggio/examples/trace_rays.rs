@@ -2,7 +2,7 @@
 //! builds the accelerator on 2 threads and traces every ray on 1 thread.
 //!
 //! ```text
-//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh] [--no-avx2]
+//! cargo run --release -p raggio --example trace_rays -- MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--no-avx2] [--packets]
 //! ```
 //!
 //! A ray file is raw little-endian `f32`, six per ray: origin x y z, direction x y z
@@ -11,8 +11,8 @@
 //!
 //! Printed, one `key=value` line per measurement (`bench/bench.py` parses them):
 //! - `load`: the PLY read;
-//! - `build`: the accelerator (`accel::MeshAccel`, or `accel::Bvh` with the watertight
-//!   test for `--accel bvh`), wall time and the CPU time of all threads
+//! - `build`: the accelerator (`accel::MeshAccel`, the renderer's), wall time and the CPU
+//!   time of all threads
 //!   (`/proc/self/stat`) on a 2-thread rayon pool, and memory per triangle of the mesh
 //!   and of the accelerator;
 //! - `trace`, per ray file and run: wall time and the tracing thread's own CPU time
@@ -30,93 +30,13 @@
 mod cpu_time;
 use cpu_time::{process_cpu, thread_cpu};
 
-use raggio::accel::{Bvh, MeshAccel, Primitive};
-use raggio::math::{Aabb, Point3, Vec3};
-use raggio::mesh::{RayTri, TriangleMesh};
+use raggio::accel::MeshAccel;
+use raggio::math::Vec3;
 use raggio::ray::Ray;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// The accelerator under test, behind one type so that the benchmark can swap it:
-/// `accel::MeshAccel` (the four-wide BVH the mesh shapes use), or with `--accel bvh` the
-/// generic binary `accel::Bvh` over the triangles with the watertight test (what this
-/// example measured before `MeshAccel` landed, kept for comparison).
-enum Accel {
-    Mesh(MeshAccel),
-    Bvh(Bvh),
-}
-
-/// One triangle as a BVH primitive: the BVH splits by the vertex mean.
-struct Tri<'a>(&'a TriangleMesh, usize);
-
-impl Primitive for Tri<'_> {
-    fn bounds(&self) -> Aabb {
-        self.0.triangle_bounds(self.1)
-    }
-    fn centroid(&self) -> Point3 {
-        self.0.centroid(self.1)
-    }
-}
-
-impl Accel {
-    /// Builds `kind` (`"mesh"` or `"bvh"`) over every triangle of `mesh`, on the current
-    /// rayon pool.
-    fn build(kind: &str, mesh: &TriangleMesh) -> Accel {
-        if kind == "bvh" {
-            let tris: Vec<Tri> = (0..mesh.triangle_count()).map(|i| Tri(mesh, i)).collect();
-            Accel::Bvh(Bvh::build(&tris))
-        } else {
-            Accel::Mesh(MeshAccel::build(mesh))
-        }
-    }
-
-    /// The name printed in the `build` line.
-    fn name(&self) -> &'static str {
-        match self {
-            Accel::Mesh(_) => "MeshAccel",
-            Accel::Bvh(_) => "Bvh+watertight",
-        }
-    }
-
-    /// The nearest hit in `[t_min, t_max]`: its `t`, triangle and barycentrics `(b1, b2)`.
-    fn nearest(
-        &self,
-        mesh: &TriangleMesh,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-    ) -> Option<(f64, u32, [f64; 2])> {
-        match self {
-            // Self-contained leaves: the mesh is not consulted.
-            Accel::Mesh(a) => a
-                .nearest(ray, t_min, t_max)
-                .map(|(t, tri, b)| (t, tri, [b[1], b[2]])),
-            Accel::Bvh(bvh) => {
-                let rt = RayTri::new(ray)?;
-                let mut b = [0.0; 2];
-                let (tri, t) = bvh.nearest(ray, t_min, t_max, |i, _, tm| {
-                    let [p0, p1, p2] = mesh.vertices(i as usize);
-                    let h = rt.intersect(p0, p1, p2, t_min, tm)?;
-                    // The BVH takes every returned hit as its new t_max, so the last
-                    // one returned is the winner.
-                    b = [h.b[1], h.b[2]];
-                    Some(h.t)
-                })?;
-                Some((t, tri, b))
-            }
-        }
-    }
-
-    /// Heap bytes the accelerator keeps (not counting the mesh).
-    fn memory_bytes(&self) -> usize {
-        match self {
-            Accel::Mesh(a) => a.memory_bytes(),
-            Accel::Bvh(bvh) => bvh.memory_bytes(),
-        }
-    }
-}
 
 /// The rays of a file of six little-endian `f32` per ray, widened to `f64`.
 fn read_rays(path: &Path) -> Result<Vec<Ray>, String> {
@@ -145,7 +65,6 @@ fn read_rays(path: &Path) -> Result<Vec<Ray>, String> {
 }
 
 struct Args {
-    accel: String,
     mesh: PathBuf,
     rays: Vec<PathBuf>,
     runs: usize,
@@ -159,7 +78,6 @@ fn parse_args() -> Result<Args, String> {
     let mut rays = Vec::new();
     let mut runs = 1;
     let mut hits = None;
-    let mut accel = "mesh".to_string();
     let mut no_avx2 = false;
     let mut packets = false;
     let mut it = std::env::args().skip(1);
@@ -172,12 +90,6 @@ fn parse_args() -> Result<Args, String> {
                     .filter(|&n| n > 0)
                     .ok_or("--runs needs a positive count")?;
             }
-            "--accel" => {
-                accel = it
-                    .next()
-                    .filter(|a| a == "mesh" || a == "bvh")
-                    .ok_or("--accel needs mesh or bvh")?;
-            }
             "--no-avx2" => no_avx2 = true,
             "--packets" => packets = true,
             "--hits" => hits = Some(PathBuf::from(it.next().ok_or("--hits needs a directory")?)),
@@ -185,10 +97,10 @@ fn parse_args() -> Result<Args, String> {
             _ => rays.push(PathBuf::from(a)),
         }
     }
-    let mesh = mesh
-        .ok_or("usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--accel mesh|bvh] [--no-avx2] [--packets]")?;
+    let mesh = mesh.ok_or(
+        "usage: trace_rays MESH.ply RAYS.bin… [--runs N] [--hits DIR] [--no-avx2] [--packets]",
+    )?;
     Ok(Args {
-        accel,
         mesh,
         rays,
         runs,
@@ -199,14 +111,13 @@ fn parse_args() -> Result<Args, String> {
 }
 
 /// Traces every ray of `rays` over `[0, ∞]`, storing `t` and the triangle of each hit;
-/// returns the number of hits. With `packets` (and `MeshAccel`), in batches of
+/// returns the number of hits. With `packets`, in batches of
 /// `BATCH` rays through `MeshAccel::nearest_many` (packets of eight coherent rays),
 /// else ray by ray. Not inlined, so that a profiler (`valgrind --tool=callgrind
 /// --toggle-collect='*trace_rays5trace*'`) can count the tracing alone.
 #[inline(never)]
 fn trace(
-    accel: &Accel,
-    mesh: &TriangleMesh,
+    accel: &MeshAccel,
     rays: &[Ray],
     packets: bool,
     ts: &mut [f64],
@@ -222,21 +133,18 @@ fn trace(
             tris[i] = tri;
         }
     };
-    match accel {
-        Accel::Mesh(a) if packets => {
-            let mut out = Vec::with_capacity(BATCH);
-            for (b, batch) in rays.chunks(BATCH).enumerate() {
-                a.nearest_many(batch, 0.0, f64::INFINITY, &mut out);
-                for (j, &hit) in out.iter().enumerate() {
-                    store(b * BATCH + j, hit.map(|(t, tri, _)| (t, tri)));
-                }
+    if packets {
+        let mut out = Vec::with_capacity(BATCH);
+        for (b, batch) in rays.chunks(BATCH).enumerate() {
+            accel.nearest_many(batch, 0.0, f64::INFINITY, &mut out);
+            for (j, &hit) in out.iter().enumerate() {
+                store(b * BATCH + j, hit.map(|(t, tri, _)| (t, tri)));
             }
         }
-        _ => {
-            for (i, ray) in rays.iter().enumerate() {
-                let hit = accel.nearest(mesh, ray, 0.0, f64::INFINITY);
-                store(i, hit.map(|(t, tri, _)| (t, tri)));
-            }
+    } else {
+        for (i, ray) in rays.iter().enumerate() {
+            let hit = accel.nearest(ray, 0.0, f64::INFINITY);
+            store(i, hit.map(|(t, tri, _)| (t, tri)));
         }
     }
     hits
@@ -270,17 +178,13 @@ fn run() -> Result<(), String> {
         .build()
         .map_err(|e| e.to_string())?;
     let (c0, t0) = (process_cpu(), Instant::now());
-    let mut accel = pool.install(|| Accel::build(&args.accel, &mesh));
+    let mut accel = pool.install(|| MeshAccel::build(&mesh));
     let (wall, cpu) = (t0.elapsed().as_secs_f64(), process_cpu() - c0);
-    let avx2 = match &mut accel {
-        Accel::Mesh(a) => a.set_avx2(!args.no_avx2),
-        Accel::Bvh(_) => false,
-    };
+    let avx2 = accel.set_avx2(!args.no_avx2);
     let n = mesh.triangle_count() as f64;
     println!(
-        "build accel={} avx2={avx2} packets={} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
+        "build accel=MeshAccel avx2={avx2} packets={} threads=2 wall_s={wall:.3} cpu_s={cpu:.2} \
          mesh_bytes_per_tri={:.1} accel_bytes_per_tri={:.1} total_bytes_per_tri={:.1}",
-        accel.name(),
         args.packets,
         mesh.memory_bytes() as f64 / n,
         accel.memory_bytes() as f64 / n,
@@ -296,7 +200,7 @@ fn run() -> Result<(), String> {
         let mut tris = vec![u32::MAX; rays.len()];
         for run in 0..args.runs {
             let (c0, t0) = (thread_cpu(), Instant::now());
-            let hits = trace(&accel, &mesh, &rays, args.packets, &mut ts, &mut tris);
+            let hits = trace(&accel, &rays, args.packets, &mut ts, &mut tris);
             let (wall, cpu) = (t0.elapsed().as_secs_f64(), thread_cpu() - c0);
             let m = rays.len() as f64 * 1e-6;
             println!(

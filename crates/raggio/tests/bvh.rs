@@ -1,5 +1,10 @@
 //! The BVH against brute force: the nearest hit it finds is the minimum over all
 //! primitives, any-hit agrees with it, the build is deterministic and its depth bounded.
+//! The builder's binary tree is walked by `benches/support/bvh_walk.rs` (the renderer
+//! walks the wide tree `MeshAccel` makes of it, which `tests/mesh_accel.rs` checks).
+
+#[path = "../benches/support/bvh_walk.rs"]
+mod bvh_walk;
 
 use proptest::prelude::*;
 use raggio::accel::{Bvh, Primitive, MAX_DEPTH, MAX_LEAF_SIZE};
@@ -34,13 +39,13 @@ fn brute_nearest(spheres: &[Sphere], ray: &Ray, t_max: f64) -> Option<(u32, f64)
 }
 
 fn bvh_nearest(bvh: &Bvh, spheres: &[Sphere], ray: &Ray, t_max: f64) -> Option<(u32, f64)> {
-    bvh.nearest(ray, EPSILON, t_max, |i, r, tm| {
+    bvh_walk::nearest(bvh, ray, EPSILON, t_max, |i, r, tm| {
         spheres[i as usize].hit_t(r, EPSILON, tm)
     })
 }
 
 fn bvh_any(bvh: &Bvh, spheres: &[Sphere], ray: &Ray, t_max: f64) -> bool {
-    bvh.any(ray, EPSILON, t_max, |i, r, tm| {
+    bvh_walk::any(bvh, ray, EPSILON, t_max, |i, r, tm| {
         spheres[i as usize].hit_t(r, EPSILON, tm).is_some()
     })
 }

@@ -5,6 +5,9 @@
 
 #![allow(dead_code)]
 
+#[path = "bvh_walk.rs"]
+mod bvh_walk;
+
 use raggio::accel::Bvh;
 use raggio::geometry::{Shape, Sphere};
 use raggio::math::{Aabb, Vec3};
@@ -260,11 +263,10 @@ impl Which {
         hit: &impl Fn(usize, &Ray, f64) -> Option<f64>,
     ) -> Option<f64> {
         match self {
-            Which::Raggio(b) => b
-                .nearest(ray, EPSILON, f64::INFINITY, |i, r, tm| {
-                    hit(i as usize, r, tm)
-                })
-                .map(|(_, t)| t),
+            Which::Raggio(b) => bvh_walk::nearest(b, ray, EPSILON, f64::INFINITY, |i, r, tm| {
+                hit(i as usize, r, tm)
+            })
+            .map(|(_, t)| t),
             Which::ObvhsBvh2(b) => {
                 let r = ob_ray(ray);
                 let mut h = obvhs::ray::RayHit::none();

@@ -1,14 +1,13 @@
 //! Acceleration structures: finding the nearest of many primitives along a ray in
 //! logarithmic rather than linear time.
 //!
-//! [`Bvh`] is a bounding volume hierarchy over anything with a bounding box (pbrt-v4
-//! §7.3): it knows only boxes and centroids, and asks the caller, through a callback,
-//! to intersect the primitives of the leaves the ray reaches. Unbounded shapes (planes)
-//! stay outside it and are tested separately. [`MeshAccel`] is the fast path: an eight-wide BVH with
-//! `f32` SIMD-friendly box tests over one mesh's triangles, or over a whole scene's
-//! triangles and other bounded shapes ([`MeshAccel::build_scene`], the world's
-//! accelerator, whose instances carry their shared BLAS: the two-level scheme of
-//! pbrt-v4 §7.1.4; see `docs/bvh.md`).
+//! [`Bvh`] is the builder: a binary bounding volume hierarchy over anything with a
+//! bounding box (pbrt-v4 §7.3), made by the binned SAH from boxes and centroids alone.
+//! [`MeshAccel`] collapses it into what rays traverse: an eight-wide BVH with `f32`
+//! SIMD-friendly box tests over one mesh's triangles, or over a whole scene's triangles
+//! and other bounded shapes ([`MeshAccel::build_scene`], the world's accelerator, whose
+//! instances carry their shared BLAS: the two-level scheme of pbrt-v4 §7.1.4; see
+//! `docs/bvh.md`). Unbounded shapes (planes) stay outside and are tested separately.
 
 mod bvh;
 mod mesh_accel;
