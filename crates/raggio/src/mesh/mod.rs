@@ -356,6 +356,10 @@ impl TriangleMesh {
     /// which bounds its error by γ₇ Σ|bᵢ pᵢ| independently of `t` (pbrt-v4 §6.8.4).
     /// uv is interpolated from the vertex uvs or, without them, is the barycentric
     /// parameterisation `(b1 + b2, b2)` of pbrt-v4's default uvs (0,0), (1,0), (1,1).
+    ///
+    /// Inlined, so that a caller keeping only [`MeshHit::surface`] builds it in place
+    /// rather than copying it out of the whole record.
+    #[inline]
     pub fn surface_at(&self, _ray: &Ray, tri: u32, hit: &TriHit) -> MeshHit {
         let idx = self.indices[tri as usize];
         let [p0, p1, p2] = idx.map(|i| widen(self.positions[i as usize]));
