@@ -1,7 +1,7 @@
 //! `raggio check`: validate a scene and summarise it (the summary is the library's,
 //! `raggio::scene::summary`, which the Python package shows too).
 
-use crate::stream::{self, printable};
+use crate::stream;
 use crate::{Failure, Stop};
 use raggio::scene::{Limits, Scene, Warning};
 use std::path::Path;
@@ -28,10 +28,7 @@ pub fn run(path: &Path, limits: &Limits) -> Result<(), Stop> {
 /// writes them after its summary, `render` before it renders (with `--quiet` too: like
 /// an error, a warning is about the scene, not the progress).
 pub fn warn(warnings: &[Warning]) -> Result<(), Stop> {
-    let text: String = warnings
-        .iter()
-        .map(|w| format!("warning: {}\n", printable(&w.to_string())))
-        .collect();
+    let text = raggio::scene::warning_lines(warnings);
     if !text.is_empty() {
         stream::err(&text)?;
     }

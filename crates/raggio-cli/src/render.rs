@@ -12,9 +12,8 @@ use raggio::scene::{check_resolution, LoadProgress, Scene};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-/// The most threads `--threads` accepts: more cores than machines have, and few enough
-/// to start quickly (a hundred thousand threads took over a minute to start).
-const MAX_THREADS: u32 = 1024;
+/// The most threads `--threads` accepts: the library's bound.
+const MAX_THREADS: u32 = raggio::render::MAX_THREADS as u32;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -298,18 +297,13 @@ fn check_format(output: &Output, scene: &Scene) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `--time-limit`: a positive, finite number of seconds, at most a year (beyond it a
-/// `Duration` is not the point).
+/// `--time-limit`: a number of seconds within [`Passes::time_limit_of`]'s bounds.
 fn parse_seconds(s: &str) -> Result<f64, String> {
     let v: f64 = s
         .trim()
         .parse()
         .map_err(|_| format!("expected a number of seconds, found `{s}`"))?;
-    if !(v > 0.0 && v <= 365.0 * 86400.0) {
-        return Err(format!(
-            "must be more than 0 and at most a year (31536000 s), found {s}"
-        ));
-    }
+    Passes::time_limit_of(v).map_err(|e| format!("{e}, found {s}"))?;
     Ok(v)
 }
 
@@ -372,11 +366,8 @@ impl Overrides {
 
     /// Sets the resolution; the film must fit too (a stereo camera's is wider).
     fn apply(&self, scene: &mut Scene) -> Result<(), Failure> {
-        let fail = |m: String| Failure(format!("{}: {m}", self.flags));
         scene
             .set_resolution(self.width, self.height)
-            .map_err(fail)?;
-        let (fw, fh) = scene.film_size();
-        check_resolution(fw, fh).map_err(|e| fail(format!("{e}; the film would be {fw}×{fh}")))
+            .map_err(|m| Failure(format!("{}: {m}", self.flags)))
     }
 }

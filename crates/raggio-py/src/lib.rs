@@ -11,6 +11,7 @@ use numpy::{PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::IntoPyObjectExt;
 use raggio::film::{Encoding, Film, ImageFormat, Tonemap};
 use raggio::scene::{Limits, Source, Syntax};
 use std::path::{Path, PathBuf};
@@ -28,41 +29,17 @@ create_exception!(
 fn scene_error(py: Python<'_>, e: &raggio::scene::SceneError) -> PyErr {
     let err = SceneError::new_err(e.to_string());
     let v = err.value(py);
-    let set = |name: &str, value: Py<PyAny>| {
+    let set = |name: &str, value: PyResult<Py<PyAny>>| {
         // Setting an attribute of a fresh exception instance does not fail.
-        let _ = v.setattr(name, value);
+        let _ = v.setattr(name, value.unwrap_or_else(|_| py.None()));
     };
-    set(
-        "key",
-        e.key
-            .clone()
-            .into_pyobject(py)
-            .map_or_else(|_| py.None(), |o| o.into_any().unbind()),
-    );
+    set("key", e.key.clone().into_py_any(py));
     // A scene from a dict or a string has no file: its name in messages (`<dict>`,
     // `<string>`, Python's convention for code without one) is not a path.
     let file = Some(e.file.clone()).filter(|f| !(f.starts_with('<') && f.ends_with('>')));
-    set(
-        "file",
-        file.into_pyobject(py)
-            .map(|o| o.into_any().unbind())
-            .unwrap_or_else(|_| py.None()),
-    );
-    let (line, column) = match e.pos {
-        Some(p) => (Some(p.line), Some(p.column)),
-        None => (None, None),
-    };
-    set(
-        "line",
-        line.into_pyobject(py)
-            .map_or_else(|_| py.None(), |o| o.into_any().unbind()),
-    );
-    set(
-        "column",
-        column
-            .into_pyobject(py)
-            .map_or_else(|_| py.None(), |o| o.into_any().unbind()),
-    );
+    set("file", file.into_py_any(py));
+    set("line", e.pos.map(|p| p.line).into_py_any(py));
+    set("column", e.pos.map(|p| p.column).into_py_any(py));
     err
 }
 
@@ -128,14 +105,8 @@ impl Scene {
     /// The summary `raggio check` prints: image, camera, objects, materials, lights,
     /// integrator, then the warnings (`warning: …` lines).
     fn summary(&self) -> String {
-        let mut s = raggio::scene::summary(&self.name, &self.scene);
-        for w in &self.scene.warnings {
-            s += &format!(
-                "warning: {}\n",
-                raggio::scene::escape_controls(&w.to_string())
-            );
-        }
-        s
+        raggio::scene::summary(&self.name, &self.scene)
+            + &raggio::scene::warning_lines(&self.scene.warnings)
     }
 
     fn __repr__(&self) -> String {

@@ -11,8 +11,9 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use raggio::film::{Aov, Film};
-use raggio::render::{render_passes, Ended, Flow, Passes, Progress, RenderError, RenderOptions};
-use raggio::scene::check_resolution;
+use raggio::render::{
+    render_passes, Ended, Flow, Passes, Progress, RenderError, RenderOptions, MAX_THREADS,
+};
 use std::borrow::Cow;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
@@ -21,9 +22,6 @@ use std::time::Duration;
 /// How often the calling thread looks at signals and progress: often enough that
 /// Ctrl-C stops a render within a fraction of a second, rarely enough to cost nothing.
 const WATCH: Duration = Duration::from_millis(20);
-
-/// The most threads `threads` accepts, as the command's `--threads`.
-const MAX_THREADS: usize = 1024;
 
 /// The scene with this render's overrides, as the command applies `--width`,
 /// `--height` and `--samples`, and the AOVs asked for.
@@ -45,10 +43,7 @@ fn overridden<'a>(
         if width == Some(0) || height == Some(0) {
             return Err(fail("width and height must be at least 1".to_owned()));
         }
-        let s = scene.to_mut();
-        s.set_resolution(width, height).map_err(fail)?;
-        let (fw, fh) = s.film_size();
-        check_resolution(fw, fh).map_err(|e| fail(format!("{e}; the film would be {fw}×{fh}")))?;
+        scene.to_mut().set_resolution(width, height).map_err(fail)?;
     }
     if let Some(n) = spp {
         scene
@@ -129,15 +124,12 @@ pub fn render<'py>(
             "threads: must be at most {MAX_THREADS}, found {threads}"
         )));
     }
-    let time_limit = match time_limit {
-        None => None,
-        Some(t) if t > 0.0 && t <= 365.0 * 86400.0 => Some(Duration::from_secs_f64(t)),
-        Some(t) => {
-            return Err(PyValueError::new_err(format!(
-                "time_limit: must be more than 0 and at most a year (31536000 s), found {t}"
-            )))
-        }
-    };
+    let time_limit = time_limit
+        .map(|t| {
+            Passes::time_limit_of(t)
+                .map_err(|e| PyValueError::new_err(format!("time_limit: {e}, found {t}")))
+        })
+        .transpose()?;
     let wanted = aovs.as_deref().map(aovs_of).transpose()?;
     let scene = overridden(&scene.scene, spp, width, height, wanted.as_deref())?;
     let options = RenderOptions {

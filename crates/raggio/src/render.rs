@@ -121,6 +121,25 @@ pub struct Passes {
     pub time_limit: Option<Duration>,
 }
 
+/// The most worker threads a front end lets a render ask for
+/// ([`RenderOptions::threads`]): more cores than machines have, and few enough to start
+/// quickly (a hundred thousand threads took over a minute to start). The command's
+/// `--threads` and the Python package's `threads` refuse more.
+pub const MAX_THREADS: usize = 1024;
+
+impl Passes {
+    /// The time limit of `seconds`, which must be more than 0 and at most a year (beyond
+    /// it a `Duration` is not the point); the error is the rule, for the front ends to
+    /// name their flag and the value given.
+    pub fn time_limit_of(seconds: f64) -> Result<Duration, &'static str> {
+        if seconds > 0.0 && seconds <= 365.0 * 86400.0 {
+            Ok(Duration::from_secs_f64(seconds))
+        } else {
+            Err("must be more than 0 and at most a year (31536000 s)")
+        }
+    }
+}
+
 impl Default for Passes {
     /// One pass: the render of [`render`].
     fn default() -> Passes {
@@ -1063,6 +1082,18 @@ mod tests {
     use crate::ray::RayLanes;
     use crate::scene::Syntax;
     use proptest::prelude::*;
+
+    #[test]
+    fn a_time_limit_is_more_than_zero_and_at_most_a_year() {
+        assert_eq!(Passes::time_limit_of(0.25), Ok(Duration::from_millis(250)));
+        assert_eq!(
+            Passes::time_limit_of(31_536_000.0),
+            Ok(Duration::from_secs(31_536_000))
+        );
+        for bad in [0.0, -1.0, 31_536_000.5, f64::NAN, f64::INFINITY] {
+            assert!(Passes::time_limit_of(bad).is_err(), "{bad}");
+        }
+    }
 
     /// A seed scene's text, from `scenes/seed/`.
     fn seed_scene(name: &str) -> String {

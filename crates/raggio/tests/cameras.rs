@@ -308,3 +308,33 @@ proptest! {
         prop_assert!((points[0] - points[1]).length() < 1e-9 * scale);
     }
 }
+
+/// `set_resolution` checks the film, not only the view plane: a stereo pair at the
+/// largest view plane allowed is twice too wide, and the scene stays as it was.
+#[test]
+fn set_resolution_refuses_a_film_beyond_the_limit_and_changes_nothing() {
+    let mut s = stereo("parallel", 6);
+    let before = (
+        s.image.width,
+        s.image.height,
+        s.image.pixel_size,
+        s.film_size(),
+    );
+    let e = s
+        .set_resolution(Some(16384), Some(16384))
+        .expect_err("a 16384-wide pair is too large");
+    assert!(
+        e.contains("too large") && e.contains("the film would be 32774×16384"),
+        "{e}"
+    );
+    let after = (
+        s.image.width,
+        s.image.height,
+        s.image.pixel_size,
+        s.film_size(),
+    );
+    assert_eq!(after, before);
+    // Within the limit it applies, film and all.
+    s.set_resolution(Some(100), Some(50)).unwrap();
+    assert_eq!(s.film_size(), (206, 50));
+}

@@ -24,7 +24,7 @@ pub use limits::{Limits, DEFAULT_TEXELS, DEFAULT_TRIANGLES};
 pub use nff::NFF_MAX_DEPTH;
 pub use reader::{MAX_MAGNITUDE, MIN_MAGNITUDE};
 pub use summary::summary;
-pub use warning::Warning;
+pub use warning::{warning_lines, Warning};
 
 use crate::camera::{AnyCamera, Camera, ViewPlane};
 use crate::film::{Aov, Encoding, MAX_PIXELS};
@@ -264,6 +264,9 @@ impl Scene {
     /// width is kept and the pixel size rescaled (and, without a new height, the height
     /// follows the window's aspect ratio); with only a new height the window's height is
     /// kept. This is how one scene renders at 6×4 … 150×100 over the same window.
+    ///
+    /// The film must fit the pixel limit too ([`check_resolution`]): a stereo camera's
+    /// is wider than the view plane. On an error the scene is left as it was.
     pub fn set_resolution(
         &mut self,
         width: Option<u32>,
@@ -290,9 +293,13 @@ impl Scene {
         if !(s > 0.0 && s.is_finite()) {
             return Err(format!("the pixel size for {w}×{h} would be {s}"));
         }
-        self.image.width = w;
-        self.image.height = h;
-        self.image.pixel_size = s;
+        let before = (self.image.width, self.image.height, self.image.pixel_size);
+        (self.image.width, self.image.height, self.image.pixel_size) = (w, h, s);
+        let (fw, fh) = self.film_size();
+        if let Err(e) = check_resolution(fw, fh) {
+            (self.image.width, self.image.height, self.image.pixel_size) = before;
+            return Err(format!("{e}; the film would be {fw}×{fh}"));
+        }
         Ok(())
     }
 

@@ -43,6 +43,16 @@ impl From<SceneError> for Warning {
     }
 }
 
+/// The warnings as `raggio check` prints them after its summary (and a notebook's
+/// summary shows them): a `warning: …` line each, whatever control characters the
+/// scene's names hold escaped once more, as every line the command prints is.
+pub fn warning_lines(warnings: &[Warning]) -> String {
+    warnings
+        .iter()
+        .map(|w| format!("warning: {}\n", super::escape_controls(&w.to_string())))
+        .collect()
+}
+
 /// One line, escaped as [`SceneError`]'s is.
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
