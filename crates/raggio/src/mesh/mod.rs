@@ -24,6 +24,7 @@ pub mod icosphere;
 pub mod nff;
 pub mod obj;
 pub mod ply;
+mod text;
 pub mod watertight;
 
 pub use watertight::{RayTri, TriHit};

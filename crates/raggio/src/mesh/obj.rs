@@ -1,4 +1,6 @@
-//! Wavefront OBJ meshes with their MTL diffuse colours, read with the `tobj` crate.
+//! Wavefront OBJ meshes with their MTL diffuse colours, read as the `tobj` crate reads
+//! them: files of the usual subset in parallel (`obj/parallel.rs`, which gives tobj's
+//! models bit for bit), any other file, and every error, by tobj itself.
 //!
 //! Faces are triangulated (fans) and the per-corner `v/vt/vn` triples are unified into
 //! single-indexed vertices (tobj's `single_index`), so that positions, normals and uvs
@@ -13,6 +15,8 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::io::{BufRead, Read};
 use std::path::{Path, PathBuf};
+
+mod parallel;
 
 /// The most `o`, `g` and `usemtl` statements an OBJ file may have: each can start a
 /// model of its own in the reader, a few hundred bytes before it has any triangle.
@@ -89,29 +93,78 @@ impl Census {
     }
 
     fn feed(&mut self, bytes: &[u8]) {
-        for &b in bytes {
+        let mut rest = bytes;
+        while !rest.is_empty() {
+            let end = rest.iter().position(|&b| b == b'\n');
+            let line = &rest[..end.unwrap_or(rest.len())];
+            // Past a line's second token only the corners of `f` and `l` count, and
+            // those are counted in bulk.
+            let line = if self.tokens < 2 {
+                self.feed_line(line)
+            } else {
+                line
+            };
+            if matches!(self.head(), b"f" | b"l") {
+                self.feed_corners(line);
+            }
+            let Some(end) = end else { break };
+            self.tokens = 0;
+            self.in_token = false;
+            self.head_len = 0;
+            rest = &rest[end + 1..];
+        }
+    }
+
+    /// Bytes of an `f` or `l` line past its second token: [`Census::feed_line`] without
+    /// a branch per byte. The tokens that start here are counted first and the limits
+    /// checked after them, which leaves the same `over` (the messages depend on the
+    /// counts alone, and the first limit passed stays passed).
+    fn feed_corners(&mut self, bytes: &[u8]) {
+        let blank = |b: u8| matches!(b, b' ' | b'\t' | b'\r');
+        let Some((&first, rest)) = bytes.split_first() else {
+            return;
+        };
+        let starts = u64::from(!self.in_token && !blank(first))
+            + bytes
+                .iter()
+                .zip(rest)
+                .map(|(&a, &b)| u64::from(blank(a) & !blank(b)))
+                .sum::<u64>();
+        self.in_token = !blank(bytes[bytes.len() - 1]);
+        if starts == 0 {
+            return;
+        }
+        // Tokens `n` with `n ≥ from` add a triangle each.
+        let from = if self.head() == b"f" { 4 } else { 3 };
+        let (old, new) = (self.tokens, self.tokens + starts);
+        self.tokens = new;
+        self.triangles += new.saturating_sub(old.max(from - 1));
+        self.check();
+    }
+
+    /// Bytes of one line (no `\n`), as far as they came, up to the start of its second
+    /// token; returns the rest.
+    fn feed_line<'b>(&mut self, bytes: &'b [u8]) -> &'b [u8] {
+        for (i, &b) in bytes.iter().enumerate() {
             match b {
-                b'\n' => {
-                    self.tokens = 0;
-                    self.in_token = false;
-                    self.head_len = 0;
-                }
                 b' ' | b'\t' | b'\r' => self.in_token = false,
                 _ => {
                     if !self.in_token {
                         self.in_token = true;
                         self.tokens += 1;
                         self.token_starts();
-                    }
-                    if self.tokens == 1 {
-                        if let Some(slot) = self.head.get_mut(self.head_len) {
-                            *slot = b;
+                        if self.tokens == 2 {
+                            return &bytes[i + 1..];
                         }
-                        self.head_len += 1;
                     }
+                    if let Some(slot) = self.head.get_mut(self.head_len) {
+                        *slot = b;
+                    }
+                    self.head_len += 1;
                 }
             }
         }
+        &[]
     }
 
     /// A new token, the `tokens`-th of the line, starts.
@@ -126,6 +179,11 @@ impl Census {
             b"o" | b"g" | b"usemtl" if n == 2 => self.groups += 1,
             _ => return,
         }
+        self.check();
+    }
+
+    /// Stops the read once a count is past its limit.
+    fn check(&mut self) {
         let max = self.max_triangles;
         if self.triangles > max {
             self.over = Some(format!(
@@ -210,81 +268,58 @@ pub fn read_obj_within<R: BufRead>(
     base: Option<&Path>,
     max_triangles: u64,
 ) -> Result<ObjScene, MeshError> {
+    let census = || Census {
+        max_triangles,
+        ..Census::default()
+    };
+    // The whole file first, line by line as tobj consumes it, so that a file over the
+    // budget stops at the same line; then the parallel reader, else tobj.
     let mut reader = LineCounter {
         inner: source,
         lines: 0,
-        census: Census {
-            max_triangles,
-            ..Census::default()
-        },
+        census: census(),
         failed: None,
     };
-    // The MTL libraries named, and the first one that is there but must not be read
-    // (not a regular file, or too large): that is an error, where a missing library
-    // only loses the colours.
-    let mtl_files = RefCell::new(Vec::new());
-    let mtl_refused: RefCell<Option<String>> = RefCell::new(None);
-    // Each library is read once, however often `mtllib` names it, and all of one OBJ's
-    // libraries together within the MTL cap: 20 000 `mtllib` lines naming one library
-    // of 50 000 materials made a billion materials and aborted.
-    let mtl_bytes = std::cell::Cell::new(0u64);
-    let mtl_seen = RefCell::new(std::collections::HashSet::new());
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
+    let mut body = Vec::new();
+    while let Ok(1..) = reader.read_until(b'\n', &mut body) {}
+    let stopped = |reader: &LineCounter<_>, message| MeshError {
+        line: Some(reader.lines.max(1)),
+        message,
+        array: None,
     };
-    // The first MTL value that fails validation: fatal, unlike an unreadable library.
-    let bad_value: RefCell<Option<MeshError>> = RefCell::new(None);
-    let loaded = tobj::load_obj_buf(&mut reader, &options, |p| match base {
-        Some(dir) => {
-            let path = dir.join(p);
-            if !mtl_seen.borrow_mut().insert(path.clone()) {
-                return Ok((Vec::new(), Default::default()));
-            }
-            mtl_files.borrow_mut().push(path.clone());
-            let refuse = |message: String| {
-                mtl_refused.borrow_mut().get_or_insert(message);
-                tobj::LoadError::OpenFileFailed
+    if let Some(over) = reader.census.over.take() {
+        return Err(stopped(&reader, over));
+    }
+    if let Some(e) = reader.failed.take() {
+        return Err(stopped(&reader, e.to_string()));
+    }
+    let libraries = Libraries::new(base);
+    let load = |p: &Path| libraries.load(p);
+    let (loaded, line) = match parallel::read(&body, parallel::CHUNK, &load) {
+        Some(loaded) => (loaded, None),
+        None => {
+            libraries.forget();
+            let mut reader = LineCounter {
+                inner: &body[..],
+                lines: 0,
+                census: census(),
+                failed: None,
             };
-            let bytes = input::read(&path, Kind::MTL).map_err(|e| match e {
-                InputError::NotFound => tobj::LoadError::OpenFileFailed,
-                e => refuse(format!("mtllib {}: {e}", path.display())),
-            })?;
-            mtl_bytes.set(mtl_bytes.get() + bytes.len() as u64);
-            if mtl_bytes.get() > Kind::MTL.cap {
-                return Err(refuse(format!(
-                    "mtllib {}: the MTL libraries of one OBJ file are larger than {} MiB together",
-                    path.display(),
-                    Kind::MTL.cap >> 20
-                )));
-            }
-            // tobj reads MTL lines as text too; a stray Latin-1 byte in a comment should
-            // not cost the colours.
-            parse_mtl(p, &String::from_utf8_lossy(&bytes), &bad_value)
+            let options = tobj::LoadOptions {
+                triangulate: true,
+                single_index: true,
+                ..Default::default()
+            };
+            let loaded = tobj::load_obj_buf(&mut reader, &options, load);
+            (loaded, Some(reader.lines.max(1)))
         }
-        None => Err(tobj::LoadError::OpenFileFailed),
-    });
-    if let Some(message) = mtl_refused.into_inner() {
+    };
+    let mtl_files = libraries.files.into_inner();
+    if let Some(message) = libraries.refused.into_inner() {
         return Err(MeshError::new(message));
     }
-    if let Some(e) = bad_value.into_inner() {
+    if let Some(e) = libraries.bad_value.into_inner() {
         return Err(e);
-    }
-    let line = Some(reader.lines.max(1));
-    if let Some(over) = reader.census.over {
-        return Err(MeshError {
-            line,
-            message: over,
-            array: None,
-        });
-    }
-    if let Some(e) = reader.failed {
-        return Err(MeshError {
-            line,
-            message: e.to_string(),
-            array: None,
-        });
     }
     let (models, materials) = loaded.map_err(|e| MeshError {
         // The failing line has been consumed, newline included (unless it is the last).
@@ -345,8 +380,79 @@ pub fn read_obj_within<R: BufRead>(
         groups,
         report,
         mtl_error,
-        mtl_files: mtl_files.into_inner(),
+        mtl_files,
     })
+}
+
+/// The MTL libraries of one OBJ file as its reader loads them, and what went wrong.
+struct Libraries<'a> {
+    /// The folder names are resolved against (no library is read without one).
+    base: Option<&'a Path>,
+    /// The libraries named (read or tried).
+    files: RefCell<Vec<PathBuf>>,
+    /// The first library that is there but must not be read (not a regular file, or too
+    /// large): that is an error, where a missing library only loses the colours.
+    refused: RefCell<Option<String>>,
+    /// Each library is read once, however often `mtllib` names it, and all of one OBJ's
+    /// libraries together within the MTL cap: 20 000 `mtllib` lines naming one library
+    /// of 50 000 materials made a billion materials and aborted.
+    bytes: std::cell::Cell<u64>,
+    seen: RefCell<std::collections::HashSet<PathBuf>>,
+    /// The first MTL value that fails validation: fatal, unlike an unreadable library.
+    bad_value: RefCell<Option<MeshError>>,
+}
+
+impl<'a> Libraries<'a> {
+    fn new(base: Option<&'a Path>) -> Libraries<'a> {
+        Libraries {
+            base,
+            files: RefCell::default(),
+            refused: RefCell::default(),
+            bytes: std::cell::Cell::default(),
+            seen: RefCell::default(),
+            bad_value: RefCell::default(),
+        }
+    }
+
+    /// Forgets every library loaded (before tobj reads the file again).
+    fn forget(&self) {
+        self.files.borrow_mut().clear();
+        *self.refused.borrow_mut() = None;
+        self.bytes.set(0);
+        self.seen.borrow_mut().clear();
+        *self.bad_value.borrow_mut() = None;
+    }
+
+    /// The library `p` names (tobj's material loader).
+    fn load(&self, p: &Path) -> tobj::MTLLoadResult {
+        let Some(dir) = self.base else {
+            return Err(tobj::LoadError::OpenFileFailed);
+        };
+        let path = dir.join(p);
+        if !self.seen.borrow_mut().insert(path.clone()) {
+            return Ok((Vec::new(), Default::default()));
+        }
+        self.files.borrow_mut().push(path.clone());
+        let refuse = |message: String| {
+            self.refused.borrow_mut().get_or_insert(message);
+            tobj::LoadError::OpenFileFailed
+        };
+        let bytes = input::read(&path, Kind::MTL).map_err(|e| match e {
+            InputError::NotFound => tobj::LoadError::OpenFileFailed,
+            e => refuse(format!("mtllib {}: {e}", path.display())),
+        })?;
+        self.bytes.set(self.bytes.get() + bytes.len() as u64);
+        if self.bytes.get() > Kind::MTL.cap {
+            return Err(refuse(format!(
+                "mtllib {}: the MTL libraries of one OBJ file are larger than {} MiB together",
+                path.display(),
+                Kind::MTL.cap >> 20
+            )));
+        }
+        // tobj reads MTL lines as text too; a stray Latin-1 byte in a comment should
+        // not cost the colours.
+        parse_mtl(p, &String::from_utf8_lossy(&bytes), &self.bad_value)
+    }
 }
 
 /// Parses the MTL library `name` (as the OBJ's `mtllib` writes it) from its `text`,
@@ -411,6 +517,75 @@ pub(crate) fn check_mtl(text: &str) -> Result<(), (usize, String)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The census one byte at a time, as it was written first: a token starts at a
+    /// byte after a blank, the line's first token is its head.
+    fn census_by_bytes(text: &[u8], max: u64) -> (u64, u64, u64, Option<String>) {
+        let mut c = Census {
+            max_triangles: max,
+            ..Census::default()
+        };
+        for &b in text {
+            match b {
+                b'\n' => {
+                    c.tokens = 0;
+                    c.in_token = false;
+                    c.head_len = 0;
+                }
+                b' ' | b'\t' | b'\r' => c.in_token = false,
+                _ => {
+                    if !c.in_token {
+                        c.in_token = true;
+                        c.tokens += 1;
+                        c.token_starts();
+                    }
+                    if c.tokens == 1 {
+                        if let Some(slot) = c.head.get_mut(c.head_len) {
+                            *slot = b;
+                        }
+                        c.head_len += 1;
+                    }
+                }
+            }
+        }
+        (c.triangles, c.vertices, c.groups, c.over)
+    }
+
+    proptest::proptest! {
+        /// The census of text fed in pieces of any sizes is the byte-by-byte census:
+        /// the same counts and the same verdict.
+        #[test]
+        fn the_census_in_pieces_is_the_census_by_bytes(
+            lines in proptest::collection::vec(
+                (proptest::sample::select(vec!["f", "l", "v", "vt", "vn", "o", "g", "usemtl",
+                    "#", "fo", "usemtlx", ""]),
+                 proptest::collection::vec(proptest::sample::select(vec![
+                    "1", "22", " ", "\t", "\r", "  ", "a/b"]), 0..12)),
+                0..30),
+            cuts in proptest::collection::vec(1usize..40, 1..20),
+            max in 0u64..30,
+        ) {
+            let text: String = lines
+                .iter()
+                .map(|(h, w)| format!("{h}{}\n", w.concat()))
+                .collect();
+            let bytes = text.as_bytes();
+            let mut c = Census { max_triangles: max, ..Census::default() };
+            let mut at = 0;
+            for k in cuts.iter().cycle() {
+                if at >= bytes.len() {
+                    break;
+                }
+                let end = (at + k).min(bytes.len());
+                c.feed(&bytes[at..end]);
+                at = end;
+            }
+            proptest::prop_assert_eq!(
+                (c.triangles, c.vertices, c.groups, c.over),
+                census_by_bytes(bytes, max)
+            );
+        }
+    }
 
     const OBJ: &str = "# two materials, a quad with normals and uvs, and a bare triangle
 mtllib colours.mtl

@@ -12,6 +12,7 @@
 
 use super::layout::{ElementKind, Layout, Role, Scalar, Ty};
 use super::Decoded;
+use crate::mesh::text::{cuts, decimal, is_number};
 use crate::mesh::{fan, try_vec};
 use rayon::prelude::*;
 
@@ -90,38 +91,6 @@ impl<'a> Tokens<'a> {
     }
 }
 
-/// Whether `t` is `[+-]?d+(.d+)?([eE][+-]?d+)?`, the grammar's `any_number`.
-#[inline]
-fn is_number(t: &[u8]) -> bool {
-    let mut i = usize::from(matches!(t.first(), Some(b'+' | b'-')));
-    let digits = |i: &mut usize| {
-        let s = *i;
-        while *i < t.len() && t[*i].is_ascii_digit() {
-            *i += 1;
-        }
-        *i > s
-    };
-    if !digits(&mut i) {
-        return false;
-    }
-    if t.get(i) == Some(&b'.') {
-        i += 1;
-        if !digits(&mut i) {
-            return false;
-        }
-    }
-    if matches!(t.get(i), Some(b'e' | b'E')) {
-        i += 1;
-        if matches!(t.get(i), Some(b'+' | b'-')) {
-            i += 1;
-        }
-        if !digits(&mut i) {
-            return false;
-        }
-    }
-    i == t.len()
-}
-
 /// `tok` parsed as `T` by its `FromStr`, as the sequential reader does.
 #[inline]
 fn std_parse<T: std::str::FromStr>(tok: &[u8]) -> Parsed<T> {
@@ -131,12 +100,10 @@ fn std_parse<T: std::str::FromStr>(tok: &[u8]) -> Parsed<T> {
         .map_err(|_| Refused)
 }
 
-/// A float token, parsed by `fast-float2` (Lemire, "Number Parsing at a Gigabyte per
-/// Second", 2021): correctly rounded, so for every token of the grammar it gives the
-/// value std's `FromStr` gives (the sequential reader's), which a test checks.
+/// A float token ([`decimal`]).
 #[inline]
 fn float<T: fast_float2::FastFloat>(tok: &[u8]) -> Parsed<T> {
-    fast_float2::parse(tok).map_err(|_| Refused)
+    decimal(tok).ok_or(Refused)
 }
 
 /// A token of at most nine plain digits, the common case of an integer, without
@@ -307,24 +274,6 @@ fn decode_chunk(text: &[u8], first: usize, lines: &Lines) -> Parsed<Piece> {
         g += 1;
     }
     Ok(piece)
-}
-
-/// The chunks of `body`: each ends at the first `\n` at least `chunk` bytes after its
-/// start (or at the end), so that they depend on the file alone.
-fn cuts(body: &[u8], chunk: usize) -> Vec<&[u8]> {
-    let chunk = chunk.max(1);
-    let mut out = Vec::with_capacity(body.len() / chunk + 1);
-    let mut start = 0;
-    while start < body.len() {
-        let from = (start + chunk).min(body.len());
-        let end = match body[from - 1..].iter().position(|&b| b == b'\n') {
-            Some(i) => from + i,
-            None => body.len(),
-        };
-        out.push(&body[start..end]);
-        start = end;
-    }
-    out
 }
 
 /// Decodes the ascii `body` (everything after `end_header`'s line) with `layout`, in
