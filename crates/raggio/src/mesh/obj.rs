@@ -59,7 +59,11 @@ pub fn load_obj(path: &Path) -> Result<ObjScene, MeshError> {
 pub fn load_obj_within(path: &Path, max_triangles: u64) -> Result<ObjScene, MeshError> {
     let f = input::open(path, Kind::MESH)
         .map_err(|e| MeshError::new(format!("cannot open {}: {e}", path.display())))?;
-    read_obj_within(std::io::BufReader::new(f), path.parent(), max_triangles)
+    read_obj_within(
+        std::io::BufReader::with_capacity(1 << 20, f),
+        path.parent(),
+        max_triangles,
+    )
 }
 
 /// Counts, as the reader consumes them, what the lines of an OBJ file will cost once
@@ -203,56 +207,28 @@ impl Census {
 }
 
 /// A reader that counts the lines tobj has consumed, so that its errors, which carry no
-/// position, can be given the line they stopped at, and takes the [`Census`] of what it
-/// passes on.
-struct LineCounter<R> {
-    inner: R,
+/// position, can be given the line they stopped at.
+struct LineCounter<'a> {
+    inner: &'a [u8],
     lines: usize,
-    census: Census,
-    /// The error of the input file that stopped the read, which tobj does not keep.
-    failed: Option<InputError>,
 }
 
-impl<R: BufRead> LineCounter<R> {
-    fn stopped(&self) -> std::io::Result<()> {
-        match self.census.over {
-            Some(_) => Err(std::io::Error::other("over budget")),
-            None => Ok(()),
-        }
-    }
-
-    fn keep(&mut self, e: std::io::Error) -> std::io::Error {
-        let kind = e.kind();
-        self.failed = Some(InputError::from(e));
-        std::io::Error::from(kind)
-    }
-}
-
-impl<R: BufRead> Read for LineCounter<R> {
+impl Read for LineCounter<'_> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        self.stopped()?;
-        let n = self.inner.read(buf).map_err(|e| self.keep(e))?;
+        let n = self.inner.read(buf)?;
         self.lines += buf[..n].iter().filter(|&&b| b == b'\n').count();
-        self.census.feed(&buf[..n]);
         Ok(n)
     }
 }
 
-impl<R: BufRead> BufRead for LineCounter<R> {
+impl BufRead for LineCounter<'_> {
     fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
-        self.stopped()?;
-        if let Err(e) = self.inner.fill_buf() {
-            return Err(self.keep(e));
-        }
-        self.inner.fill_buf()
+        Ok(self.inner)
     }
     fn consume(&mut self, amt: usize) {
-        if let Ok(b) = self.inner.fill_buf() {
-            let b = &b[..amt.min(b.len())];
-            self.lines += b.iter().filter(|&&c| c == b'\n').count();
-            self.census.feed(b);
-        }
-        self.inner.consume(amt);
+        let amt = amt.min(self.inner.len());
+        self.lines += self.inner[..amt].iter().filter(|&&c| c == b'\n').count();
+        self.inner = &self.inner[amt..];
     }
 }
 
@@ -272,26 +248,56 @@ pub fn read_obj_within<R: BufRead>(
         max_triangles,
         ..Census::default()
     };
-    // The whole file first, line by line as tobj consumes it, so that a file over the
-    // budget stops at the same line; then the parallel reader, else tobj.
-    let mut reader = LineCounter {
-        inner: source,
-        lines: 0,
-        census: census(),
-        failed: None,
-    };
+    // The whole file first, in the reader's blocks, counted as it comes so that a file
+    // over the budget stops being read (at the end of a block; the line that passed the
+    // budget is then found again: tobj read line by line, but a line across two of the
+    // reader's blocks was reported as the line before).
+    let mut source = source;
+    let mut counted = census();
     let mut body = Vec::new();
-    while let Ok(1..) = reader.read_until(b'\n', &mut body) {}
-    let stopped = |reader: &LineCounter<_>, message| MeshError {
-        line: Some(reader.lines.max(1)),
-        message,
-        array: None,
-    };
-    if let Some(over) = reader.census.over.take() {
-        return Err(stopped(&reader, over));
+    let mut failed = None;
+    loop {
+        let block = match source.fill_buf() {
+            Ok([]) => break,
+            Ok(block) => block,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => {
+                failed = Some(InputError::from(e));
+                break;
+            }
+        };
+        counted.feed(block);
+        body.extend_from_slice(block);
+        let n = block.len();
+        source.consume(n);
+        if counted.over.is_some() {
+            break;
+        }
     }
-    if let Some(e) = reader.failed.take() {
-        return Err(stopped(&reader, e.to_string()));
+    let newlines = |bytes: &[u8]| bytes.iter().filter(|&&b| b == b'\n').count();
+    if let Some(over) = counted.over {
+        // The line whose token passed a limit.
+        let mut c = census();
+        let mut line_no = 0;
+        for line in body.split_inclusive(|&b| b == b'\n') {
+            c.feed(line);
+            line_no += 1;
+            if c.over.is_some() {
+                break;
+            }
+        }
+        return Err(MeshError {
+            line: Some(line_no.max(1)),
+            message: c.over.unwrap_or(over),
+            array: None,
+        });
+    }
+    if let Some(e) = failed {
+        return Err(MeshError {
+            line: Some(newlines(&body).max(1)),
+            message: e.to_string(),
+            array: None,
+        });
     }
     let libraries = Libraries::new(base);
     let load = |p: &Path| libraries.load(p);
@@ -302,8 +308,6 @@ pub fn read_obj_within<R: BufRead>(
             let mut reader = LineCounter {
                 inner: &body[..],
                 lines: 0,
-                census: census(),
-                failed: None,
             };
             let options = tobj::LoadOptions {
                 triangulate: true,
@@ -520,7 +524,7 @@ mod tests {
 
     /// The census one byte at a time, as it was written first: a token starts at a
     /// byte after a blank, the line's first token is its head.
-    fn census_by_bytes(text: &[u8], max: u64) -> (u64, u64, u64, Option<String>) {
+    fn countedby_bytes(text: &[u8], max: u64) -> (u64, u64, u64, Option<String>) {
         let mut c = Census {
             max_triangles: max,
             ..Census::default()
@@ -555,7 +559,7 @@ mod tests {
         /// The census of text fed in pieces of any sizes is the byte-by-byte census:
         /// the same counts and the same verdict.
         #[test]
-        fn the_census_in_pieces_is_the_census_by_bytes(
+        fn the_countedin_pieces_is_the_countedby_bytes(
             lines in proptest::collection::vec(
                 (proptest::sample::select(vec!["f", "l", "v", "vt", "vn", "o", "g", "usemtl",
                     "#", "fo", "usemtlx", ""]),
@@ -582,8 +586,37 @@ mod tests {
             }
             proptest::prop_assert_eq!(
                 (c.triangles, c.vertices, c.groups, c.over),
-                census_by_bytes(bytes, max)
+                countedby_bytes(bytes, max)
             );
+        }
+    }
+
+    /// A file over the budget is refused at the line that passes it, whatever the
+    /// blocks the reader hands over: the triangles of line 14, or the vertex lines of
+    /// line 8, with its message.
+    #[test]
+    fn the_budget_names_the_line_that_passes_it() {
+        let mut text = String::new();
+        for i in 0..10 {
+            text += &format!("v {i} 0 0\n");
+        }
+        for _ in 0..10 {
+            text += "f 1 2 3 4\n";
+        }
+        for cap in [1, 5, 64, 1 << 20] {
+            let read = |max| {
+                let r = std::io::BufReader::with_capacity(cap, text.as_bytes());
+                read_obj_within(r, None, max).unwrap_err()
+            };
+            // Budget 7: line 11 has triangles 1–2, … line 14 triangles 7–8.
+            let e = read(7);
+            assert_eq!(e.line, Some(14), "cap {cap}: {e:?}");
+            assert!(e.message.starts_with("more than 7 triangles"), "{e:?}");
+            // Budget 2: at most 6 vertex lines; the 7th is line 7, and the triangles
+            // of line 11 come after it.
+            let e = read(2);
+            assert_eq!(e.line, Some(7), "cap {cap}: {e:?}");
+            assert!(e.message.starts_with("more than 6 vertex lines"), "{e:?}");
         }
     }
 
