@@ -347,22 +347,8 @@ impl Joined {
             }
             mesh.positions
                 .extend_from_slice(&self.positions[3 * vi..3 * vi + 3]);
-            if counts[1] > 0 && vt != MISSING {
-                let t = vt as usize;
-                if t >= counts[1] {
-                    return Err(Refused);
-                }
-                mesh.texcoords
-                    .extend_from_slice(&self.texcoords[2 * t..2 * t + 2]);
-            }
-            if counts[2] > 0 && vn != MISSING {
-                let n = vn as usize;
-                if n >= counts[2] {
-                    return Err(Refused);
-                }
-                mesh.normals
-                    .extend_from_slice(&self.normals[3 * n..3 * n + 3]);
-            }
+            attribute(&mut mesh.texcoords, &self.texcoords, vt, counts[1], 2)?;
+            attribute(&mut mesh.normals, &self.normals, vn, counts[2], 3)?;
             let vertex = u32::try_from(u.entries.len()).map_err(|_| Refused)?;
             u.entries.push((vt, vn, vertex, u.first[vi]));
             u.first[vi] = vertex;
@@ -410,6 +396,22 @@ impl Joined {
         u.entries.clear();
         Ok((mesh, at))
     }
+}
+
+/// Appends item `i` (`width` floats) of `all` to `out` for a corner that names one (`i`
+/// not [`MISSING`]), when the file has given some by the model's end (`count` > 0):
+/// `add_vertex`'s uv and normal; beyond the `count` given is its error.
+#[inline(always)]
+fn attribute(out: &mut Vec<f32>, all: &[f32], i: u32, count: usize, width: usize) -> Parsed<()> {
+    if count == 0 || i == MISSING {
+        return Ok(());
+    }
+    let i = i as usize;
+    if i >= count {
+        return Err(Refused);
+    }
+    out.extend_from_slice(&all[width * i..width * (i + 1)]);
+    Ok(())
 }
 
 /// The models made so far, and where the current one starts.
