@@ -66,7 +66,8 @@ def test_bad_render_arguments_raise_value_error(lit_file):
         (dict(spp=0), "spp: must be between 1 and 65536"),
         (dict(width=0), "at least 1"),
         (dict(threads=5000), "threads: must be at most 1024"),
-        (dict(aovs=["albdeo"]), "unknown AOV"),
+        (dict(aovs=["albdeo"]), "unknown AOV \"albdeo\"; expected any of: albedo, normal"),
+        (dict(aovs=["depth", "albedo", "depth"]), "\"depth\" is listed twice"),
         (dict(time_limit=-1), "time_limit"),
     ]:
         with pytest.raises(ValueError, match=msg):

@@ -269,8 +269,10 @@ fn film_of(
     }
     if let Some(t) = tonemap {
         encoding.tonemap = Tonemap::from_name(t).ok_or_else(|| {
+            let names: Vec<String> = Tonemap::NAMES.iter().map(|n| format!("{n:?}")).collect();
             PyValueError::new_err(format!(
-                "tonemap: expected \"clamp\", \"reinhard\" or \"aces\", found {t:?}"
+                "tonemap: expected one of {}, found {t:?}",
+                names.join(", ")
             ))
         })?;
     }

@@ -59,20 +59,24 @@ fn overridden<'a>(
     Ok(scene)
 }
 
-/// The AOVs named in `names`.
+/// The AOVs named in `names`, refused as the scene key `[image] aovs` refuses them: an
+/// unknown name, or one listed twice.
 fn aovs_of(names: &[String]) -> PyResult<Vec<Aov>> {
     let mut out: Vec<Aov> = Vec::new();
     for n in names {
         let a = Aov::from_name(n).ok_or_else(|| {
             let all: Vec<&str> = Aov::ALL.iter().map(|a| a.name()).collect();
             PyValueError::new_err(format!(
-                "aovs: unknown AOV {n:?}; expected some of: {}",
+                "aovs: unknown AOV {n:?}; expected any of: {}",
                 all.join(", ")
             ))
         })?;
-        if !out.contains(&a) {
-            out.push(a);
+        if out.contains(&a) {
+            return Err(PyValueError::new_err(format!(
+                "aovs: {n:?} is listed twice"
+            )));
         }
+        out.push(a);
     }
     Ok(out)
 }
