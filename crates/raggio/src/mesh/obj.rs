@@ -186,6 +186,39 @@ impl Census {
         self.check();
     }
 
+    /// Counts the lines `text` (which starts at a line's start and ends at one's end) on
+    /// the current rayon pool, and checks the limits after them: the counts of
+    /// [`Census::feed`], which keeps no state across a line break, so they add up.
+    fn add(&mut self, text: &[u8]) {
+        let [t, v, g] = Census::lines(text);
+        self.triangles += t;
+        self.vertices += v;
+        self.groups += g;
+        self.check();
+    }
+
+    /// The counts of whole lines `text`, halved at a line break while large.
+    fn lines(text: &[u8]) -> [u64; 3] {
+        const SERIAL: usize = 1 << 16;
+        let half = text.len() / 2;
+        let cut = text[half..].iter().position(|&b| b == b'\n');
+        match cut {
+            Some(i) if text.len() > SERIAL => {
+                let (a, b) = text.split_at(half + i + 1);
+                let (x, y) = rayon::join(|| Census::lines(a), || Census::lines(b));
+                [x[0] + y[0], x[1] + y[1], x[2] + y[2]]
+            }
+            _ => {
+                let mut c = Census {
+                    max_triangles: u64::MAX,
+                    ..Census::default()
+                };
+                c.feed(text);
+                [c.triangles, c.vertices, c.groups]
+            }
+        }
+    }
+
     /// Stops the read once a count is past its limit.
     fn check(&mut self) {
         let max = self.max_triangles;
@@ -248,12 +281,14 @@ pub fn read_obj_within<R: BufRead>(
         max_triangles,
         ..Census::default()
     };
-    // The whole file first, in the reader's blocks, counted as it comes so that a file
-    // over the budget stops being read (at the end of a block; the line that passed the
-    // budget is then found again: tobj read line by line, but a line across two of the
-    // reader's blocks was reported as the line before).
+    // The whole file first, in the reader's blocks, its complete lines counted as they
+    // come (in parallel) so that a file over the budget stops being read (after the
+    // block that passed it; the line that did is then found again: tobj read line by
+    // line, but a line across two of the reader's blocks was reported as the line
+    // before).
     let mut source = source;
     let mut counted = census();
+    let mut counted_to = 0;
     let mut body = Vec::new();
     let mut failed = None;
     loop {
@@ -266,13 +301,21 @@ pub fn read_obj_within<R: BufRead>(
                 break;
             }
         };
-        counted.feed(block);
-        body.extend_from_slice(block);
         let n = block.len();
+        body.extend_from_slice(block);
         source.consume(n);
-        if counted.over.is_some() {
-            break;
+        // The complete lines so far, counted in parallel.
+        if let Some(end) = body.iter().rposition(|&b| b == b'\n') {
+            counted.add(&body[counted_to..=end]);
+            counted_to = end + 1;
+            if counted.over.is_some() {
+                break;
+            }
         }
+    }
+    // The last line, without its `\n`.
+    if counted.over.is_none() {
+        counted.add(&body[counted_to..]);
     }
     let newlines = |bytes: &[u8]| bytes.iter().filter(|&&b| b == b'\n').count();
     if let Some(over) = counted.over {
