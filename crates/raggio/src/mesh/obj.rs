@@ -120,9 +120,7 @@ impl Census {
     }
 
     /// Bytes of an `f` or `l` line past its second token: [`Census::feed_line`] without
-    /// a branch per byte. The tokens that start here are counted first and the limits
-    /// checked after them, which leaves the same `over` (the messages depend on the
-    /// counts alone, and the first limit passed stays passed).
+    /// a branch per byte.
     fn feed_corners(&mut self, bytes: &[u8]) {
         let blank = |b: u8| matches!(b, b' ' | b'\t' | b'\r');
         let Some((&first, rest)) = bytes.split_first() else {
@@ -143,7 +141,6 @@ impl Census {
         let (old, new) = (self.tokens, self.tokens + starts);
         self.tokens = new;
         self.triangles += new.saturating_sub(old.max(from - 1));
-        self.check();
     }
 
     /// Bytes of one line (no `\n`), as far as they came, up to the start of its second
@@ -181,9 +178,8 @@ impl Census {
             b"l" if n >= 3 => self.triangles += 1,
             b"v" | b"vt" | b"vn" if n == 2 => self.vertices += 1,
             b"o" | b"g" | b"usemtl" if n == 2 => self.groups += 1,
-            _ => return,
+            _ => {}
         }
-        self.check();
     }
 
     /// Counts the lines `text` (which starts at a line's start and ends at one's end) on
@@ -209,17 +205,16 @@ impl Census {
                 [x[0] + y[0], x[1] + y[1], x[2] + y[2]]
             }
             _ => {
-                let mut c = Census {
-                    max_triangles: u64::MAX,
-                    ..Census::default()
-                };
+                let mut c = Census::default();
                 c.feed(text);
                 [c.triangles, c.vertices, c.groups]
             }
         }
     }
 
-    /// Stops the read once a count is past its limit.
+    /// Stops the read once a count is past its limit. Called after whole lines (feeding
+    /// only counts): the message depends on the counts alone, and a limit passed stays
+    /// passed, so it is the one a check after every token would leave.
     fn check(&mut self) {
         let max = self.max_triangles;
         if self.triangles > max {
@@ -273,7 +268,7 @@ pub fn read_obj<R: BufRead>(source: R, base: Option<&Path>) -> Result<ObjScene, 
 
 /// [`read_obj`] within a budget of `max_triangles` (see [`load_obj_within`]).
 pub fn read_obj_within<R: BufRead>(
-    source: R,
+    mut source: R,
     base: Option<&Path>,
     max_triangles: u64,
 ) -> Result<ObjScene, MeshError> {
@@ -286,7 +281,6 @@ pub fn read_obj_within<R: BufRead>(
     // block that passed it; the line that did is then found again: tobj read line by
     // line, but a line across two of the reader's blocks was reported as the line
     // before).
-    let mut source = source;
     let mut counted = census();
     let mut counted_to = 0;
     let mut body = Vec::new();
@@ -317,13 +311,13 @@ pub fn read_obj_within<R: BufRead>(
     if counted.over.is_none() {
         counted.add(&body[counted_to..]);
     }
-    let newlines = |bytes: &[u8]| bytes.iter().filter(|&&b| b == b'\n').count();
     if let Some(over) = counted.over {
         // The line whose token passed a limit.
         let mut c = census();
         let mut line_no = 0;
         for line in body.split_inclusive(|&b| b == b'\n') {
             c.feed(line);
+            c.check();
             line_no += 1;
             if c.over.is_some() {
                 break;
@@ -337,7 +331,7 @@ pub fn read_obj_within<R: BufRead>(
     }
     if let Some(e) = failed {
         return Err(MeshError {
-            line: Some(newlines(&body).max(1)),
+            line: Some(body.iter().filter(|&&b| b == b'\n').count().max(1)),
             message: e.to_string(),
             array: None,
         });
@@ -567,7 +561,7 @@ mod tests {
 
     /// The census one byte at a time, as it was written first: a token starts at a
     /// byte after a blank, the line's first token is its head.
-    fn countedby_bytes(text: &[u8], max: u64) -> (u64, u64, u64, Option<String>) {
+    fn census_by_bytes(text: &[u8], max: u64) -> (u64, u64, u64, Option<String>) {
         let mut c = Census {
             max_triangles: max,
             ..Census::default()
@@ -585,6 +579,8 @@ mod tests {
                         c.in_token = true;
                         c.tokens += 1;
                         c.token_starts();
+                        // The limits after every token, as the census first did.
+                        c.check();
                     }
                     if c.tokens == 1 {
                         if let Some(slot) = c.head.get_mut(c.head_len) {
@@ -600,9 +596,10 @@ mod tests {
 
     proptest::proptest! {
         /// The census of text fed in pieces of any sizes is the byte-by-byte census:
-        /// the same counts and the same verdict.
+        /// the same counts, and its check after them the verdict of a check after
+        /// every token.
         #[test]
-        fn the_countedin_pieces_is_the_countedby_bytes(
+        fn the_census_in_pieces_is_the_census_by_bytes(
             lines in proptest::collection::vec(
                 (proptest::sample::select(vec!["f", "l", "v", "vt", "vn", "o", "g", "usemtl",
                     "#", "fo", "usemtlx", ""]),
@@ -627,9 +624,10 @@ mod tests {
                 c.feed(&bytes[at..end]);
                 at = end;
             }
+            c.check();
             proptest::prop_assert_eq!(
                 (c.triangles, c.vertices, c.groups, c.over),
-                countedby_bytes(bytes, max)
+                census_by_bytes(bytes, max)
             );
         }
     }

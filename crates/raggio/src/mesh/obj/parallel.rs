@@ -233,14 +233,8 @@ impl Piece {
                 self.arity.push(u32::try_from(n).map_err(|_| Refused)?);
             }
             Some(b"o" | b"g") => self.events.push(event(EventKind::Group)),
-            Some(b"usemtl") => {
-                let e = event(EventKind::UseMtl(range));
-                self.events.push(e);
-            }
-            Some(b"mtllib") => {
-                let e = event(EventKind::MtlLib(range));
-                self.events.push(e);
-            }
+            Some(b"usemtl") => self.events.push(event(EventKind::UseMtl(range))),
+            Some(b"mtllib") => self.events.push(event(EventKind::MtlLib(range))),
             Some(_) => {}
         }
         Ok(())
