@@ -38,7 +38,7 @@ def test_write_image_errors(tmp_path):
     ]:
         with pytest.raises(ValueError, match=msg):
             raggio.write_image(path, array)
-    with pytest.raises(ValueError, match='tonemap: expected one of "clamp", "reinhard", "aces", found "filmic"'):
+    with pytest.raises(ValueError, match='tonemap: unknown value "filmic"; expected one of: clamp, reinhard, aces'):
         raggio.write_image(tmp_path / "x.png", img, tonemap="filmic")
     with pytest.raises(OSError):
         raggio.write_image(tmp_path / "no-such-dir" / "x.png", img)

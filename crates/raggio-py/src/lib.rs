@@ -269,10 +269,9 @@ fn film_of(
     }
     if let Some(t) = tonemap {
         encoding.tonemap = Tonemap::from_name(t).ok_or_else(|| {
-            let names: Vec<String> = Tonemap::NAMES.iter().map(|n| format!("{n:?}")).collect();
             PyValueError::new_err(format!(
-                "tonemap: expected one of {}, found {t:?}",
-                names.join(", ")
+                "tonemap: unknown value {t:?}; expected one of: {}",
+                Tonemap::NAMES.join(", ")
             ))
         })?;
     }
