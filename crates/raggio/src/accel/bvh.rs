@@ -379,58 +379,94 @@ impl<const A: usize> Bins<A> {
         extent: [[Extent::EMPTY; BINS]; A],
     };
 
-    /// One pass over `refs` for all the binners.
-    fn of(refs: &[PrimRef], binners: &[Binner; A]) -> Bins<A> {
-        let mut b = Bins::EMPTY;
+    /// Adds `refs` to the bins, in one pass for all the binners. Bins are filled and
+    /// merged in place, never returned by value: a set is a kilobyte, and most nodes
+    /// are so small that copying their bins cost more than filling them.
+    ///
+    /// Neighbouring primitives of a mesh often fall into the same bin, and then each
+    /// update waits for the one before it to reach memory; two sets of bins, for the
+    /// even and the odd primitives, let two chains run side by side. Counts are
+    /// integers and boxes exact `min`/`max`, so the merged bins are the same.
+    fn fill(&mut self, refs: &[PrimRef], binners: &[Binner; A]) {
+        if refs.len() < 32 {
+            self.add(refs, binners);
+            return;
+        }
+        let mut odd = Bins::EMPTY;
+        let mut pairs = refs.chunks_exact(2);
+        for pair in &mut pairs {
+            self.add(&pair[..1], binners);
+            odd.add(&pair[1..], binners);
+        }
+        self.add(pairs.remainder(), binners);
+        self.merge(&odd);
+    }
+
+    #[inline(always)]
+    fn add(&mut self, refs: &[PrimRef], binners: &[Binner; A]) {
         for r in refs {
             for (k, binner) in binners.iter().enumerate() {
                 let i = binner.bin(r);
-                b.count[k][i] += 1;
-                b.extent[k][i].add(r);
+                self.count[k][i] += 1;
+                self.extent[k][i].add(r);
             }
         }
-        b
     }
 
-    fn merge(mut self, o: Bins<A>) -> Bins<A> {
+    fn merge(&mut self, o: &Bins<A>) {
         for k in 0..A {
             for i in 0..BINS {
                 self.count[k][i] += o.count[k][i];
                 self.extent[k][i] = self.extent[k][i].merge(o.extent[k][i]);
             }
         }
-        self
     }
 
-    /// Integer counts and exact `min`/`max`: independent of how the work was split.
-    fn of_par(refs: &[PrimRef], binners: &[Binner; A]) -> Bins<A> {
+    /// The bins of `refs`, in parallel over chunks for large nodes. Integer counts and
+    /// exact `min`/`max`: independent of how the work was split.
+    fn fill_par(&mut self, refs: &[PrimRef], binners: &[Binner; A]) {
         use rayon::prelude::*;
         if refs.len() < PARALLEL_MIN {
-            return Bins::of(refs, binners);
+            return self.fill(refs, binners);
         }
-        refs.par_chunks(PARALLEL_MIN / 2)
-            .map(|c| Bins::of(c, binners))
-            .reduce(|| Bins::EMPTY, Bins::merge)
+        let parts: Vec<Bins<A>> = refs
+            .par_chunks(PARALLEL_MIN / 2)
+            .map(|c| {
+                let mut b = Bins::EMPTY;
+                b.fill(c, binners);
+                b
+            })
+            .collect();
+        for p in &parts {
+            self.merge(p);
+        }
     }
 
     /// The cheapest boundary of any binner's axis: its `(cost, bin)`
-    /// ([`Bins::best_boundary`]), binner and bins' extents; on a tie the earlier
-    /// binner, and binner `first` when no boundary has primitives on both sides.
-    fn best(
-        refs: &[PrimRef],
-        binners: [Binner; A],
-        first: usize,
-    ) -> ((f64, usize), Binner, [Extent; BINS]) {
-        let bins = Bins::of_par(refs, &binners);
+    /// ([`Bins::best_boundary`]), binner, and the extents of the primitives on either
+    /// side of it; on a tie the earlier binner, and binner `first` when no boundary
+    /// has primitives on both sides.
+    fn best(&self, binners: [Binner; A], first: usize) -> ((f64, usize), Binner, (Extent, Extent)) {
         let mut best = ((f64::INFINITY, 0), first);
         for k in 0..A {
-            let b = bins.best_boundary(k);
+            let b = self.best_boundary(k);
             if b.0 < best.0 .0 {
                 best = (b, k);
             }
         }
         let (cost, k) = best;
-        (cost, binners[k], bins.extent[k])
+        let (mut below, mut above) = (Extent::EMPTY, Extent::EMPTY);
+        for (i, (e, &c)) in self.extent[k].iter().zip(&self.count[k]).enumerate() {
+            if c == 0 {
+                continue;
+            }
+            if i <= cost.1 {
+                below = below.merge(*e);
+            } else {
+                above = above.merge(*e);
+            }
+        }
+        (cost, binners[k], (below, above))
     }
 
     /// The cheapest boundary of binner `k`'s axis by the SAH: `(Σ count · half area,
@@ -438,28 +474,37 @@ impl<const A: usize> Bins<A> {
     /// primitives on both sides.
     fn best_boundary(&self, k: usize) -> (f64, usize) {
         let (count, extent) = (&self.count[k], &self.extent[k]);
+        // Only the boundaries just after a non-empty bin are looked at. Any other has
+        // the same primitives on each side, so the same cost, as the boundary after
+        // the last non-empty bin before it (or none below it), which comes first and
+        // wins the tie: the same answer, and small nodes (most of them) sweep a few
+        // bins instead of all of them.
+        let mut used = [0usize; BINS];
+        let mut m = 0;
+        for (i, &c) in count.iter().enumerate() {
+            used[m] = i;
+            m += usize::from(c != 0);
+        }
+        let used = &used[..m];
         // Sweep from the right for the boxes and counts above each boundary.
         let mut above_area = [0.0f64; BINS];
         let mut above_count = [0u32; BINS];
         let mut acc = Box32::EMPTY;
         let mut cnt = 0;
-        for i in (1..BINS).rev() {
+        for (j, &i) in used.iter().enumerate().skip(1).rev() {
             acc = acc.union(&extent[i].bounds);
             cnt += count[i];
-            above_area[i] = acc.half_area();
-            above_count[i] = cnt;
+            above_area[j] = acc.half_area();
+            above_count[j] = cnt;
         }
         let mut best = (f64::INFINITY, 0);
         let mut acc = Box32::EMPTY;
         let mut cnt = 0;
-        for i in 0..BINS - 1 {
+        for (j, &i) in used.iter().enumerate().take(m.saturating_sub(1)) {
             acc = acc.union(&extent[i].bounds);
             cnt += count[i];
-            let (ca, cb) = (cnt, above_count[i + 1]);
-            if ca == 0 || cb == 0 {
-                continue;
-            }
-            let cost = f64::from(ca) * acc.half_area() + f64::from(cb) * above_area[i + 1];
+            let (ca, cb) = (cnt, above_count[j + 1]);
+            let cost = f64::from(ca) * acc.half_area() + f64::from(cb) * above_area[j + 1];
             // `<` is false for NaN (infinite boxes): such boundaries are never chosen.
             if cost < best.0 {
                 best = (cost, i);
@@ -494,6 +539,35 @@ impl Binner {
     }
 }
 
+/// Moves the primitives for which `front` holds to the front of `refs`, in place, and
+/// returns how many there are; deterministic, the order within either part is not
+/// otherwise specified (the build's boxes and leaves depend only on which primitives
+/// go where). Branch-free: which side a primitive goes to is a coin toss for the
+/// branch predictor, and the cyclic Lomuto partition of Rust's own sort (after Orson
+/// Peters and Lukas Bergdoll, `core::slice::sort`) moves every element with two copies
+/// and no branch on the outcome.
+fn partition(refs: &mut [PrimRef], front: impl Fn(&PrimRef) -> bool) -> usize {
+    let Some(&first) = refs.first() else {
+        return 0;
+    };
+    // `refs[0]` is held aside, leaving a gap. Invariant before step `r`: the first `k`
+    // slots hold the front primitives of `refs[1..r]`, slots `k..r − 1` the others,
+    // and the gap is at `r − 1`.
+    let mut gap = 0;
+    let mut k = 0;
+    for r in 1..refs.len() {
+        let e = refs[r];
+        let is_front = front(&e);
+        refs[gap] = refs[k];
+        refs[k] = e;
+        gap = r;
+        k += usize::from(is_front);
+    }
+    refs[gap] = refs[k];
+    refs[k] = first;
+    k + usize::from(front(&first))
+}
+
 /// Splits `refs` into halves at the object median along `axis` (by centroid, ties
 /// broken by index so the order does not depend on the input order's accidents).
 fn median_split(refs: &mut [PrimRef], axis: usize) -> Split {
@@ -524,33 +598,9 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: boo
     if n <= MIN_LEAF_SIZE {
         return Split::Leaf;
     }
-    let (cmin, cmax) = (extent.centroids.min(), extent.centroids.max());
-    let spread: [f64; 3] = std::array::from_fn(|a| f64::from(cmax[a]) - f64::from(cmin[a]));
-    let mut widest = 0;
-    for a in 1..3 {
-        if spread[a] > spread[widest] {
-            widest = a;
-        }
-    }
-    // An axis along which the centroids do not spread gets a binner of scale 0: every
-    // primitive in its bin 0, so no boundary of it has primitives on both sides.
-    let binner = |axis: usize| {
-        let scale = BINS as f64 / spread[axis];
-        if spread[axis] > 0.0 && scale.is_finite() && scale > 0.0 {
-            Binner {
-                axis,
-                min: f64::from(cmin[axis]),
-                scale,
-            }
-        } else {
-            Binner {
-                axis,
-                min: 0.0,
-                scale: 0.0,
-            }
-        }
-    };
-    if binner(widest).scale == 0.0 {
+    let c = Centroids::of(extent);
+    let widest = c.widest;
+    if c.binner(widest).scale == 0.0 {
         // Every centroid is the same point (or the spread is infinite): no plane
         // separates them. Small sets make a leaf, larger ones halve by count so the
         // depth stays logarithmic.
@@ -563,10 +613,16 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: boo
     if depth >= SAH_DEPTH {
         return median_split(refs, widest);
     }
-    let (best, binner, bins) = if all_axes {
-        Bins::best(refs, [0, 1, 2].map(binner), widest)
+    let (best, binner, (below, above)) = if all_axes {
+        let binners = [0, 1, 2].map(|a| c.binner(a));
+        let mut bins = Bins::EMPTY;
+        bins.fill_par(refs, &binners);
+        bins.best(binners, widest)
     } else {
-        Bins::best(refs, [binner(widest)], 0)
+        let binner = c.binner(widest);
+        let mut bins = Bins::EMPTY;
+        bins.fill_par(refs, &[binner]);
+        bins.best([binner], 0)
     };
     let axis = binner.axis;
     let parent_area = extent.bounds.half_area();
@@ -578,34 +634,65 @@ fn choose_split(refs: &mut [PrimRef], extent: &Extent, depth: u32, all_axes: boo
         // The SAH is undefined here (degenerate or infinite boxes); split by count.
         return median_split(refs, axis);
     }
-    // Partition: bins 0..=best.1 to the front (Hoare, in place, deterministic).
+    // Partition: bins 0..=best.1 to the front.
     let split_bin = best.1;
-    let (mut i, mut j) = (0, n);
-    while i < j {
-        if binner.at_most(&refs[i], split_bin) {
-            i += 1;
-        } else {
-            j -= 1;
-            refs.swap(i, j);
-        }
-    }
+    let i = partition(refs, |r| binner.at_most(r, split_bin));
     if i == 0 || i == n {
         // Cannot happen when the counts above were nonzero, but never make an empty
         // child.
         return median_split(refs, axis);
     }
-    let (mut below, mut above) = (Extent::EMPTY, Extent::EMPTY);
-    for (k, e) in bins.iter().enumerate() {
-        if k <= split_bin {
-            below = below.merge(*e);
-        } else {
-            above = above.merge(*e);
-        }
-    }
     Split::At {
         mid: i,
         axis,
         children: Some((below, above)),
+    }
+}
+
+/// What the split search needs of a node's centroids: their box's low corner, its
+/// extent per axis and the axis of largest extent (the first of equals).
+struct Centroids {
+    min: [f32; 3],
+    spread: [f64; 3],
+    widest: usize,
+}
+
+impl Centroids {
+    fn of(extent: &Extent) -> Centroids {
+        let (min, max) = (extent.centroids.min(), extent.centroids.max());
+        let spread: [f64; 3] = std::array::from_fn(|a| f64::from(max[a]) - f64::from(min[a]));
+        let mut widest = 0;
+        for a in 1..3 {
+            if spread[a] > spread[widest] {
+                widest = a;
+            }
+        }
+        Centroids {
+            min,
+            spread,
+            widest,
+        }
+    }
+
+    /// The binner of the centroids' range along `axis`. An axis along which the
+    /// centroids do not spread gets a binner of scale 0: every primitive in its bin 0,
+    /// so no boundary of it has primitives on both sides.
+    fn binner(&self, axis: usize) -> Binner {
+        let spread = self.spread[axis];
+        let scale = BINS as f64 / spread;
+        if spread > 0.0 && scale.is_finite() && scale > 0.0 {
+            Binner {
+                axis,
+                min: f64::from(self.min[axis]),
+                scale,
+            }
+        } else {
+            Binner {
+                axis,
+                min: 0.0,
+                scale: 0.0,
+            }
+        }
     }
 }
 
@@ -679,7 +766,9 @@ fn build_parallel(
 ) -> Subtree {
     let n = refs.len();
     if n < PARALLEL_MIN {
-        let mut out = Vec::with_capacity(n);
+        // A binary tree of `n` leaves or fewer has fewer than `2n` nodes; reserving that
+        // (address space only, until written) saves growing and copying the array.
+        let mut out = Vec::with_capacity(2 * n);
         build_serial(refs, extent, base, depth, all_axes, &mut out);
         return Subtree::Flat(out);
     }
@@ -750,8 +839,7 @@ impl Bvh {
             .par_iter()
             .enumerate()
             .map(|(i, p)| {
-                let b = p.bounds();
-                let c = p.centroid();
+                let (b, c) = p.bounds_and_centroid();
                 // Clamped so that the centroid box is finite unless the input is wild;
                 // an unusable spread only makes the build split by count.
                 let cf = |x: f64| {
@@ -884,6 +972,107 @@ mod tests {
             let r = PrimRef { lo: [0.0; 4], hi: [0.0; 4], c: [0.0, c, 0.0, 0.0] };
             for split in 0..BINS - 1 {
                 proptest::prop_assert_eq!(binner.at_most(&r, split), binner.bin(&r) <= split);
+            }
+        }
+    }
+
+    /// A primitive for the tests below: index `i`, centroid and box on `x` at `x`.
+    fn prim(i: u32, x: f32) -> PrimRef {
+        PrimRef {
+            lo: [x - 1.0, 0.0, 0.0, f32::from_bits(i)],
+            hi: [x + 1.0, 1.0, 1.0, 0.0],
+            c: [x, 0.5, 0.5, 0.0],
+        }
+    }
+
+    proptest::proptest! {
+        /// The branch-free partition puts exactly the primitives that pass in front,
+        /// each primitive once, and counts them right: on any lengths (empty, one)
+        /// and any pattern.
+        #[test]
+        fn partition_moves_every_primitive_once_to_its_side(
+            xs in proptest::collection::vec(0u8..8, 0..200),
+            cut in 0u8..9,
+        ) {
+            let mut refs: Vec<PrimRef> =
+                xs.iter().enumerate().map(|(i, &x)| prim(i as u32, f32::from(x))).collect();
+            let front = |r: &PrimRef| r.c[0] < f32::from(cut);
+            let k = partition(&mut refs, front);
+            proptest::prop_assert_eq!(k, xs.iter().filter(|&&x| x < cut).count());
+            proptest::prop_assert!(refs[..k].iter().all(front));
+            proptest::prop_assert!(!refs[k..].iter().any(front));
+            let mut seen: Vec<u32> = refs.iter().map(PrimRef::index).collect();
+            seen.sort_unstable();
+            proptest::prop_assert_eq!(seen, (0..xs.len() as u32).collect::<Vec<_>>());
+            for r in &refs {
+                proptest::prop_assert_eq!(r.c[0], f32::from(xs[r.index() as usize]));
+            }
+        }
+
+        /// The sweep over non-empty bins only picks what the sweep over every boundary
+        /// (the reference, kept here) picks: the same cost bit for bit and the same
+        /// bin, ties included. The centroids sit on few distinct values, so bins are
+        /// often empty and costs often tie.
+        #[test]
+        fn the_sparse_sweep_is_the_full_sweep(
+            xs in proptest::collection::vec((0u8..16, 0u8..3), 0..40),
+        ) {
+            let refs: Vec<PrimRef> = xs
+                .iter()
+                .enumerate()
+                .map(|(i, &(x, w))| {
+                    let mut r = prim(i as u32, f32::from(x));
+                    r.hi[1] = 1.0 + f32::from(w);
+                    r
+                })
+                .collect();
+            let binner = Binner { axis: 0, min: 0.0, scale: 1.0 };
+            let mut bins = Bins::<1>::EMPTY;
+            bins.fill(&refs, &[binner]);
+            let (count, extent) = (&bins.count[0], &bins.extent[0]);
+            let mut want = (f64::INFINITY, 0);
+            for i in 0..BINS - 1 {
+                let (mut below, mut above) = (Box32::EMPTY, Box32::EMPTY);
+                let (mut ca, mut cb) = (0, 0);
+                for j in 0..BINS {
+                    if j <= i {
+                        below = below.union(&extent[j].bounds);
+                        ca += count[j];
+                    } else {
+                        above = above.union(&extent[j].bounds);
+                        cb += count[j];
+                    }
+                }
+                if ca == 0 || cb == 0 {
+                    continue;
+                }
+                let cost = f64::from(ca) * below.half_area() + f64::from(cb) * above.half_area();
+                if cost < want.0 {
+                    want = (cost, i);
+                }
+            }
+            let got = bins.best_boundary(0);
+            proptest::prop_assert_eq!((got.0.to_bits(), got.1), (want.0.to_bits(), want.1));
+        }
+
+        /// Bins filled in two interleaved sets (long runs) are the bins filled one
+        /// primitive at a time.
+        #[test]
+        fn two_sets_of_bins_are_one(xs in proptest::collection::vec(0u8..16, 0..100)) {
+            let refs: Vec<PrimRef> =
+                xs.iter().enumerate().map(|(i, &x)| prim(i as u32, f32::from(x))).collect();
+            let binner = Binner { axis: 0, min: 0.0, scale: 1.0 };
+            let mut two = Bins::<1>::EMPTY;
+            two.fill(&refs, &[binner]);
+            let mut one = Bins::<1>::EMPTY;
+            for r in &refs {
+                one.add(std::slice::from_ref(r), &[binner]);
+            }
+            proptest::prop_assert_eq!(one.count, two.count);
+            for (a, b) in one.extent[0].iter().zip(&two.extent[0]) {
+                for (p, q) in [(&a.bounds, &b.bounds), (&a.centroids, &b.centroids)] {
+                    proptest::prop_assert_eq!((p.min(), p.max()), (q.min(), q.max()));
+                }
             }
         }
     }

@@ -8,8 +8,9 @@
 //! usual way Embree and pbrt-style builders make wide trees): each wide node takes a
 //! binary node's two children and repeatedly replaces the interior child of largest
 //! surface area by its own two children, until it has [`WIDTH`] or only leaves are left.
-//! The binary build is parallel and deterministic for any thread count, and the
-//! collapse is a sequential pass over it, so the result is too.
+//! The binary build is parallel and deterministic for any thread count, and so is the
+//! collapse: large subtrees collapse in parallel into arrays of their own, joined in
+//! the order one thread would have written them.
 //!
 //! The same tree is the scene's accelerator ([`MeshAccel::build_scene`]): the triangles
 //! of several meshes, numbered by key, and custom primitives (any bounded shape, an
@@ -314,6 +315,15 @@ impl Primitive for PrimRef<'_> {
         let (m, t) = self.src.tri(self.p);
         self.src.meshes[m].mesh.centroid(t)
     }
+    #[inline]
+    fn bounds_and_centroid(&self) -> (Aabb, Point3) {
+        if self.p >= self.src.triangles() {
+            let b = self.bounds();
+            return (b, b.center());
+        }
+        let (m, t) = self.src.tri(self.p);
+        self.src.meshes[m].mesh.bounds_and_centroid(t)
+    }
 }
 
 impl MeshAccel {
@@ -332,6 +342,16 @@ impl MeshAccel {
     /// `customs[order[k]]`, so that a leaf's primitives are adjacent in the owner's
     /// array too. Boxes must not be NaN.
     pub fn build_scene(meshes: &[MeshPart], customs: &[Aabb]) -> (MeshAccel, Vec<u32>) {
+        MeshAccel::build_collapsing(meshes, customs, COLLAPSE_PARALLEL_MIN)
+    }
+
+    /// [`MeshAccel::build_scene`], collapsing subtrees of at least `parallel_min`
+    /// primitives in parallel (the tests compare thresholds).
+    fn build_collapsing(
+        meshes: &[MeshPart],
+        customs: &[Aabb],
+        parallel_min: u32,
+    ) -> (MeshAccel, Vec<u32>) {
         use rayon::prelude::*;
         let src = Source::new(meshes, customs);
         let refs: Vec<PrimRef> = (0..src.len())
@@ -344,18 +364,28 @@ impl MeshAccel {
             return (MeshAccel::default(), Vec::new());
         }
         let bin = bvh.nodes();
-        let mut nodes = Vec::with_capacity(bin.len() / 3 + 1);
-        let mut c = Collapse::new(bin, bvh.indices(), &src);
-        if c.is_leaf(0) {
+        let c = Collapse::new(bin, bvh.indices(), &src, parallel_min);
+        let mut w = Written {
+            nodes: Vec::with_capacity(bin.len() / 3 + 1),
+            leaves: Vec::with_capacity(bvh.indices().len() * LEAF_WORDS),
+            custom_order: Vec::with_capacity(customs.len()),
+            custom_slots: Vec::new(),
+        };
+        w.nodes.push(MeshNode::EMPTY);
+        w.nodes[0] = if c.is_leaf(0) {
             let mut n = MeshNode::EMPTY;
-            c.set_child(&mut n, 0, 0, 0);
-            nodes.push(n);
+            c.set_child(&mut n, 0, 0, 0, &mut w);
+            n
         } else {
-            nodes.push(MeshNode::EMPTY);
-            c.collapse(0, 0, &mut nodes);
-        }
+            c.subtree(0, &mut w)
+        };
+        let Written {
+            mut nodes,
+            mut leaves,
+            custom_order,
+            ..
+        } = w;
         nodes.shrink_to_fit();
-        let mut leaves = c.leaves;
         const { assert!(table_words(TABLE_TRIANGLES, TABLE_VERTICES) + ROW_PAD <= TABLE_SPAN) };
         leaves.extend([0; TABLE_SPAN]);
         leaves.shrink_to_fit();
@@ -366,7 +396,7 @@ impl MeshAccel {
             customs: customs.len(),
             avx2: avx2_available(),
         };
-        (accel, c.custom_order)
+        (accel, custom_order)
     }
 
     /// The number of custom primitives.
@@ -1281,10 +1311,65 @@ struct Collapse<'a> {
     /// The binary BVH's primitive numbers in leaf order.
     order: &'a [u32],
     src: &'a Source<'a>,
-    /// The leaf blocks written so far.
+    /// Subtrees of at least this many primitives collapse their interior children in
+    /// parallel ([`COLLAPSE_PARALLEL_MIN`]).
+    parallel_min: u32,
+}
+
+/// Binary subtrees of at least this many primitives collapse their interior children
+/// in parallel, each into its own [`Written`], joined in order afterwards; smaller ones
+/// on one thread. Each parallel level copies its part once more when it is joined, so
+/// the threshold keeps those levels few (two or three on a million triangles).
+const COLLAPSE_PARALLEL_MIN: u32 = 64 * 1024;
+
+/// Leaf words reserved per primitive: a fine mesh's tables take a little over 6 (a
+/// triangle's number, three corners per four triangles and about half a vertex's three
+/// coordinates), so the arrays seldom grow and copy themselves; the reserve is address
+/// space until it is written, and the excess goes at the end.
+const LEAF_WORDS: usize = 8;
+
+/// What the collapse writes, in the order it writes it.
+#[derive(Default)]
+struct Written {
+    /// The wide nodes.
+    nodes: Vec<MeshNode>,
+    /// The leaf tables.
     leaves: Vec<u32>,
     /// The custom primitives' numbers in the order their tables were written.
     custom_order: Vec<u32>,
+    /// The words of `leaves` that hold a position in `custom_order` (a custom table's
+    /// numbers), which move when a part written apart is joined after others.
+    custom_slots: Vec<usize>,
+}
+
+impl Written {
+    /// Appends `part`, written apart as if from empty, as if it had been written here:
+    /// its node links, leaf offsets and custom numbers move by what is already here.
+    fn append(&mut self, part: Written) {
+        let nodes = u32::try_from(self.nodes.len()).expect("fewer nodes than triangles");
+        let words = u32::try_from(self.leaves.len()).expect("leaf blocks beyond 2³² words");
+        let customs = self.custom_order.len() as u32;
+        self.nodes
+            .extend(part.nodes.into_iter().map(|n| shifted(n, nodes, words)));
+        let base = self.leaves.len();
+        self.leaves.extend(part.leaves);
+        for s in part.custom_slots {
+            self.leaves[base + s] += customs;
+            self.custom_slots.push(base + s);
+        }
+        self.custom_order.extend(part.custom_order);
+    }
+}
+
+/// Node `n` of a part written apart, once the part lands after `nodes` nodes and
+/// `words` leaf words.
+fn shifted(mut n: MeshNode, nodes: u32, words: u32) -> MeshNode {
+    for (child, &count) in n.child.iter_mut().zip(&n.count) {
+        if *child != EMPTY {
+            *child += if count == 0 { nodes } else { words };
+        }
+    }
+    n
 }
 
 /// The bytes a leaf of `c` triangles typically spans (for prefetching): per quad
@@ -1294,7 +1379,12 @@ const fn leaf_bytes(c: usize) -> usize {
 }
 
 impl<'a> Collapse<'a> {
-    fn new(bin: &'a [Node], order: &'a [u32], src: &'a Source<'a>) -> Collapse<'a> {
+    fn new(
+        bin: &'a [Node],
+        order: &'a [u32],
+        src: &'a Source<'a>,
+        parallel_min: u32,
+    ) -> Collapse<'a> {
         let mut count = vec![0; bin.len()];
         let mut first = vec![0; bin.len()];
         let mut leaf = vec![false; bin.len()];
@@ -1333,8 +1423,7 @@ impl<'a> Collapse<'a> {
             leaf,
             order,
             src,
-            leaves: Vec::with_capacity(order.len() * 6),
-            custom_order: Vec::with_capacity(src.customs.len()),
+            parallel_min,
         }
     }
 
@@ -1347,19 +1436,28 @@ impl<'a> Collapse<'a> {
     /// one table of the same layout with one "vertex" (`nv` = 1, which no triangle
     /// table has: the mark the traversals test), their numbers where a triangle
     /// table has its keys and zero rows.
-    fn write_leaf(&mut self, c: usize) -> (u32, u8) {
-        let offset = self.leaves.len();
+    fn write_leaf(&self, c: usize, w: &mut Written) -> (u32, u8) {
+        let offset = w.leaves.len();
         let (first, count) = (self.first[c] as usize, self.count[c] as usize);
+        // Triangles first, then the custom primitives, each in leaf order.
         let mut items = [Item::Custom(0); LEAF_MAX as usize];
-        let mut k = 0;
-        for pass in [false, true] {
-            for &p in &self.order[first..first + count] {
-                let item = self.src.item(p as usize);
-                if matches!(item, Item::Custom(_)) == pass {
-                    items[k] = item;
+        let mut customs = [0u32; LEAF_MAX as usize];
+        let (mut k, mut c) = (0, 0);
+        for &p in &self.order[first..first + count] {
+            match self.src.item(p as usize) {
+                Item::Custom(n) => {
+                    customs[c] = n;
+                    c += 1;
+                }
+                tri => {
+                    items[k] = tri;
                     k += 1;
                 }
             }
+        }
+        for &n in &customs[..c] {
+            items[k] = Item::Custom(n);
+            k += 1;
         }
         let mut items = &items[..k];
         let mut first_shape = None;
@@ -1374,8 +1472,8 @@ impl<'a> Collapse<'a> {
                 nv = 1;
                 for item in items.iter().take(TABLE_TRIANGLES) {
                     if let Item::Custom(c) = *item {
-                        ids[n] = self.custom_order.len() as u32;
-                        self.custom_order.push(c);
+                        ids[n] = w.custom_order.len() as u32;
+                        w.custom_order.push(c);
                         n += 1;
                     }
                 }
@@ -1426,12 +1524,16 @@ impl<'a> Collapse<'a> {
                         first_shape = Some(128 | (last as u8) << 6 | nv << 3 | n);
                     }
                 }
-                self.leaves.extend(corners);
-                self.leaves.extend(&ids[lanes]);
+                w.leaves.extend(corners);
+                if nv == 1 {
+                    w.custom_slots
+                        .extend(w.leaves.len()..w.leaves.len() + lanes.len());
+                }
+                w.leaves.extend(&ids[lanes]);
             }
             for a in [0, 1, 2] {
                 let row = pos[..nv].iter().map(|p| p[a]);
-                self.leaves.extend(row.map(f32::to_bits));
+                w.leaves.extend(row.map(f32::to_bits));
             }
             items = &items[n..];
         }
@@ -1446,26 +1548,30 @@ impl<'a> Collapse<'a> {
 
     /// Puts binary node `c` into slot `i` of `n`: a leaf child, or interior child
     /// `index`. The binary boxes are already rounded outward to `f32`.
-    fn set_child(&mut self, n: &mut MeshNode, i: usize, c: usize, index: u32) {
+    fn set_child(&self, n: &mut MeshNode, i: usize, c: usize, index: u32, w: &mut Written) {
         let b = &self.bin[c];
         for a in 0..3 {
             n.bounds[2 * a][i] = b.min[a];
             n.bounds[2 * a + 1][i] = b.max[a];
         }
         if self.is_leaf(c) {
-            (n.child[i], n.count[i]) = self.write_leaf(c);
+            (n.child[i], n.count[i]) = self.write_leaf(c, w);
         } else {
             n.child[i] = index;
             n.count[i] = 0;
         }
     }
 
-    /// Collapses the binary subtree under interior node `at` (not a wide leaf) into
-    /// the wide node `out[index]` and the nodes it appends to `out`. A node's interior
-    /// children are placed next to each other (and its leaf blocks too), so the
-    /// siblings a traversal visits after the nearest child share cache lines and pages
-    /// with it (Embree lays BVH4 nodes out the same way).
-    fn collapse(&mut self, at: usize, index: usize, out: &mut Vec<MeshNode>) {
+    /// Collapses the binary subtree under interior node `at` (not a wide leaf): returns
+    /// its wide node, and appends to `w` the nodes and leaf tables under it. A node's
+    /// interior children are placed next to each other (and its leaf blocks too), so
+    /// the siblings a traversal visits after the nearest child share cache lines and
+    /// pages with it (Embree lays BVH4 nodes out the same way).
+    ///
+    /// Large subtrees collapse their interior children in parallel, each into a
+    /// [`Written`] of its own, joined in child order: the same arrays as one thread
+    /// writes, for any number of threads.
+    fn subtree(&self, at: usize, w: &mut Written) -> MeshNode {
         let bin = self.bin;
         let mut kids = [0; WIDTH];
         kids[..2].copy_from_slice(&[at + 1, bin[at].offset as usize]);
@@ -1489,24 +1595,49 @@ impl<'a> Collapse<'a> {
             kids[k] = bin[c].offset as usize;
             k += 1;
         }
+        let kids = &kids[..k];
         let mut node = MeshNode::EMPTY;
         let mut slots = [0usize; WIDTH];
-        for (i, &c) in kids[..k].iter().enumerate() {
+        for (i, &c) in kids.iter().enumerate() {
             let child = if self.is_leaf(c) {
                 0
             } else {
-                slots[i] = out.len();
-                out.push(MeshNode::EMPTY);
+                slots[i] = w.nodes.len();
+                w.nodes.push(MeshNode::EMPTY);
                 u32::try_from(slots[i]).expect("fewer nodes than triangles")
             };
-            self.set_child(&mut node, i, c, child);
+            self.set_child(&mut node, i, c, child, w);
         }
-        out[index] = node;
-        for (i, &c) in kids[..k].iter().enumerate() {
-            if !self.is_leaf(c) {
-                self.collapse(c, slots[i], out);
+        let interior = (0..k).filter(|&i| !self.is_leaf(kids[i]));
+        if self.count[at] < self.parallel_min {
+            for i in interior {
+                w.nodes[slots[i]] = self.subtree(kids[i], w);
+            }
+        } else {
+            use rayon::prelude::*;
+            let parts: Vec<(usize, MeshNode, Written)> = interior
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .map(|i| {
+                    // About what a part of this size writes, so that it grows seldom.
+                    let count = self.count[kids[i]] as usize;
+                    let mut part = Written {
+                        nodes: Vec::with_capacity(count / 16),
+                        leaves: Vec::with_capacity(count * LEAF_WORDS),
+                        ..Written::default()
+                    };
+                    let n = self.subtree(kids[i], &mut part);
+                    (i, n, part)
+                })
+                .collect();
+            for (i, n, part) in parts {
+                let nodes = u32::try_from(w.nodes.len()).expect("fewer nodes than triangles");
+                let words = u32::try_from(w.leaves.len()).expect("leaf blocks beyond 2³² words");
+                w.nodes[slots[i]] = shifted(n, nodes, words);
+                w.append(part);
             }
         }
+        node
     }
 }
 
@@ -1707,6 +1838,54 @@ mod tests {
             }
         }
         out
+    }
+
+    /// The parallel collapse joins its parts into the arrays one thread writes: node
+    /// links, leaf offsets and the custom primitives' numbers (inside the leaf tables
+    /// and in the returned order) all moved by what came before, whatever the
+    /// threshold and the number of threads.
+    #[test]
+    fn the_parallel_collapse_writes_what_one_thread_writes() {
+        let sphere = icosphere(5).unwrap();
+        let small = icosphere(2).unwrap();
+        let parts = [
+            MeshPart {
+                mesh: &sphere,
+                key: 0,
+            },
+            MeshPart {
+                mesh: &small,
+                key: sphere.triangle_count() as u32,
+            },
+        ];
+        // Custom primitives spread among the triangles, so that many parts hold some.
+        let customs: Vec<Aabb> = (0..300)
+            .map(|i| {
+                let a = f64::from(i) * 0.7;
+                let c = Point3::new(a.cos(), a.sin(), (a * 0.3).sin()) * 1.05;
+                Aabb::new(c, c + Point3::new(0.02, 0.02, 0.02))
+            })
+            .collect();
+        let pool = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+        };
+        let serial = pool(1).install(|| MeshAccel::build_collapsing(&parts, &customs, u32::MAX));
+        let mut parallel_parts = 0;
+        for (threads, min) in [(1, 2), (2, 64), (3, 500), (2, COLLAPSE_PARALLEL_MIN)] {
+            let got = pool(threads).install(|| MeshAccel::build_collapsing(&parts, &customs, min));
+            assert!(got == serial, "{threads} threads, parallel from {min}");
+            parallel_parts += usize::from(min < 500);
+        }
+        assert!(parallel_parts > 0);
+        // Every custom primitive's table entry names it through the returned order.
+        let (acc, order) = &serial;
+        let mut named: Vec<u32> = order.clone();
+        named.sort_unstable();
+        assert_eq!(named, (0..300).collect::<Vec<_>>());
+        assert_eq!(acc.customs(), 300);
     }
 
     #[test]

@@ -38,6 +38,13 @@ pub trait Primitive {
     fn centroid(&self) -> Point3 {
         self.bounds().center()
     }
+
+    /// [`Primitive::bounds`] and [`Primitive::centroid`] together, for primitives
+    /// that can share the work (a triangle's corners are read once for both).
+    #[inline]
+    fn bounds_and_centroid(&self) -> (Aabb, Point3) {
+        (self.bounds(), self.centroid())
+    }
 }
 
 impl Primitive for Aabb {

@@ -291,14 +291,19 @@ impl TriangleMesh {
 
     /// The box around triangle `tri` (exact: the f32 corners widened).
     pub fn triangle_bounds(&self, tri: usize) -> Aabb {
-        let [a, b, c] = self.vertices(tri);
-        Aabb::new(a, a).include(b).include(c)
+        box_of(self.vertices(tri))
     }
 
     /// The centroid of triangle `tri`, the split key of a BVH builder.
     pub fn centroid(&self, tri: usize) -> Point3 {
-        let [a, b, c] = self.vertices(tri);
-        (a + b + c) / 3.0
+        centroid_of(self.vertices(tri))
+    }
+
+    /// [`TriangleMesh::triangle_bounds`] and [`TriangleMesh::centroid`], reading the
+    /// corners once.
+    pub fn bounds_and_centroid(&self, tri: usize) -> (Aabb, Point3) {
+        let v = self.vertices(tri);
+        (box_of(v), centroid_of(v))
     }
 
     /// The box around all triangles, `None` when there are none.
@@ -470,6 +475,18 @@ pub(crate) fn fan(poly: &[u32], out: &mut Vec<[u32; 3]>) {
     for k in 1..poly.len().saturating_sub(1) {
         out.push([poly[0], poly[k], poly[k + 1]]);
     }
+}
+
+/// The box around a triangle's corners.
+#[inline]
+fn box_of([a, b, c]: [Point3; 3]) -> Aabb {
+    Aabb::new(a, a).include(b).include(c)
+}
+
+/// A triangle's centroid.
+#[inline]
+fn centroid_of([a, b, c]: [Point3; 3]) -> Point3 {
+    (a + b + c) / 3.0
 }
 
 #[cfg(test)]

@@ -59,8 +59,12 @@ pub fn load_obj(path: &Path) -> Result<ObjScene, MeshError> {
 pub fn load_obj_within(path: &Path, max_triangles: u64) -> Result<ObjScene, MeshError> {
     let f = input::open(path, Kind::MESH)
         .map_err(|e| MeshError::new(format!("cannot open {}: {e}", path.display())))?;
+    // Blocks of 1 MiB, or the whole file in one when it is smaller: the buffer is
+    // zeroed before its first read (`Input` reads into initialised bytes), and a
+    // Cornell box's small meshes would each pay for a whole mebibyte.
+    let block = (f.len_hint().saturating_add(1)).min(1 << 20) as usize;
     read_obj_within(
-        std::io::BufReader::with_capacity(1 << 20, f),
+        std::io::BufReader::with_capacity(block, f),
         path.parent(),
         max_triangles,
     )
