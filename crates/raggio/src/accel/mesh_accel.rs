@@ -1483,15 +1483,24 @@ impl<'a> Collapse<'a> {
                     let Item::Tri(tri, p, id) = items[n] else {
                         break;
                     };
+                    // Each corner's place among the table's vertices, the new ones
+                    // numbered after the old, found in one search per corner.
                     let mut new = [0u64; 3];
                     let mut new_pos = [[0f32; 3]; 3];
+                    let mut corners = [0u32; 3];
                     let mut k = 0;
-                    for (&v, &q) in tri.iter().zip(&p) {
-                        if !verts[..nv].contains(&v) && !new[..k].contains(&v) {
-                            new[k] = v;
-                            new_pos[k] = q;
-                            k += 1;
-                        }
+                    for ((&v, &q), corner) in tri.iter().zip(&p).zip(&mut corners) {
+                        let old = verts[..nv].iter().position(|&w| w == v);
+                        let seen = || new[..k].iter().position(|&w| w == v).map(|i| nv + i);
+                        *corner = match old.or_else(seen) {
+                            Some(i) => i as u32,
+                            None => {
+                                new[k] = v;
+                                new_pos[k] = q;
+                                k += 1;
+                                (nv + k - 1) as u32
+                            }
+                        };
                     }
                     if nv + k > TABLE_VERTICES {
                         break;
@@ -1499,10 +1508,7 @@ impl<'a> Collapse<'a> {
                     verts[nv..nv + k].copy_from_slice(&new[..k]);
                     pos[nv..nv + k].copy_from_slice(&new_pos[..k]);
                     nv += k;
-                    for (j, &v) in tri.iter().enumerate() {
-                        local[n][j] =
-                            verts[..nv].iter().position(|&w| w == v).expect("added") as u32;
-                    }
+                    local[n] = corners;
                     ids[n] = id;
                     n += 1;
                 }
