@@ -1442,12 +1442,12 @@ impl<'a> Collapse<'a> {
         // Triangles first, then the custom primitives, each in leaf order.
         let mut items = [Item::Custom(0); LEAF_MAX as usize];
         let mut customs = [0u32; LEAF_MAX as usize];
-        let (mut k, mut c) = (0, 0);
+        let (mut k, mut n_customs) = (0, 0);
         for &p in &self.order[first..first + count] {
             match self.src.item(p as usize) {
                 Item::Custom(n) => {
-                    customs[c] = n;
-                    c += 1;
+                    customs[n_customs] = n;
+                    n_customs += 1;
                 }
                 tri => {
                     items[k] = tri;
@@ -1455,7 +1455,7 @@ impl<'a> Collapse<'a> {
                 }
             }
         }
-        for &n in &customs[..c] {
+        for &n in &customs[..n_customs] {
             items[k] = Item::Custom(n);
             k += 1;
         }
