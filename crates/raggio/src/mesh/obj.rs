@@ -300,10 +300,14 @@ pub fn read_obj_within<R: BufRead>(
             }
         };
         let n = block.len();
+        let start = body.len();
         body.extend_from_slice(block);
         source.consume(n);
-        // The complete lines so far, counted in parallel.
-        if let Some(end) = body.iter().rposition(|&b| b == b'\n') {
+        // The complete lines so far, counted in parallel. Only the new block can end a
+        // line not yet counted, so only it is searched: a file without line breaks
+        // must not be searched again from its end after every block.
+        if let Some(end) = body[start..].iter().rposition(|&b| b == b'\n') {
+            let end = start + end;
             counted.add(&body[counted_to..=end]);
             counted_to = end + 1;
             if counted.over.is_some() {
